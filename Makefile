@@ -1,0 +1,110 @@
+# olhar: build, tests, demo, benchmarks.
+#
+#   make            build build/olhar
+#   make demo       run the whole method on the shipped example
+#   make check      run every test; SANITIZE=1 runs them under ASan+UBSan
+#   make bench      measure against raw baselines; writes docs/performance.md
+#   make install    PREFIX=/usr/local DESTDIR=
+#   make fuzz       run the fuzz harnesses for a bounded time (clang)
+#
+# Missing Debian packages are installed by mk/deps.sh when run as root.
+
+VERSION  := 0.1.0
+PREFIX   ?= /usr/local
+CC       ?= cc
+MODULES  := base db annotate gdl compile generate view
+
+ifeq ($(SANITIZE),1)
+BUILD    := build/sanitize
+SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+OPT      := -O1
+else
+BUILD    := build
+SANFLAGS :=
+OPT      := -O2
+endif
+
+PKGS     := sqlite3 lua5.4 libcjson
+WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
+ifeq ($(CI),true)
+WARN     += -Werror
+endif
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS)) -lcsv -lm
+CFLAGS   ?= $(OPT) -g
+ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -DOLHAR_VERSION='"$(VERSION)"' \
+	$(WARN) $(CFLAGS) $(SANFLAGS) -I. -I$(BUILD)/gen $(PKG_CFLAGS) -MMD -MP
+LDFLAGS_ALL = $(SANFLAGS) $(LDFLAGS)
+
+LIB_SRC  := $(foreach m,$(MODULES),$(wildcard $(m)/*.c))
+LIB_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(LIB_SRC)) $(BUILD)/obj/gen/schema_sql.o
+CLI_SRC  := $(wildcard cli/*.c)
+CLI_OBJ  := $(patsubst %.c,$(BUILD)/obj/%.o,$(CLI_SRC))
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+TEST_LIB_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
+TEST_LIB_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_LIB_SRC))
+BENCH_SRC := $(wildcard bench/*.c)
+BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+SCHEMA   := $(sort $(wildcard schema/[0-9][0-9][0-9]_*.sql))
+LIBOLHAR := $(BUILD)/libolhar.a
+
+.PHONY: all deps demo check bench install fuzz clean
+all: $(BUILD)/olhar
+
+# The stamp keeps the package check off every incremental build.
+$(BUILD)/.deps: mk/deps.sh
+	@mkdir -p $(@D)
+	@sh mk/deps.sh
+	@touch $@
+deps: $(BUILD)/.deps
+
+$(BUILD)/gen/schema_sql.c: $(SCHEMA) mk/embed-schema.sh | $(BUILD)/.deps
+	@mkdir -p $(@D)
+	sh mk/embed-schema.sh $(SCHEMA) > $@.tmp && mv $@.tmp $@
+
+$(BUILD)/obj/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/obj/%.o: %.c | $(BUILD)/.deps
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(LIBOLHAR): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/olhar: $(CLI_OBJ) $(LIBOLHAR)
+	$(CC) $(LDFLAGS_ALL) -o $@ $(CLI_OBJ) $(LIBOLHAR) $(PKG_LIBS)
+
+# Test programs link the library and the CLI (minus main) so end-to-end
+# tests can also call command code directly.
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_LIB_OBJ) $(LIBOLHAR)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS_ALL) -o $@ $< $(TEST_LIB_OBJ) $(LIBOLHAR) $(PKG_LIBS) $(shell pkg-config --libs cmocka) -lutil
+
+$(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIBOLHAR)
+	@mkdir -p $(@D)
+	$(CC) $(LDFLAGS_ALL) -o $@ $< $(LIBOLHAR) $(PKG_LIBS)
+
+check: $(BUILD)/olhar $(TEST_BIN)
+	@OLHAR_BIN=$(abspath $(BUILD)/olhar) OLHAR_SOURCE=$(CURDIR) \
+		sh tests/run.sh $(TEST_BIN)
+
+demo: $(BUILD)/olhar
+	@sh examples/demo.sh $(BUILD)/olhar build/demo
+
+bench: $(BUILD)/olhar $(BENCH_BIN)
+	@sh mk/deps.sh lua5.4
+	@OLHAR_BIN=$(abspath $(BUILD)/olhar) sh bench/run.sh $(BUILD)/bench build/bench-work docs/performance.md
+
+install: $(BUILD)/olhar
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 755 $(BUILD)/olhar $(DESTDIR)$(PREFIX)/bin/olhar
+	install -m 644 docs/olhar.1 $(DESTDIR)$(PREFIX)/share/man/man1/olhar.1
+
+clean:
+	rm -rf build
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

@@ -1,0 +1,126 @@
+/*
+ * base: the few pieces every olhar module needs and none owns: the error
+ * struct that carries a message to the CLI, growable strings, name
+ * folding and misspelling suggestions, UTF-8 checks, and atomic files.
+ * It uses only the C library and POSIX.
+ */
+#ifndef OLHAR_BASE_H
+#define OLHAR_BASE_H
+
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+/* Exit statuses of DESIGN.md §4; library functions return them too. */
+enum olhar_status {
+	OLHAR_OK = 0,      /* success */
+	OLHAR_INVALID = 1, /* invalid input or a failed check */
+	OLHAR_USAGE = 2,   /* usage error */
+	OLHAR_IO = 3,      /* I/O or database failure */
+};
+
+/*
+ * An error travelling from a library function to the CLI, which prints it
+ * once as "olhar: MESSAGE". The message already names where (FILE:LINE:,
+ * a key path or an option), what was found and what is allowed.
+ */
+struct olhar_error {
+	enum olhar_status status;
+	char message[2048];
+};
+
+/* Sets status and message (printf-style); returns status, so a caller can
+ * write `return error_set(err, OLHAR_INVALID, "...")`. err may be NULL. */
+int error_set(struct olhar_error *err, enum olhar_status status,
+	      const char *format, ...)
+	__attribute__((format(printf, 3, 4)));
+
+/* Clears err to OLHAR_OK and an empty message. */
+void error_clear(struct olhar_error *err);
+
+/*
+ * A growable, always NUL-terminated string. Zero-initialise it
+ * (`struct strbuf s = {0};`), append, then take s.data (owned by the strbuf
+ * until strbuf_free, or yours after strbuf_take). Allocation failure aborts:
+ * olhar cannot do anything useful without memory for a message.
+ */
+struct strbuf {
+	char *data;
+	size_t length;
+	size_t capacity;
+};
+
+void strbuf_append(struct strbuf *buf, const char *text);
+void strbuf_append_bytes(struct strbuf *buf, const char *bytes, size_t count);
+void strbuf_append_char(struct strbuf *buf, char c);
+void strbuf_printf(struct strbuf *buf, const char *format, ...)
+	__attribute__((format(printf, 2, 3)));
+void strbuf_vprintf(struct strbuf *buf, const char *format, va_list args);
+/* Empties the string, keeping its memory. */
+void strbuf_reset(struct strbuf *buf);
+/* Returns the string (never NULL; "" when empty), which the caller now
+ * owns and frees; the strbuf is left empty. */
+char *strbuf_take(struct strbuf *buf);
+void strbuf_free(struct strbuf *buf);
+
+/* malloc/calloc/realloc/strdup that abort with a message on failure. */
+void *xmalloc(size_t size);
+void *xcalloc(size_t count, size_t size);
+void *xrealloc(void *pointer, size_t size);
+char *xstrdup(const char *text);
+
+/*
+ * Folds a name for matching: lower case, Latin accents removed (á→a, ç→c,
+ * ã→a, ...), '_' and runs of spaces made single spaces, surrounding spaces
+ * trimmed. So "Arrogância", "ARROGANCIA" and " arrogancia" fold alike.
+ * Returns a new string the caller frees.
+ */
+char *name_fold(const char *name);
+
+/* Levenshtein distance between two strings, counted in bytes. */
+size_t edit_distance(const char *a, const char *b);
+
+/*
+ * Returns the candidate nearest to word (on folded forms) when it is close
+ * enough to be a plausible misspelling, else NULL. The result points into
+ * candidates; count is their number.
+ */
+const char *name_suggest(const char *word, const char *const *candidates,
+			 size_t count);
+
+/* Appends "; did you mean 'X'?" to buf when name_suggest finds X. */
+void suggestion_append(struct strbuf *buf, const char *word,
+		       const char *const *candidates, size_t count);
+
+/* True when the count bytes at text are valid UTF-8 (no overlongs, no
+ * surrogates, nothing above U+10FFFF). */
+bool utf8_valid(const char *text, size_t count);
+
+/*
+ * A file written atomically: the content goes to a temporary file beside
+ * path and is renamed over it only on atomic_file_commit, so an interrupted
+ * run never leaves half a file. path "-" writes to stdout directly.
+ */
+struct atomic_file {
+	FILE *stream;        /* write here */
+	char *path;          /* the final name */
+	char *temporary;     /* NULL when writing stdout */
+};
+
+/* Opens the temporary file; on failure fills err (OLHAR_IO) naming path. */
+int atomic_file_open(struct atomic_file *file, const char *path,
+		     struct olhar_error *err);
+/* Flushes, syncs and renames into place; on failure removes the temporary
+ * file and fills err. Frees the struct's memory either way. */
+int atomic_file_commit(struct atomic_file *file, struct olhar_error *err);
+/* Closes and removes the temporary file, leaving path as it was. */
+void atomic_file_abort(struct atomic_file *file);
+
+/* Reads a whole file ("-" is stdin) into a new NUL-terminated buffer the
+ * caller frees; *length gets its size. Fails (OLHAR_IO) naming the path,
+ * or OLHAR_INVALID when the file exceeds limit bytes (0: no limit). */
+int file_read_all(const char *path, size_t limit, char **content,
+		  size_t *length, struct olhar_error *err);
+
+#endif

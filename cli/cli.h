@@ -1,0 +1,77 @@
+/*
+ * cli: the olhar command line. main() runs one command from the table in
+ * cli/commands.c; each command lives in its own cli/cmd_*.c file and
+ * returns an exit status (DESIGN.md §4), leaving any error in the
+ * olhar_error it is given. Only main prints errors, once, as
+ * "olhar: MESSAGE".
+ */
+#ifndef OLHAR_CLI_H
+#define OLHAR_CLI_H
+
+#include <getopt.h>
+#include <stdbool.h>
+
+#include "base/base.h"
+
+struct cmd_entry;
+
+/* What every command gets: global options and its own arguments. */
+struct cli_context {
+	const char *database_path; /* --db, $OLHAR_DB or ./olhar.db */
+	int argc;                  /* the command's arguments; argv[0] is */
+	char **argv;               /* the command's name (as getopt wants) */
+	bool color;                /* false under NO_COLOR or off a TTY */
+	const struct cmd_entry *entry; /* the command being run */
+};
+
+/*
+ * One command. `group` is the first word ("db", "annotate") or NULL for a
+ * one-word command; `name` the word that follows it, or the command itself.
+ * `usage` is the synopsis line and `help` the text `--help` prints after it.
+ */
+struct cmd_entry {
+	const char *group;
+	const char *name;
+	const char *usage;
+	const char *summary;
+	const char *help;
+	int (*exec)(struct cli_context *context, struct olhar_error *err);
+};
+
+/*
+ * The command table (cli/commands.c): pointers to the entries that the
+ * cmd_*.c files define, in the order `olhar help` lists them, NULL last.
+ */
+extern const struct cmd_entry *const cli_commands[];
+
+/*
+ * Parses the command's options with getopt_long, handling --help itself.
+ * Returns 1 and sets *option when an option was read, 0 at the end of the
+ * options (context->argv[optind..] are the operands), or -1 when --help was
+ * printed (the command returns OLHAR_OK) or an option was wrong (err is set
+ * to OLHAR_USAGE naming the option; the command returns err->status).
+ * Call it in a loop: `while ((got = cli_next_option(...)) == 1) switch ...`.
+ */
+int cli_next_option(struct cli_context *context, const struct option *options,
+		    int *option, struct olhar_error *err);
+
+/* The operands left after cli_next_option returned 0. */
+int cli_operand_count(const struct cli_context *context);
+char **cli_operands(const struct cli_context *context);
+
+/* Fails with a usage error unless there are between min and max operands
+ * (max < 0: no upper bound). */
+int cli_require_operands(const struct cli_context *context, int min, int max,
+			 struct olhar_error *err);
+
+/* Parses a whole decimal integer or number for option name; usage error
+ * naming the option and the value otherwise. */
+int cli_parse_long(const char *option_name, const char *text, long minimum,
+		   long maximum, long *value, struct olhar_error *err);
+int cli_parse_double(const char *option_name, const char *text, double *value,
+		     struct olhar_error *err);
+
+/* Prints an entry's usage and help text to stream. */
+void cli_print_help(const struct cmd_entry *entry, FILE *stream);
+
+#endif

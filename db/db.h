@@ -1,0 +1,315 @@
+/*
+ * db: the olhar database (DESIGN.md §5). Opening applies the pragmas and
+ * the migrations of schema/; the functions below give typed access to
+ * films, emotions, observations, expressions and behaviour parameter sets.
+ * Every statement is prepared and bound; every write transaction starts
+ * with BEGIN IMMEDIATE. Errors come back in an olhar_error: OLHAR_INVALID
+ * for a value the vocabulary or a constraint refuses, OLHAR_IO for the
+ * database itself (missing, read-only, corrupt, busy, full).
+ */
+#ifndef OLHAR_DB_H
+#define OLHAR_DB_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "base/base.h"
+
+struct sqlite3;
+
+/* An open database; opaque. */
+struct db;
+
+/* PRAGMA application_id of an olhar database ("OLHR"). */
+#define DB_APPLICATION_ID 0x4F4C4852
+
+/* ---- the vocabulary (Table 4.1, DESIGN.md §5) ---- */
+
+/* The 22 observation keys, in the vocabulary's order. */
+enum db_key {
+	DB_KEY_BROWS_INNER_L,
+	DB_KEY_BROWS_INNER_R,
+	DB_KEY_BROWS_MEDIAL_L,
+	DB_KEY_BROWS_MEDIAL_R,
+	DB_KEY_BROWS_OUTER_L,
+	DB_KEY_BROWS_OUTER_R,
+	DB_KEY_LIDS_UPPER_L,
+	DB_KEY_LIDS_UPPER_R,
+	DB_KEY_LIDS_LOWER_L,
+	DB_KEY_LIDS_LOWER_R,
+	DB_KEY_BLINK_RATE,
+	DB_KEY_EYES_MOISTURE,
+	DB_KEY_EYES_PUPIL,
+	DB_KEY_EYES_MAGNITUDE,
+	DB_KEY_EYES_DIRECTION,
+	DB_KEY_EYES_FREQUENCY,
+	DB_KEY_HEAD_PITCH,
+	DB_KEY_HEAD_YAW,
+	DB_KEY_HEAD_ROLL,
+};
+#define DB_KEY_COUNT 19
+
+/*
+ * A key of the vocabulary: its dotted name ("brows.inner.l"), the column
+ * that stores it ("brows_inner_l"), and its values, the first neutral.
+ */
+struct db_key_info {
+	const char *name;
+	const char *column;
+	const char *const *values;
+	int value_count;
+};
+
+/* The key's description; key < DB_KEY_COUNT. */
+const struct db_key_info *db_key_info(enum db_key key);
+
+/* Finds a key by dotted name (exact, lower case); false if none. */
+bool db_key_from_name(const char *name, enum db_key *key);
+
+/* Finds a value of key by name (case-insensitive; "" is the neutral value,
+ * index 0); false if none. */
+bool db_key_value_from_name(enum db_key key, const char *name, int *value);
+
+/* Roles of a character in the dialogue; the first is neutral. */
+extern const char *const db_roles[];
+#define DB_ROLE_COUNT 4
+
+/* Film styles (the thesis' three film "languages" and other). */
+extern const char *const db_film_styles[];
+#define DB_FILM_STYLE_COUNT 4
+
+/* ---- opening ---- */
+
+/*
+ * Opens the database at path. With create, a missing file is created and
+ * the schema applied (db init); without, a missing file is an error naming
+ * path and suggesting `olhar db init`, and a database whose schema is
+ * older than this olhar's is migrated. read_only opens without writing.
+ * The caller owns *db and closes it with db_close.
+ */
+int db_open(const char *path, bool create, bool read_only, struct db **db,
+	    struct olhar_error *err);
+void db_close(struct db *db);
+
+/* The underlying connection, for the module's own tests and benches. */
+struct sqlite3 *db_handle(struct db *db);
+
+/* The schema version (user_version) of an open database. */
+int db_schema_version(struct db *db);
+
+/* BEGIN IMMEDIATE / COMMIT / ROLLBACK. */
+int db_begin(struct db *db, struct olhar_error *err);
+int db_commit(struct db *db, struct olhar_error *err);
+void db_rollback(struct db *db);
+
+/* ---- films ---- */
+
+struct db_film {
+	int64_t id;
+	char *title;
+	int year;            /* 0: unknown */
+	char *studio;        /* NULL: unknown */
+	char *style;         /* one of db_film_styles */
+	double fps;
+};
+void db_film_free(struct db_film *film);
+
+/* Adds a film; style NULL means "other", fps 0 means 24. Fails (INVALID)
+ * when the title exists or style is unknown (with a suggestion). */
+int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
+		struct olhar_error *err);
+
+/* Looks a film up by title (exact, then case-insensitive). Fails
+ * (INVALID) naming the title, with a suggestion, when there is none. */
+int db_film_find(struct db *db, const char *title, struct db_film *film,
+		 struct olhar_error *err);
+
+/* Calls visit for each film, ordered by title; stops when visit returns
+ * non-zero and returns that. */
+int db_film_each(struct db *db,
+		 int (*visit)(const struct db_film *film, void *data),
+		 void *data, struct olhar_error *err);
+
+/* ---- affective states ---- */
+
+struct db_emotion {
+	int64_t id;
+	char *name;
+	char *group;        /* OCC group, "basic", "observed" or "neutral" */
+	char *valence;      /* "positive", "negative" or "neutral" */
+	bool seeded;
+};
+void db_emotion_free(struct db_emotion *emotion);
+
+/*
+ * Resolves a name or alias, case- and accent-insensitively, to the
+ * canonical emotion name (a new string the caller frees). Fails (INVALID)
+ * with "unknown emotion 'X'; did you mean 'Y'?" otherwise.
+ */
+int db_emotion_resolve(struct db *db, const char *name, char **canonical,
+		       struct olhar_error *err);
+
+int db_emotion_add(struct db *db, const char *name, const char *group,
+		   const char *valence, struct olhar_error *err);
+int db_emotion_alias(struct db *db, const char *alias, const char *name,
+		     struct olhar_error *err);
+
+/* Calls visit for each emotion by name, with its aliases joined by ", "
+ * (NULL when none). */
+int db_emotion_each(struct db *db,
+		    int (*visit)(const struct db_emotion *emotion,
+				 const char *aliases, void *data),
+		    void *data, struct olhar_error *err);
+
+/* ---- observations ---- */
+
+/*
+ * One observation, as stored. Text fields are owned by the struct (free
+ * with db_observation_free); values[k] indexes db_key_info(k)->values.
+ */
+struct db_observation {
+	int64_t id;
+	char uuid[37];
+	char *film;
+	char *character;    /* "" when not given */
+	int64_t start_ms, end_ms;
+	double film_fps;
+	char *annotator;    /* "" when not given */
+	char *emotion;      /* canonical name */
+	int role;           /* index into db_roles */
+	bool has_intensity;
+	double intensity;   /* [0, 1] when has_intensity */
+	int values[DB_KEY_COUNT];
+	char *notes;        /* "" when none */
+	char *created_at, *updated_at; /* ISO 8601 UTC */
+	bool deleted;
+};
+void db_observation_free(struct db_observation *observation);
+
+/*
+ * Inserts an observation (id, times and deleted are ignored; an empty uuid
+ * makes a new one, written back). The film must exist unless create_film;
+ * the emotion is resolved through aliases; character, annotator and scene
+ * are created when new. Runs inside the caller's transaction when one is
+ * open, else in its own.
+ */
+int db_observation_insert(struct db *db, struct db_observation *observation,
+			  bool create_film, struct olhar_error *err);
+
+/* Reads observation id (deleted ones too). INVALID when there is none. */
+int db_observation_get(struct db *db, int64_t id,
+		       struct db_observation *observation,
+		       struct olhar_error *err);
+
+/* Replaces the stored fields of observation->id (the history keeps the old
+ * row); the same rules as insert. */
+int db_observation_update(struct db *db,
+			  const struct db_observation *observation,
+			  struct olhar_error *err);
+
+/* Soft-deletes or restores an observation (kept in the history). */
+int db_observation_set_deleted(struct db *db, int64_t id, bool deleted,
+			       struct olhar_error *err);
+
+/* What db_observation_each visits. NULL fields do not filter. */
+struct db_observation_filter {
+	const char *film;
+	const char *emotion;      /* canonical */
+	const char *annotator;
+	bool include_deleted;
+};
+
+/* Calls visit for each matching observation, ordered by film, start,
+ * character and id. The observation passed is valid during the call only. */
+int db_observation_each(struct db *db,
+			const struct db_observation_filter *filter,
+			int (*visit)(const struct db_observation *observation,
+				     void *data),
+			void *data, struct olhar_error *err);
+
+/* Calls visit for each earlier version of observation id, oldest first;
+ * `change` is "insert", "update", "delete" or "restore" and `at` its time. */
+int db_observation_history(struct db *db, int64_t id,
+			   int (*visit)(const struct db_observation *version,
+					const char *change, const char *at,
+					void *data),
+			   void *data, struct olhar_error *err);
+
+/* ---- expressions and behaviour parameter sets ---- */
+
+enum db_expression_source { DB_SOURCE_AUTHORED, DB_SOURCE_COMPILED };
+
+struct db_expression {
+	char *name;          /* canonical emotion name */
+	enum db_expression_source source;
+	char *gdl;           /* the GDL text */
+	char *updated_at;
+	char *statistics;    /* compiled: JSON of what it came from; else NULL */
+};
+void db_expression_free(struct db_expression *expression);
+
+/* Stores (inserts or replaces) the expression of (name, source). */
+int db_expression_put(struct db *db, const struct db_expression *expression,
+		      struct olhar_error *err);
+
+/* Reads the expression of name from source; *found says whether it
+ * exists. */
+int db_expression_get(struct db *db, const char *name,
+		      enum db_expression_source source,
+		      struct db_expression *expression, bool *found,
+		      struct olhar_error *err);
+
+/* Calls visit for each expression, by name then source. */
+int db_expression_each(struct db *db,
+		       int (*visit)(const struct db_expression *expression,
+				    void *data),
+		       void *data, struct olhar_error *err);
+
+/*
+ * A compiled behaviour parameter set (DESIGN.md §7): the eye behaviour
+ * chosen for an emotion, as a GDL tuple's text, and the estimates behind
+ * the `observed` behaviour. directions follow enum gdl_direction's order
+ * (left, up-left, up, up-right, right, down-right, down, down-left).
+ */
+struct db_behaviour_params {
+	char *emotion;          /* canonical name */
+	char *behaviour;        /* e.g. {"distress", 0.83} */
+	double directions[8];
+	double magnitude_scale, interval_scale, mutual;
+	int64_t observations;   /* live observations behind it */
+	int64_t direction_observations; /* of them, naming a direction */
+	double support;         /* the share the chosen rule held at */
+};
+void db_behaviour_params_free(struct db_behaviour_params *params);
+int db_behaviour_params_put(struct db *db,
+			    const struct db_behaviour_params *params,
+			    struct olhar_error *err);
+int db_behaviour_params_get(struct db *db, const char *emotion,
+			    struct db_behaviour_params *params, bool *found,
+			    struct olhar_error *err);
+
+/* Deletes every compiled expression and parameter set (inside the
+ * caller's transaction). */
+int db_compiled_clear(struct db *db, struct olhar_error *err);
+
+/* ---- maintenance ---- */
+
+/* Counts for `db stats`. */
+struct db_stats {
+	int64_t films, scenes, observations, deleted_observations;
+	int64_t annotators, characters, emotions_covered, expressions;
+};
+int db_stats(struct db *db, struct db_stats *stats, struct olhar_error *err);
+
+/*
+ * Runs integrity_check, foreign_key_check and olhar's own consistency
+ * checks. Each problem found is passed to report; returns OLHAR_OK when
+ * healthy, OLHAR_INVALID when any problem was found.
+ */
+int db_check(struct db *db, void (*report)(const char *problem, void *data),
+	     void *data, struct olhar_error *err);
+
+/* Online backup to path (written atomically), safe while others write. */
+int db_backup(struct db *db, const char *path, struct olhar_error *err);
+
+#endif

@@ -1,0 +1,234 @@
+/*
+ * gdl: the Gaze Description Language (DESIGN.md §6, docs/gdl.md).
+ *
+ * A GDL file is a Lua chunk assigning one global: Animation (an
+ * expression), Storyboard (a list of actions) or Face (a face profile).
+ * gdl_load runs it in a sandbox, validates every value and copies the
+ * result into the plain C structs below; gdl_emit writes the canonical
+ * text back. Nothing here knows about databases or animation.
+ */
+#ifndef OLHAR_GDL_H
+#define OLHAR_GDL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "base/base.h"
+
+/* Sides of the face, in the character's own frame. */
+enum gdl_side { GDL_SIDE_LEFT, GDL_SIDE_RIGHT, GDL_SIDE_BOTH };
+
+/* Brow movements; lid movements. */
+enum gdl_brow_movement { GDL_BROW_UP, GDL_BROW_DOWN };
+enum gdl_lid_movement { GDL_LID_RAISED, GDL_LID_LOWERED };
+
+/* One { side, movement, intensity } tuple; movement is a gdl_brow_movement
+ * or a gdl_lid_movement depending on the part. intensity is in [0, 1]. */
+struct gdl_move {
+	enum gdl_side side;
+	int movement;
+	double intensity;
+};
+
+/* A part's list of moves (at most GDL_MAX_MOVES), in file order. */
+#define GDL_MAX_MOVES 8
+struct gdl_moves {
+	size_t count;
+	struct gdl_move moves[GDL_MAX_MOVES];
+};
+
+enum gdl_blink { GDL_BLINK_DEFAULT, GDL_BLINK_SLOW, GDL_BLINK_QUICK };
+enum gdl_humidity { GDL_HUMIDITY_WET, GDL_HUMIDITY_DRY, GDL_HUMIDITY_TEARS };
+enum gdl_pupil { GDL_PUPIL_DEFAULT, GDL_PUPIL_DILATED, GDL_PUPIL_NARROWED };
+enum gdl_mouth { GDL_MOUTH_NONE, GDL_MOUTH_TALKING, GDL_MOUTH_SMILE };
+enum gdl_mode { GDL_MODE_TALKING, GDL_MODE_LISTENING };
+
+/*
+ * The eight gaze directions, in the order of the observation vocabulary
+ * (DESIGN.md §5) and of the `observed` behaviour's `directions` list.
+ * In the character's own frame: RIGHT is the character's right.
+ */
+enum gdl_direction {
+	GDL_DIRECTION_LEFT,
+	GDL_DIRECTION_UP_LEFT,
+	GDL_DIRECTION_UP,
+	GDL_DIRECTION_UP_RIGHT,
+	GDL_DIRECTION_RIGHT,
+	GDL_DIRECTION_DOWN_RIGHT,
+	GDL_DIRECTION_DOWN,
+	GDL_DIRECTION_DOWN_LEFT,
+};
+#define GDL_DIRECTION_COUNT 8
+
+/* The behaviours of DESIGN.md §6, by their GDL names. */
+enum gdl_behaviour_kind {
+	GDL_BEHAVIOUR_DEFAULT,           /* "default", mode */
+	GDL_BEHAVIOUR_STATIC,            /* "static" */
+	GDL_BEHAVIOUR_PERLIN,            /* "perlin" [, amplitude] */
+	GDL_BEHAVIOUR_LOOK_TO,           /* "lookTo", direction, magnitude */
+	GDL_BEHAVIOUR_VISUAL_CONSTRUCT,  /* the six cognitive looks, */
+	GDL_BEHAVIOUR_VISUAL_RECALL,     /* each [, magnitude] */
+	GDL_BEHAVIOUR_AUDIO_CONSTRUCT,
+	GDL_BEHAVIOUR_AUDIO_RECALL,
+	GDL_BEHAVIOUR_KINESTHETIC,
+	GDL_BEHAVIOUR_INTERNAL_DIALOGUE,
+	GDL_BEHAVIOUR_CONCENTRATION,     /* "concentration", r [, q] */
+	GDL_BEHAVIOUR_DISCOMFORT,        /* "discomfort", f, m */
+	GDL_BEHAVIOUR_DISTRESS,          /* "distress" [, b] */
+	GDL_BEHAVIOUR_IRONY,             /* "irony" [, b] */
+	GDL_BEHAVIOUR_SLIDE_DOWN,        /* "slideDown" */
+	GDL_BEHAVIOUR_TURN_EYES,         /* "turnEyes" */
+	GDL_BEHAVIOUR_OBSERVED,          /* "observed", directions = ..., ... */
+};
+#define GDL_BEHAVIOUR_KIND_COUNT 17
+
+/*
+ * A behaviour tuple without its time. Only the fields of its kind are
+ * meaningful; the loader fills the documented defaults for optional ones.
+ */
+struct gdl_behaviour {
+	enum gdl_behaviour_kind kind;
+	enum gdl_mode mode;               /* default */
+	enum gdl_direction direction;     /* lookTo */
+	double magnitude;                 /* lookTo, cognitive looks: degrees
+	                                     in [0, 27.5] (looks: 15 default) */
+	double amplitude;                 /* perlin: degrees, 5 default */
+	double range;                     /* concentration r in [0, 1] */
+	double interval_increase;         /* concentration q >= 0, 0.5 default */
+	double frequency;                 /* discomfort f in [0, 1] */
+	double magnitude_reduction;       /* discomfort m in [0, 1] */
+	double bias;                      /* distress, irony b in [0, 1], 0.8 */
+	double directions[GDL_DIRECTION_COUNT]; /* observed: weights, sum 1 */
+	double magnitude_scale;           /* observed: >= 0 */
+	double interval_scale;            /* observed: > 0 */
+	double mutual;                    /* observed: p in [0, 1] */
+};
+
+/*
+ * An expression (Animation = {...}). The has_* flags say which optional
+ * parts the file wrote, so that `gdl fmt` keeps an omitted part omitted;
+ * an absent part has the neutral value.
+ */
+struct gdl_expression {
+	bool has_eyebrows, has_eyelids, has_eyeballs, has_head, has_mouth;
+	struct gdl_moves brows_inner, brows_medial, brows_outer;
+	struct gdl_moves lids_upper, lids_lower;
+	bool has_blink;
+	enum gdl_blink blink;
+	bool has_humidity, has_pupil, has_behaviour;
+	enum gdl_humidity humidity;
+	enum gdl_pupil pupil;
+	struct gdl_behaviour behaviour;   /* default listening when absent */
+	double head_pitch, head_yaw, head_roll; /* [-1, 1]; pitch > 0 down,
+	                                           yaw > 0 left, roll > 0 right */
+	enum gdl_mouth mouth;
+};
+
+/* One storyboard action: an affective state's expression, or a behaviour
+ * played on a neutral face, for `frames` frames (> 0). */
+enum gdl_action_kind { GDL_ACTION_STATE, GDL_ACTION_BEHAVIOUR };
+struct gdl_action {
+	enum gdl_action_kind kind;
+	char *state;                      /* GDL_ACTION_STATE: the name as
+	                                     written; owned by the storyboard */
+	bool explicit_state;              /* written { state = "...", n } */
+	struct gdl_behaviour behaviour;   /* GDL_ACTION_BEHAVIOUR */
+	long frames;
+};
+
+/* Storyboard = { action, ... }: at least one action. */
+struct gdl_storyboard {
+	size_t count;
+	struct gdl_action *actions;       /* owned; gdl_document_free frees */
+};
+
+/*
+ * A face profile (Face = {...}): FAP values, in the FAP's units, of
+ * intensity 1.0 for each channel (DESIGN.md §8's table gives the default
+ * profile, which gdl_face_default fills).
+ */
+struct gdl_face {
+	char *name;                       /* owned; "default" for the default */
+	double upper_lid_lowered, upper_lid_raised, upper_lid_closed;
+	double lower_lid_raised, lower_lid_lowered;
+	double pupil_dilated, pupil_narrowed;
+	double brow_up_inner, brow_up_medial, brow_up_outer;
+	double brow_down_inner, brow_down_medial, brow_down_outer;
+	double head_pitch, head_yaw, head_roll;
+	double jaw_talking, mouth_corners_smile, mouth_stretch_smile;
+};
+
+enum gdl_document_kind {
+	GDL_DOCUMENT_EXPRESSION,
+	GDL_DOCUMENT_STORYBOARD,
+	GDL_DOCUMENT_FACE,
+};
+
+/* What a GDL file held. */
+struct gdl_document {
+	enum gdl_document_kind kind;
+	struct gdl_expression expression;
+	struct gdl_storyboard storyboard;
+	struct gdl_face face;
+};
+
+/* The sandbox's limits (DESIGN.md §6). */
+#define GDL_MEMORY_LIMIT (16u * 1024u * 1024u)
+#define GDL_FILE_LIMIT (1024u * 1024u)
+
+/*
+ * Every problem found in one file, each message already prefixed with
+ * "NAME:LINE:" or "NAME: KEY.PATH:". Owned by the caller after a load;
+ * free with gdl_problems_free.
+ */
+struct gdl_problems {
+	size_t count;
+	char **messages;
+};
+void gdl_problems_free(struct gdl_problems *problems);
+
+/*
+ * Loads and validates the GDL text (length bytes; NUL bytes are an error)
+ * named `name` in messages. expected limits which kinds are accepted
+ * (a bit set of 1 << gdl_document_kind; 0 accepts any). On success fills
+ * *document (free with gdl_document_free) and returns OLHAR_OK. On invalid
+ * input returns OLHAR_INVALID with every problem in *problems and err set
+ * to the first. Nothing the text does reaches outside the sandbox.
+ */
+int gdl_load(const char *name, const char *text, size_t length,
+	     unsigned expected, struct gdl_document *document,
+	     struct gdl_problems *problems, struct olhar_error *err);
+
+/* Reads the file at path and gdl_loads it. */
+int gdl_load_file(const char *path, unsigned expected,
+		  struct gdl_document *document, struct gdl_problems *problems,
+		  struct olhar_error *err);
+
+void gdl_document_free(struct gdl_document *document);
+
+/*
+ * Writes the canonical text of a document (DESIGN.md §6 style, stable key
+ * order, shortest round-tripping numbers) to buf. `comment`, when not NULL,
+ * is written first as "-- " lines (the compiler's provenance).
+ */
+void gdl_emit(const struct gdl_document *document, const char *comment,
+	      struct strbuf *buf);
+
+/* The neutral expression (every part absent). */
+void gdl_expression_neutral(struct gdl_expression *expression);
+
+/* Fills the default face profile of DESIGN.md §8 (name "default", owned). */
+void gdl_face_default(struct gdl_face *face);
+
+/* Behaviour and direction names, as GDL writes them ("lookTo", "up-left"
+ * in the vocabulary's form), and the lookup of a behaviour by name:
+ * returns false when name is not a behaviour. */
+const char *gdl_behaviour_name(enum gdl_behaviour_kind kind);
+bool gdl_behaviour_from_name(const char *name, enum gdl_behaviour_kind *kind);
+const char *gdl_direction_name(enum gdl_direction direction);
+
+/* A behaviour of kind with every optional parameter at its default. */
+void gdl_behaviour_defaults(enum gdl_behaviour_kind kind,
+			    struct gdl_behaviour *behaviour);
+
+#endif

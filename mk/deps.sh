@@ -1,0 +1,46 @@
+#!/bin/sh
+# Makes sure the Debian packages olhar builds against are present.
+# Installs the missing ones when run as root on a machine with apt-get;
+# otherwise prints the exact command to run and fails.
+# Usage: mk/deps.sh [extra-package ...]
+set -u
+
+missing=""
+need() { # need PACKAGE TEST-COMMAND...
+	package=$1; shift
+	if ! "$@" >/dev/null 2>&1; then missing="$missing $package"; fi
+}
+have_header() { [ -f "/usr/include/$1" ]; }
+have_pc() { command -v pkg-config >/dev/null 2>&1 && pkg-config --exists "$1"; }
+
+need pkg-config command -v pkg-config
+need libsqlite3-dev have_pc sqlite3
+need liblua5.4-dev have_pc lua5.4
+need libcjson-dev have_pc libcjson
+need libcmocka-dev have_pc cmocka
+need libcsv-dev have_header csv.h
+for extra in "$@"; do
+	case $extra in
+	lua5.4) need lua5.4 command -v lua5.4 ;;
+	sqlite3) need sqlite3 command -v sqlite3 ;;
+	*) need "$extra" dpkg -s "$extra" ;;
+	esac
+done
+
+[ -z "$missing" ] && exit 0
+
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+	echo "olhar: installing missing packages:$missing" >&2
+	export DEBIAN_FRONTEND=noninteractive
+	# A stale package list makes install fail; refresh it once first.
+	apt-get update -qq >&2 || true
+	# shellcheck disable=SC2086
+	if apt-get install -y -qq --no-install-recommends $missing >&2; then
+		exit 0
+	fi
+	echo "olhar: apt-get could not install:$missing" >&2
+	exit 1
+fi
+echo "olhar: missing packages:$missing" >&2
+echo "olhar: install them with: sudo apt-get install$missing" >&2
+exit 1
