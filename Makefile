@@ -14,12 +14,13 @@ PREFIX   ?= /usr/local
 CC       ?= cc
 MODULES  := base db annotate gdl compile generate view
 
+# BUILD may be set to keep several builds apart (make BUILD=build/mine).
 ifeq ($(SANITIZE),1)
-BUILD    := build/sanitize
+BUILD    ?= build/sanitize
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 OPT      := -O1
 else
-BUILD    := build
+BUILD    ?= build
 SANFLAGS :=
 OPT      := -O2
 endif
@@ -97,7 +98,7 @@ demo: $(BUILD)/olhar
 
 bench: $(BUILD)/olhar $(BENCH_BIN)
 	@sh mk/deps.sh lua5.4
-	@OLHAR_BIN=$(abspath $(BUILD)/olhar) sh bench/run.sh $(BUILD)/bench build/bench-work docs/performance.md
+	@OLHAR_BIN=$(abspath $(BUILD)/olhar) sh bench/run.sh $(BUILD)/bench $(BUILD)/bench-work docs/performance.md
 
 install: $(BUILD)/olhar
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1

@@ -204,27 +204,32 @@ char *name_fold(const char *name)
 
 size_t edit_distance(const char *a, const char *b)
 {
+	/* Optimal string alignment: insertions, deletions, substitutions and
+	 * transpositions of neighbours ("hlep" is one edit from "help"). */
 	size_t length_a = strlen(a), length_b = strlen(b);
-	size_t *row = xmalloc((length_b + 1) * sizeof *row);
+	size_t width = length_b + 1;
+	size_t *cell = xmalloc((length_a + 1) * width * sizeof *cell);
+	for (size_t i = 0; i <= length_a; i++)
+		cell[i * width] = i;
 	for (size_t j = 0; j <= length_b; j++)
-		row[j] = j;
+		cell[j] = j;
 	for (size_t i = 1; i <= length_a; i++) {
-		size_t diagonal = row[0];
-		row[0] = i;
 		for (size_t j = 1; j <= length_b; j++) {
-			size_t above = row[j];
 			size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-			size_t best = diagonal + cost;
-			if (above + 1 < best)
-				best = above + 1;
-			if (row[j - 1] + 1 < best)
-				best = row[j - 1] + 1;
-			row[j] = best;
-			diagonal = above;
+			size_t best = cell[(i - 1) * width + j - 1] + cost;
+			if (cell[(i - 1) * width + j] + 1 < best)
+				best = cell[(i - 1) * width + j] + 1;
+			if (cell[i * width + j - 1] + 1 < best)
+				best = cell[i * width + j - 1] + 1;
+			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] &&
+			    a[i - 2] == b[j - 1] &&
+			    cell[(i - 2) * width + j - 2] + 1 < best)
+				best = cell[(i - 2) * width + j - 2] + 1;
+			cell[i * width + j] = best;
 		}
 	}
-	size_t distance = row[length_b];
-	free(row);
+	size_t distance = cell[length_a * width + length_b];
+	free(cell);
 	return distance;
 }
 

@@ -3,7 +3,7 @@
 # in file-name order, so the binary carries its own schema.
 # Usage: mk/embed-schema.sh schema/001_init.sql ... > build/gen/schema_sql.c
 set -eu
-echo '/* Generated from schema/*.sql by mk/embed-schema.sh; do not edit. */'
+echo '/* Generated from the schema/ migrations by mk/embed-schema.sh; do not edit. */'
 echo '#include "schema/schema.h"'
 echo 'const struct schema_migration schema_migrations[] = {'
 for file in "$@"; do

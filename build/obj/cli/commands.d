@@ -1,0 +1,3 @@
+build/obj/cli/commands.o: cli/commands.c cli/cli.h base/base.h
+cli/cli.h:
+base/base.h:

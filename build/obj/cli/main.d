@@ -1,0 +1,3 @@
+build/obj/cli/main.o: cli/main.c cli/cli.h base/base.h
+cli/cli.h:
+base/base.h:

@@ -1,0 +1,142 @@
+/*
+ * olhar's main: read the global options, find the command in the table,
+ * run it, and report its error once as "olhar: MESSAGE". Nothing else
+ * prints errors.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli/cli.h"
+
+/* Finds the entry for argv[0] (and argv[1] when it is a group); sets
+ * *used to the number of words the name took. NULL when there is none. */
+static const struct cmd_entry *command_find(int argc, char **argv, int *used)
+{
+	for (size_t i = 0; cli_commands[i]; i++) {
+		const struct cmd_entry *entry = cli_commands[i];
+		if (entry->group == NULL && strcmp(entry->name, argv[0]) == 0) {
+			*used = 1;
+			return entry;
+		}
+		if (entry->group && argc >= 2 &&
+		    strcmp(entry->group, argv[0]) == 0 &&
+		    strcmp(entry->name, argv[1]) == 0) {
+			*used = 2;
+			return entry;
+		}
+	}
+	return NULL;
+}
+
+/* True when word names a command group ("db", "annotate"). */
+static bool is_group(const char *word)
+{
+	for (size_t i = 0; cli_commands[i]; i++)
+		if (cli_commands[i]->group &&
+		    strcmp(cli_commands[i]->group, word) == 0)
+			return true;
+	return false;
+}
+
+/* Builds the usage error for an unknown command, with a suggestion. */
+static int unknown_command(int argc, char **argv, struct olhar_error *err)
+{
+	const char *names[128];
+	size_t count = 0;
+	struct strbuf message = {0};
+	bool grouped = is_group(argv[0]);
+	for (size_t i = 0; cli_commands[i] && count < 128; i++) {
+		const struct cmd_entry *entry = cli_commands[i];
+		if (grouped && entry->group && strcmp(entry->group, argv[0]) == 0)
+			names[count++] = entry->name;
+		else if (!grouped)
+			names[count++] = entry->group ? entry->group : entry->name;
+	}
+	if (grouped && argc < 2) {
+		strbuf_printf(&message, "'%s' needs a subcommand:", argv[0]);
+		for (size_t i = 0; i < count; i++)
+			strbuf_printf(&message, " %s", names[i]);
+		strbuf_printf(&message, " (see 'olhar help %s')", argv[0]);
+	} else {
+		const char *word = grouped ? argv[1] : argv[0];
+		if (grouped)
+			strbuf_printf(&message, "unknown command '%s %s'", argv[0],
+				      word);
+		else
+			strbuf_printf(&message, "unknown command '%s'", word);
+		suggestion_append(&message, word, names, count);
+		strbuf_append(&message, " (see 'olhar help')");
+	}
+	error_set(err, OLHAR_USAGE, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_USAGE;
+}
+
+/* The protected part of main: everything that can fail ends up in err. */
+static int olhar_main(int argc, char **argv, struct olhar_error *err)
+{
+	struct cli_context context = { 0 };
+	context.database_path = getenv("OLHAR_DB");
+	if (context.database_path == NULL || context.database_path[0] == '\0')
+		context.database_path = "olhar.db";
+	const char *no_color = getenv("NO_COLOR");
+	context.color = (no_color == NULL || no_color[0] == '\0') &&
+			isatty(STDOUT_FILENO);
+
+	int index = 1;
+	while (index < argc && argv[index][0] == '-') {
+		const char *arg = argv[index];
+		if (strcmp(arg, "--db") == 0) {
+			if (index + 1 >= argc)
+				return error_set(err, OLHAR_USAGE,
+						 "option '--db' needs a path");
+			context.database_path = argv[index + 1];
+			index += 2;
+		} else if (strncmp(arg, "--db=", 5) == 0) {
+			context.database_path = arg + 5;
+			index++;
+		} else if (strcmp(arg, "--version") == 0) {
+			printf("olhar %s\n", OLHAR_VERSION);
+			return OLHAR_OK;
+		} else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+			argv[index] = "help";
+			break;
+		} else {
+			return error_set(err, OLHAR_USAGE,
+					 "unknown option '%s'; the global options "
+					 "are --db PATH, --version and --help",
+					 arg);
+		}
+	}
+	/* No command: show the overview, as `olhar help` does. */
+	static char help_word[] = "help";
+	char *help_argv[] = { help_word, NULL };
+	if (index >= argc) {
+		argv = help_argv;
+		argc = 1;
+		index = 0;
+	}
+	int used = 0;
+	const struct cmd_entry *entry =
+		command_find(argc - index, argv + index, &used);
+	if (entry == NULL)
+		return unknown_command(argc - index, argv + index, err);
+	context.entry = entry;
+	/* The command sees its own name as argv[0], as getopt expects. */
+	context.argc = argc - index - used + 1;
+	context.argv = argv + index + used - 1;
+	return entry->exec(&context, err);
+}
+
+int main(int argc, char **argv)
+{
+	struct olhar_error err = { OLHAR_OK, "" };
+	int status = olhar_main(argc, argv, &err);
+	if (fflush(stdout) != 0 && status == OLHAR_OK)
+		status = error_set(&err, OLHAR_IO, "standard output: write failed");
+	if (status != OLHAR_OK && err.message[0])
+		fprintf(stderr, "olhar: %s\n", err.message);
+	return status;
+}

@@ -1,0 +1,222 @@
+/*
+ * Test harness implementation: fork/exec with three pipes drained by poll,
+ * so a chatty command can never deadlock the test.
+ */
+#include "tests/harness.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "base/base.h"
+
+const char *olhar_binary(void)
+{
+	const char *binary = getenv("OLHAR_BIN");
+	return binary ? binary : "build/olhar";
+}
+
+char *source_path(const char *relative)
+{
+	const char *root = getenv("OLHAR_SOURCE");
+	return path_join(root ? root : ".", relative);
+}
+
+char *path_join(const char *dir, const char *name)
+{
+	struct strbuf buf = {0};
+	strbuf_printf(&buf, "%s/%s", dir, name);
+	return strbuf_take(&buf);
+}
+
+/* Replaces the child's environment variables the tests depend on. */
+static void child_environment(void)
+{
+	unsetenv("OLHAR_DB");
+	setenv("NO_COLOR", "1", 1);
+}
+
+int run_olhar_argv(struct run_result *result, const char *input,
+		   const char *const *argv)
+{
+	int in_pipe[2], out_pipe[2], err_pipe[2];
+	if (pipe(in_pipe) || pipe(out_pipe) || pipe(err_pipe)) {
+		perror("pipe");
+		abort();
+	}
+	size_t count = 0;
+	while (argv[count])
+		count++;
+	const char **full = xcalloc(count + 2, sizeof *full);
+	full[0] = olhar_binary();
+	for (size_t i = 0; i < count; i++)
+		full[i + 1] = argv[i];
+	pid_t child = fork();
+	if (child == 0) {
+		dup2(in_pipe[0], 0);
+		dup2(out_pipe[1], 1);
+		dup2(err_pipe[1], 2);
+		close(in_pipe[0]), close(in_pipe[1]);
+		close(out_pipe[0]), close(out_pipe[1]);
+		close(err_pipe[0]), close(err_pipe[1]);
+		child_environment();
+		execv(full[0], (char *const *)full);
+		fprintf(stderr, "exec %s: %s\n", full[0], strerror(errno));
+		_exit(127);
+	}
+	free(full);
+	close(in_pipe[0]), close(out_pipe[1]), close(err_pipe[1]);
+	signal(SIGPIPE, SIG_IGN);
+	struct strbuf out = {0}, err = {0};
+	const char *pending = input ? input : "";
+	size_t left = strlen(pending);
+	int in_fd = in_pipe[1];
+	if (left == 0) {
+		close(in_fd);
+		in_fd = -1;
+	}
+	int open_streams = 2;
+	while (open_streams > 0 || in_fd >= 0) {
+		struct pollfd fds[3] = {
+			{ out_pipe[0], POLLIN, 0 },
+			{ err_pipe[0], POLLIN, 0 },
+			{ in_fd, POLLOUT, 0 },
+		};
+		if (poll(fds, 3, -1) < 0) {
+			if (errno == EINTR)
+				continue;
+			perror("poll");
+			abort();
+		}
+		for (int i = 0; i < 2; i++) {
+			if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP)))
+				continue;
+			char chunk[8192];
+			ssize_t got = read(fds[i].fd, chunk, sizeof chunk);
+			if (got > 0) {
+				strbuf_append_bytes(i == 0 ? &out : &err, chunk,
+						    (size_t)got);
+			} else {
+				close(fds[i].fd);
+				if (i == 0)
+					out_pipe[0] = -1;
+				else
+					err_pipe[0] = -1;
+				open_streams--;
+			}
+		}
+		if (in_fd >= 0 && (fds[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
+			ssize_t put = write(in_fd, pending, left);
+			if (put > 0) {
+				pending += put;
+				left -= (size_t)put;
+			}
+			if (put <= 0 || left == 0) {
+				close(in_fd);
+				in_fd = -1;
+			}
+		}
+	}
+	int wait_status = 0;
+	waitpid(child, &wait_status, 0);
+	result->status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status)
+						 : 128 + WTERMSIG(wait_status);
+	result->out = strbuf_take(&out);
+	result->err = strbuf_take(&err);
+	return result->status;
+}
+
+int run_olhar(struct run_result *result, const char *input, ...)
+{
+	const char *argv[64];
+	size_t count = 0;
+	va_list args;
+	va_start(args, input);
+	const char *arg;
+	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
+		argv[count++] = arg;
+	va_end(args);
+	argv[count] = NULL;
+	return run_olhar_argv(result, input, argv);
+}
+
+void run_result_free(struct run_result *result)
+{
+	free(result->out);
+	free(result->err);
+	result->out = result->err = NULL;
+}
+
+char *scratch_dir(void)
+{
+	const char *tmp = getenv("TMPDIR");
+	char *path = path_join(tmp ? tmp : "/tmp", "olhar-test-XXXXXX");
+	if (mkdtemp(path) == NULL) {
+		perror("mkdtemp");
+		abort();
+	}
+	return path;
+}
+
+void scratch_remove(const char *path)
+{
+	shell(NULL, "rm -rf '%s'", path);
+}
+
+void file_write(const char *path, const char *content)
+{
+	FILE *stream = fopen(path, "wb");
+	if (stream == NULL) {
+		perror(path);
+		abort();
+	}
+	fputs(content, stream);
+	fclose(stream);
+}
+
+char *file_read(const char *path)
+{
+	char *content = NULL;
+	size_t length = 0;
+	if (file_read_all(path, 0, &content, &length, NULL) != OLHAR_OK)
+		return NULL;
+	return content;
+}
+
+bool file_exists(const char *path)
+{
+	struct stat info;
+	return stat(path, &info) == 0;
+}
+
+int shell(char **out, const char *format, ...)
+{
+	struct strbuf command = {0};
+	va_list args;
+	va_start(args, format);
+	strbuf_vprintf(&command, format, args);
+	va_end(args);
+	FILE *pipe_stream = popen(command.data, "r");
+	strbuf_free(&command);
+	if (pipe_stream == NULL)
+		return -1;
+	struct strbuf buf = {0};
+	char chunk[4096];
+	size_t got;
+	while ((got = fread(chunk, 1, sizeof chunk, pipe_stream)) > 0)
+		strbuf_append_bytes(&buf, chunk, got);
+	int status = pclose(pipe_stream);
+	if (out)
+		*out = strbuf_take(&buf);
+	else
+		strbuf_free(&buf);
+	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}

@@ -1,0 +1,51 @@
+/*
+ * Test harness: runs build/olhar as a user would (arguments, standard
+ * input, exit status, both output streams) and handles scratch folders.
+ * Shared by every end-to-end test program.
+ */
+#ifndef OLHAR_TEST_HARNESS_H
+#define OLHAR_TEST_HARNESS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+/* What one run printed and how it ended. out and err are owned. */
+struct run_result {
+	int status;       /* the exit status, or 128 + signal */
+	char *out;
+	char *err;
+};
+
+/* Runs olhar with the NULL-terminated arguments; input (may be NULL) is
+ * its standard input. The environment has OLHAR_DB unset and NO_COLOR=1.
+ * Returns result->status. */
+int run_olhar(struct run_result *result, const char *input, ...);
+int run_olhar_argv(struct run_result *result, const char *input,
+		   const char *const *argv);
+void run_result_free(struct run_result *result);
+
+/* The binary under test ($OLHAR_BIN) and a file of the source tree
+ * ($OLHAR_SOURCE/relative, a new string the caller frees). */
+const char *olhar_binary(void);
+char *source_path(const char *relative);
+
+/* A new empty folder under $TMPDIR (caller frees the path); and its
+ * recursive removal. */
+char *scratch_dir(void);
+void scratch_remove(const char *path);
+
+/* dir/name as a new string. */
+char *path_join(const char *dir, const char *name);
+
+/* Writes content to path, or reads a whole file (NULL when missing; the
+ * caller frees). */
+void file_write(const char *path, const char *content);
+char *file_read(const char *path);
+bool file_exists(const char *path);
+
+/* Runs a shell command (for sqlite3 and friends); returns its exit status
+ * and, when out is not NULL, its standard output (caller frees). */
+int shell(char **out, const char *format, ...)
+	__attribute__((format(printf, 2, 3)));
+
+#endif
