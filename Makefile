@@ -64,9 +64,10 @@ $(BUILD)/gen/schema_sql.c: $(SCHEMA) mk/embed-schema.sh | $(BUILD)/.deps
 	@mkdir -p $(@D)
 	sh mk/embed-schema.sh $(SCHEMA) > $@.tmp && mv $@.tmp $@
 
+# The migrations are long string literals, which C11 allows.
 $(BUILD)/obj/gen/schema_sql.o: $(BUILD)/gen/schema_sql.c
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+	$(CC) $(ALL_CFLAGS) -Wno-overlength-strings -c -o $@ $<
 
 $(BUILD)/obj/%.o: %.c | $(BUILD)/.deps
 	@mkdir -p $(@D)

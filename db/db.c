@@ -1,0 +1,404 @@
+/*
+ * db: opening a database (pragmas, application id, migrations),
+ * transactions, the statement cache and the helpers the other files of db/
+ * share.
+ */
+#include "db/internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "schema/schema.h"
+
+/* SQL of the cached statements, indexed by enum db_statement_id. */
+static const char *const statement_sql[STATEMENT_COUNT] = {
+	[STATEMENT_FILM_BY_TITLE] = "SELECT id, title, year, studio, style, fps "
+				    "FROM film WHERE title = ?1",
+	[STATEMENT_CHARACTER_FIND] = "SELECT id FROM character "
+				     "WHERE film_id = ?1 AND name = ?2",
+	[STATEMENT_CHARACTER_INSERT] = "INSERT INTO character (film_id, name) "
+				       "VALUES (?1, ?2)",
+	[STATEMENT_ANNOTATOR_FIND] = "SELECT id FROM annotator WHERE name = ?1",
+	[STATEMENT_ANNOTATOR_INSERT] = "INSERT INTO annotator (name) VALUES (?1)",
+	[STATEMENT_EMOTION_BY_FOLDED] =
+		"SELECT id, name FROM emotion WHERE folded = ?1 "
+		"UNION ALL SELECT e.id, e.name FROM emotion_alias a "
+		"JOIN emotion e ON e.id = a.emotion_id WHERE a.folded = ?1 "
+		"LIMIT 1",
+	[STATEMENT_SCENE_FIND] = "SELECT id FROM scene WHERE film_id = ?1 AND "
+				 "character_id = ?2 AND start_ms = ?3 AND end_ms = ?4",
+	[STATEMENT_SCENE_INSERT] = "INSERT INTO scene (film_id, character_id, "
+				   "start_ms, end_ms) VALUES (?1, ?2, ?3, ?4)",
+	[STATEMENT_OBSERVATION_INSERT] =
+		"INSERT INTO observation (uuid, scene_id, annotator_id, emotion_id, "
+		"role, intensity, brows_inner_l, brows_inner_r, brows_medial_l, "
+		"brows_medial_r, brows_outer_l, brows_outer_r, lids_upper_l, "
+		"lids_upper_r, lids_lower_l, lids_lower_r, blink_rate, eyes_moisture, "
+		"eyes_pupil, eyes_magnitude, eyes_direction, eyes_frequency, "
+		"head_pitch, head_yaw, head_roll, notes, created_at, updated_at) "
+		"VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
+		"?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?27)",
+};
+
+int db_prepare(struct db *db, const char *sql, sqlite3_stmt **statement,
+	       struct olhar_error *err)
+{
+	if (sqlite3_prepare_v2(db->handle, sql, -1, statement, NULL) != SQLITE_OK) {
+		*statement = NULL;
+		return db_fail(db, "preparing a query", err);
+	}
+	return OLHAR_OK;
+}
+
+int db_statement(struct db *db, enum db_statement_id id, sqlite3_stmt **statement,
+		 struct olhar_error *err)
+{
+	if (db->statements[id] == NULL) {
+		if (sqlite3_prepare_v3(db->handle, statement_sql[id], -1,
+				       SQLITE_PREPARE_PERSISTENT,
+				       &db->statements[id], NULL) != SQLITE_OK) {
+			db->statements[id] = NULL;
+			return db_fail(db, "preparing a query", err);
+		}
+	}
+	sqlite3_reset(db->statements[id]);
+	sqlite3_clear_bindings(db->statements[id]);
+	*statement = db->statements[id];
+	return OLHAR_OK;
+}
+
+int db_fail(struct db *db, const char *doing, struct olhar_error *err)
+{
+	int code = sqlite3_extended_errcode(db->handle);
+	const char *message = sqlite3_errmsg(db->handle);
+	switch (code & 0xFF) {
+	case SQLITE_CONSTRAINT:
+		return error_set(err, OLHAR_INVALID, "%s: %s: %s", db->path, doing,
+				 message);
+	case SQLITE_READONLY:
+		return error_set(err, OLHAR_IO,
+				 "%s: the database is read-only (%s); nothing was "
+				 "changed",
+				 db->path, doing);
+	case SQLITE_BUSY:
+	case SQLITE_LOCKED:
+		return error_set(err, OLHAR_IO,
+				 "%s: the database stayed busy for more than 5 s "
+				 "while %s; try again",
+				 db->path, doing);
+	case SQLITE_FULL:
+		return error_set(err, OLHAR_IO,
+				 "%s: the disk is full while %s; nothing was "
+				 "changed",
+				 db->path, doing);
+	case SQLITE_CORRUPT:
+	case SQLITE_NOTADB:
+		return error_set(err, OLHAR_IO,
+				 "%s: the database is damaged (%s) while %s; run "
+				 "'olhar db check'",
+				 db->path, message, doing);
+	default:
+		return error_set(err, OLHAR_IO, "%s: %s: %s", db->path, doing,
+				 message);
+	}
+}
+
+int db_bind_text(sqlite3_stmt *statement, int index, const char *text)
+{
+	if (text == NULL)
+		return sqlite3_bind_null(statement, index);
+	return sqlite3_bind_text(statement, index, text, -1, SQLITE_STATIC);
+}
+
+char *db_column_strdup(sqlite3_stmt *statement, int column)
+{
+	const unsigned char *text = sqlite3_column_text(statement, column);
+	return xstrdup(text ? (const char *)text : "");
+}
+
+bool db_in_transaction(struct db *db)
+{
+	return sqlite3_get_autocommit(db->handle) == 0;
+}
+
+int db_exec(struct db *db, const char *sql, const char *doing,
+	    struct olhar_error *err)
+{
+	if (sqlite3_exec(db->handle, sql, NULL, NULL, NULL) != SQLITE_OK)
+		return db_fail(db, doing, err);
+	return OLHAR_OK;
+}
+
+void db_now(char out[40])
+{
+	struct timespec now;
+	clock_gettime(CLOCK_REALTIME, &now);
+	struct tm utc;
+	gmtime_r(&now.tv_sec, &utc);
+	char seconds[20];
+	strftime(seconds, sizeof seconds, "%Y-%m-%dT%H:%M:%S", &utc);
+	snprintf(out, 40, "%s.%03dZ", seconds, (int)(now.tv_nsec / 1000000L));
+}
+
+/* Refills the buffer of random bytes, from /dev/urandom, else from
+ * SQLite's own generator. */
+static void random_refill(struct db *db)
+{
+	db->random_used = 0;
+	int descriptor = open("/dev/urandom", O_RDONLY);
+	if (descriptor >= 0) {
+		ssize_t got = read(descriptor, db->random, sizeof db->random);
+		close(descriptor);
+		if (got == (ssize_t)sizeof db->random)
+			return;
+	}
+	sqlite3_randomness((int)sizeof db->random, db->random);
+}
+
+void db_uuid_new(struct db *db, char out[37])
+{
+	if (db->random_used + 16 > sizeof db->random)
+		random_refill(db);
+	unsigned char *bytes = db->random + db->random_used;
+	db->random_used += 16;
+	bytes[6] = (unsigned char)((bytes[6] & 0x0F) | 0x40);
+	bytes[8] = (unsigned char)((bytes[8] & 0x3F) | 0x80);
+	static const char hex[] = "0123456789abcdef";
+	size_t at = 0;
+	for (int i = 0; i < 16; i++) {
+		if (i == 4 || i == 6 || i == 8 || i == 10)
+			out[at++] = '-';
+		out[at++] = hex[bytes[i] >> 4];
+		out[at++] = hex[bytes[i] & 0x0F];
+	}
+	out[at] = '\0';
+}
+
+bool db_cache_find(const struct db_cache *cache, int64_t owner, const char *name,
+		   int64_t *id)
+{
+	for (size_t i = 0; i < DB_CACHE_SIZE; i++) {
+		const struct db_cache_entry *entry = &cache->entries[i];
+		if (entry->name && entry->owner == owner &&
+		    strcmp(entry->name, name) == 0) {
+			*id = entry->id;
+			return true;
+		}
+	}
+	return false;
+}
+
+void db_cache_store(struct db_cache *cache, int64_t owner, const char *name,
+		    int64_t id)
+{
+	struct db_cache_entry *entry = &cache->entries[cache->next];
+	free(entry->name);
+	entry->owner = owner;
+	entry->name = xstrdup(name);
+	entry->id = id;
+	cache->next = (cache->next + 1) % DB_CACHE_SIZE;
+}
+
+void db_cache_clear(struct db_cache *cache)
+{
+	for (size_t i = 0; i < DB_CACHE_SIZE; i++) {
+		free(cache->entries[i].name);
+		cache->entries[i].name = NULL;
+	}
+	cache->next = 0;
+}
+
+/* Reads one integer pragma (application_id, user_version). */
+static int pragma_integer(struct db *db, const char *sql, int *value,
+			  struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	int result = sqlite3_step(statement);
+	*value = result == SQLITE_ROW ? sqlite3_column_int(statement, 0) : 0;
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW)
+		return db_fail(db, "reading the schema version", err);
+	return OLHAR_OK;
+}
+
+int db_schema_version(struct db *db)
+{
+	int version = 0;
+	pragma_integer(db, "PRAGMA user_version", &version, NULL);
+	return version;
+}
+
+/* Applies the migrations the database lacks, each in one transaction. */
+static int migrate(struct db *db, int version, struct olhar_error *err)
+{
+	for (int i = version; i < schema_migration_count; i++) {
+		if (db_begin(db, err))
+			return err->status;
+		char *message = NULL;
+		if (sqlite3_exec(db->handle, schema_migrations[i].sql, NULL, NULL,
+				 &message) != SQLITE_OK) {
+			error_set(err, OLHAR_IO, "%s: applying migration %s: %s",
+				  db->path, schema_migrations[i].name,
+				  message ? message : "failed");
+			sqlite3_free(message);
+			db_rollback(db);
+			return err->status;
+		}
+		char pragmas[96];
+		snprintf(pragmas, sizeof pragmas,
+			 "PRAGMA application_id = %d; PRAGMA user_version = %d",
+			 DB_APPLICATION_ID, i + 1);
+		if (db_exec(db, pragmas, "recording the schema version", err) ||
+		    db_commit(db, err)) {
+			db_rollback(db);
+			return err->status;
+		}
+	}
+	return OLHAR_OK;
+}
+
+/* Checks the file is an olhar database this olhar understands, and brings
+ * its schema up to date when allowed. */
+static int check_identity(struct db *db, bool create, struct olhar_error *err)
+{
+	int application_id = 0, version = 0, tables = 0;
+	if (pragma_integer(db, "PRAGMA application_id", &application_id, err) ||
+	    pragma_integer(db, "PRAGMA user_version", &version, err) ||
+	    pragma_integer(db, "SELECT count(*) FROM sqlite_schema", &tables, err))
+		return err->status;
+	if (tables > 0 && application_id != DB_APPLICATION_ID)
+		return error_set(err, OLHAR_IO,
+				 "%s: not an olhar database (it holds other "
+				 "tables); give another path with --db",
+				 db->path);
+	if (version > schema_migration_count)
+		return error_set(err, OLHAR_IO,
+				 "%s: the database has schema version %d, newer "
+				 "than this olhar's %d; upgrade olhar",
+				 db->path, version, schema_migration_count);
+	if (version == schema_migration_count)
+		return OLHAR_OK;
+	if (db->read_only || (!create && version == 0))
+		return error_set(err, OLHAR_IO,
+				 "%s: the database is not initialised; run 'olhar "
+				 "--db %s db init'",
+				 db->path, db->path);
+	return migrate(db, version, err);
+}
+
+/* Sets the pragmas every connection uses (DESIGN.md §5). */
+static int set_pragmas(struct db *db, struct olhar_error *err)
+{
+	sqlite3_busy_timeout(db->handle, 5000);
+	if (db_exec(db, "PRAGMA foreign_keys = ON", "enabling foreign keys", err))
+		return err->status;
+	if (db->read_only)
+		return OLHAR_OK;
+	/* WAL lets annotators read while another writes. A file we may not
+	 * write stays in its mode and is treated as read-only. */
+	if (sqlite3_exec(db->handle, "PRAGMA journal_mode = WAL", NULL, NULL,
+			 NULL) != SQLITE_OK) {
+		int code = sqlite3_errcode(db->handle);
+		if (code == SQLITE_READONLY || code == SQLITE_CANTOPEN) {
+			db->read_only = true;
+			return OLHAR_OK;
+		}
+		return db_fail(db, "setting the journal mode", err);
+	}
+	return db_exec(db, "PRAGMA synchronous = NORMAL", "setting the sync mode",
+		       err);
+}
+
+int db_open(const char *path, bool create, bool read_only, struct db **result,
+	    struct olhar_error *err)
+{
+	*result = NULL;
+	struct stat info;
+	bool exists = stat(path, &info) == 0;
+	if (!exists && !create)
+		return error_set(err, OLHAR_IO,
+				 "%s: no such database; create it with 'olhar --db "
+				 "%s db init'",
+				 path, path);
+	if (exists && S_ISDIR(info.st_mode))
+		return error_set(err, OLHAR_IO, "%s: is a folder, not a database",
+				 path);
+	struct db *db = xcalloc(1, sizeof *db);
+	db->path = xstrdup(path);
+	db->read_only = read_only;
+	db->random_used = sizeof db->random;
+	int flags = read_only ? SQLITE_OPEN_READONLY
+			      : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+	if (sqlite3_open_v2(path, &db->handle, flags, NULL) != SQLITE_OK) {
+		error_set(err, OLHAR_IO, "%s: cannot open the database: %s", path,
+			  db->handle ? sqlite3_errmsg(db->handle) : "out of memory");
+		db_close(db);
+		return OLHAR_IO;
+	}
+	sqlite3_extended_result_codes(db->handle, 1);
+	if (!read_only && sqlite3_db_readonly(db->handle, "main") == 1)
+		db->read_only = true;
+	if (set_pragmas(db, err) || check_identity(db, create, err)) {
+		db_close(db);
+		return err->status;
+	}
+	*result = db;
+	return OLHAR_OK;
+}
+
+void db_close(struct db *db)
+{
+	if (db == NULL)
+		return;
+	for (int i = 0; i < STATEMENT_COUNT; i++)
+		sqlite3_finalize(db->statements[i]);
+	db_cache_clear(&db->films);
+	db_cache_clear(&db->characters);
+	db_cache_clear(&db->annotators);
+	db_cache_clear(&db->emotions);
+	sqlite3_close(db->handle);
+	free(db->path);
+	free(db);
+}
+
+struct sqlite3 *db_handle(struct db *db)
+{
+	return db->handle;
+}
+
+int db_begin(struct db *db, struct olhar_error *err)
+{
+	if (db->read_only)
+		return error_set(err, OLHAR_IO,
+				 "%s: the database is read-only; nothing was "
+				 "changed",
+				 db->path);
+	return db_exec(db, "BEGIN IMMEDIATE", "starting a transaction", err);
+}
+
+int db_commit(struct db *db, struct olhar_error *err)
+{
+	if (db_exec(db, "COMMIT", "saving the changes", err)) {
+		db_rollback(db);
+		return err->status;
+	}
+	return OLHAR_OK;
+}
+
+void db_rollback(struct db *db)
+{
+	if (db_in_transaction(db))
+		sqlite3_exec(db->handle, "ROLLBACK", NULL, NULL, NULL);
+	/* Cached ids may name rows the rollback removed. */
+	db_cache_clear(&db->films);
+	db_cache_clear(&db->characters);
+	db_cache_clear(&db->annotators);
+	db_cache_clear(&db->emotions);
+}

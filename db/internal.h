@@ -1,0 +1,96 @@
+/*
+ * Private to db/: the connection struct, its cache of prepared statements,
+ * and helpers shared by the files of db/. Only db/ includes it.
+ */
+#ifndef OLHAR_DB_INTERNAL_H
+#define OLHAR_DB_INTERNAL_H
+
+#include <sqlite3.h>
+
+#include "db/db.h"
+
+/* The statements the module prepares once per connection and reuses. */
+enum db_statement_id {
+	STATEMENT_FILM_BY_TITLE,
+	STATEMENT_CHARACTER_FIND,
+	STATEMENT_CHARACTER_INSERT,
+	STATEMENT_ANNOTATOR_FIND,
+	STATEMENT_ANNOTATOR_INSERT,
+	STATEMENT_EMOTION_BY_FOLDED,
+	STATEMENT_SCENE_FIND,
+	STATEMENT_SCENE_INSERT,
+	STATEMENT_OBSERVATION_INSERT,
+	STATEMENT_COUNT
+};
+
+/* A remembered name → id lookup; a few recent entries per kind keep bulk
+ * imports from asking the database the same question on every row. */
+#define DB_CACHE_SIZE 64
+struct db_cache_entry {
+	int64_t owner;       /* the film of a character; 0 otherwise */
+	char *name;
+	int64_t id;
+};
+struct db_cache {
+	struct db_cache_entry entries[DB_CACHE_SIZE];
+	size_t next;         /* the slot the next insertion overwrites */
+};
+
+struct db {
+	sqlite3 *handle;
+	char *path;
+	bool read_only;
+	sqlite3_stmt *statements[STATEMENT_COUNT];
+	struct db_cache films, characters, annotators, emotions;
+	unsigned char random[4096]; /* buffered /dev/urandom for uuids */
+	size_t random_used;
+};
+
+/* Returns the cached statement id, prepared on first use and reset. */
+int db_statement(struct db *db, enum db_statement_id id, sqlite3_stmt **statement,
+		 struct olhar_error *err);
+
+/* Prepares sql (caller finalizes). */
+int db_prepare(struct db *db, const char *sql, sqlite3_stmt **statement,
+	       struct olhar_error *err);
+
+/*
+ * Turns the connection's last SQLite error into an olhar error: a
+ * constraint or vocabulary refusal is OLHAR_INVALID, anything else
+ * (read-only, busy, full, corrupt) OLHAR_IO. doing says what was being
+ * done ("adding the film"). Returns the status.
+ */
+int db_fail(struct db *db, const char *doing, struct olhar_error *err);
+
+/* Binds text, or NULL when text is NULL. */
+int db_bind_text(sqlite3_stmt *statement, int index, const char *text);
+
+/* Copies column i as a new string ("" for NULL); the caller frees. */
+char *db_column_strdup(sqlite3_stmt *statement, int column);
+
+/* True when a transaction is open on the connection. */
+bool db_in_transaction(struct db *db);
+
+/* Runs one SQL text without results. */
+int db_exec(struct db *db, const char *sql, const char *doing,
+	    struct olhar_error *err);
+
+/* The current UTC time as "YYYY-MM-DDTHH:MM:SS.mmmZ" into out[40]. */
+void db_now(char out[40]);
+
+/* A fresh random (version 4) uuid into out[37]. */
+void db_uuid_new(struct db *db, char out[37]);
+
+/* Name lookups through a cache: returns true and sets *id on a hit. */
+bool db_cache_find(const struct db_cache *cache, int64_t owner, const char *name,
+		   int64_t *id);
+void db_cache_store(struct db_cache *cache, int64_t owner, const char *name,
+		    int64_t id);
+void db_cache_clear(struct db_cache *cache);
+
+/* Resolves an emotion name or alias to its id and canonical name (may be
+ * NULL); INVALID with a suggestion when unknown. */
+int db_emotion_lookup(struct db *db, const char *name, int64_t *id,
+		      char **canonical, struct olhar_error *err);
+
+#endif
