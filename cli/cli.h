@@ -71,6 +71,15 @@ int cli_parse_long(const char *option_name, const char *text, long minimum,
 int cli_parse_double(const char *option_name, const char *text, double *value,
 		     struct olhar_error *err);
 
+/*
+ * Opens the database of context->database_path for a command (db_open
+ * with the same create and read_only meaning); the caller closes it with
+ * db_close.
+ */
+struct db;
+int cli_open_database(const struct cli_context *context, bool create,
+		      bool read_only, struct db **db, struct olhar_error *err);
+
 /* Prints an entry's usage and help text to stream. */
 void cli_print_help(const struct cmd_entry *entry, FILE *stream);
 

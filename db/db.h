@@ -217,10 +217,12 @@ struct db_observation_filter {
 	const char *emotion;      /* canonical */
 	const char *annotator;
 	bool include_deleted;
+	bool in_id_order;         /* order by id only: the fastest scan */
 };
 
 /* Calls visit for each matching observation, ordered by film, start,
- * character and id. The observation passed is valid during the call only. */
+ * character and id (or by id alone, with in_id_order). The observation
+ * passed is valid during the call only. */
 int db_observation_each(struct db *db,
 			const struct db_observation_filter *filter,
 			int (*visit)(const struct db_observation *observation,

@@ -1,0 +1,340 @@
+/*
+ * Keeping a database healthy: counts, the consistency check, and online
+ * backups.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "db/internal.h"
+#include "schema/schema.h"
+
+/* Runs a one-number query. */
+static int count_query(struct db *db, const char *sql, int64_t *value,
+		       struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	int result = sqlite3_step(statement);
+	*value = result == SQLITE_ROW ? sqlite3_column_int64(statement, 0) : 0;
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW)
+		return db_fail(db, "counting", err);
+	return OLHAR_OK;
+}
+
+int db_stats(struct db *db, struct db_stats *stats, struct olhar_error *err)
+{
+	memset(stats, 0, sizeof *stats);
+	if (count_query(db, "SELECT count(*) FROM film", &stats->films, err) ||
+	    count_query(db,
+			"SELECT count(*) FROM scene s WHERE EXISTS (SELECT 1 FROM "
+			"observation o WHERE o.scene_id = s.id AND o.deleted = 0)",
+			&stats->scenes, err) ||
+	    count_query(db, "SELECT count(*) FROM observation WHERE deleted = 0",
+			&stats->observations, err) ||
+	    count_query(db, "SELECT count(*) FROM observation WHERE deleted = 1",
+			&stats->deleted_observations, err) ||
+	    count_query(db,
+			"SELECT count(DISTINCT o.annotator_id) FROM observation o "
+			"JOIN annotator a ON a.id = o.annotator_id "
+			"WHERE o.deleted = 0 AND a.name <> ''",
+			&stats->annotators, err) ||
+	    count_query(db,
+			"SELECT count(DISTINCT s.character_id) FROM observation o "
+			"JOIN scene s ON s.id = o.scene_id JOIN character c ON "
+			"c.id = s.character_id WHERE o.deleted = 0 AND c.name <> ''",
+			&stats->characters, err) ||
+	    count_query(db,
+			"SELECT count(DISTINCT emotion_id) FROM observation "
+			"WHERE deleted = 0",
+			&stats->emotions_covered, err) ||
+	    count_query(db, "SELECT count(*) FROM expression", &stats->expressions,
+			err))
+		return err->status;
+	return OLHAR_OK;
+}
+
+/* Passes every row of a PRAGMA check that is not "ok" to report. */
+static int pragma_problems(struct db *db, const char *sql, const char *label,
+			   void (*report)(const char *, void *), void *data,
+			   int *problems, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	int result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		struct strbuf line = {0};
+		int columns = sqlite3_column_count(statement);
+		const char *first = (const char *)sqlite3_column_text(statement, 0);
+		if (columns == 1 && first && strcmp(first, "ok") == 0)
+			continue;
+		strbuf_printf(&line, "%s:", label);
+		for (int i = 0; i < columns; i++) {
+			const char *text = (const char *)sqlite3_column_text(statement, i);
+			strbuf_printf(&line, " %s=%s", sqlite3_column_name(statement, i),
+				      text ? text : "NULL");
+		}
+		report(line.data, data);
+		strbuf_free(&line);
+		(*problems)++;
+	}
+	sqlite3_finalize(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, label, err);
+	return OLHAR_OK;
+}
+
+/* Reports formatted problem text. */
+static void problem(void (*report)(const char *, void *), void *data,
+		    int *problems, const char *format, ...)
+	__attribute__((format(printf, 4, 5)));
+static void problem(void (*report)(const char *, void *), void *data,
+		    int *problems, const char *format, ...)
+{
+	struct strbuf line = {0};
+	va_list args;
+	va_start(args, format);
+	strbuf_vprintf(&line, format, args);
+	va_end(args);
+	report(line.data, data);
+	strbuf_free(&line);
+	(*problems)++;
+}
+
+/* Compares the database's schema with the one the migrations make, so a
+ * table whose vocabulary CHECKs were stripped is found. */
+static int schema_problems(struct db *db, void (*report)(const char *, void *),
+			   void *data, int *problems, struct olhar_error *err)
+{
+	sqlite3 *reference;
+	if (sqlite3_open(":memory:", &reference) != SQLITE_OK)
+		return error_set(err, OLHAR_IO, "opening a scratch database failed");
+	for (int i = 0; i < schema_migration_count; i++)
+		sqlite3_exec(reference, schema_migrations[i].sql, NULL, NULL, NULL);
+	sqlite3_stmt *expected, *actual;
+	const char *sql = "SELECT sql FROM sqlite_schema WHERE type = ?1 AND name = ?2";
+	if (sqlite3_prepare_v2(reference,
+			       "SELECT type, name, sql FROM sqlite_schema WHERE sql "
+			       "IS NOT NULL ORDER BY name",
+			       -1, &expected, NULL) != SQLITE_OK ||
+	    sqlite3_prepare_v2(db->handle, sql, -1, &actual, NULL) != SQLITE_OK) {
+		sqlite3_close(reference);
+		return db_fail(db, "reading the schema", err);
+	}
+	while (sqlite3_step(expected) == SQLITE_ROW) {
+		const char *type = (const char *)sqlite3_column_text(expected, 0);
+		const char *name = (const char *)sqlite3_column_text(expected, 1);
+		const char *text = (const char *)sqlite3_column_text(expected, 2);
+		sqlite3_reset(actual);
+		sqlite3_bind_text(actual, 1, type, -1, SQLITE_TRANSIENT);
+		sqlite3_bind_text(actual, 2, name, -1, SQLITE_TRANSIENT);
+		if (sqlite3_step(actual) != SQLITE_ROW)
+			problem(report, data, problems, "schema: %s %s is missing",
+				type, name);
+		else if (strcmp((const char *)sqlite3_column_text(actual, 0), text) != 0)
+			problem(report, data, problems,
+				"schema: %s %s differs from olhar's definition (its "
+				"constraints may have been changed)",
+				type, name);
+	}
+	sqlite3_finalize(expected);
+	sqlite3_finalize(actual);
+	sqlite3_close(reference);
+	return OLHAR_OK;
+}
+
+/* Checks every stored value of observation rows (or their history)
+ * against the vocabulary, whatever the constraints say. */
+static int vocabulary_problems(struct db *db, const char *table,
+			       void (*report)(const char *, void *), void *data,
+			       int *problems, struct olhar_error *err)
+{
+	struct strbuf sql = {0};
+	strbuf_append(&sql, "SELECT id, role");
+	for (int k = 0; k < DB_KEY_COUNT; k++)
+		strbuf_printf(&sql, ", %s", db_key_info((enum db_key)k)->column);
+	/* table is one of two constant names chosen by db_check. */
+	strbuf_printf(&sql, ", intensity FROM %s", table);
+	sqlite3_stmt *statement;
+	int status = db_prepare(db, sql.data, &statement, err);
+	strbuf_free(&sql);
+	if (status)
+		return status;
+	int result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		long long id = sqlite3_column_int64(statement, 0);
+		const char *role = (const char *)sqlite3_column_text(statement, 1);
+		bool role_known = false;
+		for (int r = 0; r < DB_ROLE_COUNT && role; r++)
+			role_known = role_known || strcmp(role, db_roles[r]) == 0;
+		if (!role_known)
+			problem(report, data, problems, "%s %lld: role '%s' is not in "
+				"the vocabulary", table, id, role ? role : "NULL");
+		for (int k = 0; k < DB_KEY_COUNT; k++) {
+			const struct db_key_info *key = db_key_info((enum db_key)k);
+			const char *value = (const char *)sqlite3_column_text(statement,
+									     2 + k);
+			bool known = false;
+			for (int v = 0; v < key->value_count && value; v++)
+				known = known || strcmp(value, key->values[v]) == 0;
+			if (!known)
+				problem(report, data, problems,
+					"%s %lld: %s '%s' is not in the vocabulary",
+					table, id, key->name, value ? value : "NULL");
+		}
+		int column = 2 + DB_KEY_COUNT;
+		if (sqlite3_column_type(statement, column) != SQLITE_NULL) {
+			double intensity = sqlite3_column_double(statement, column);
+			if (!(intensity >= 0 && intensity <= 1))
+				problem(report, data, problems,
+					"%s %lld: intensity %g is out of [0, 1]", table,
+					id, intensity);
+		}
+	}
+	sqlite3_finalize(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "checking the vocabulary", err);
+	return OLHAR_OK;
+}
+
+/* Checks that stored folded names are what olhar folds the names to. */
+static int folding_problems(struct db *db, const char *sql, const char *what,
+			    void (*report)(const char *, void *), void *data,
+			    int *problems, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	while (sqlite3_step(statement) == SQLITE_ROW) {
+		const char *name = (const char *)sqlite3_column_text(statement, 0);
+		const char *folded = (const char *)sqlite3_column_text(statement, 1);
+		char *expected = name_fold(name ? name : "");
+		if (folded == NULL || strcmp(expected, folded) != 0)
+			problem(report, data, problems,
+				"%s '%s': its matching key is '%s', not '%s'", what,
+				name ? name : "", folded ? folded : "", expected);
+		free(expected);
+	}
+	sqlite3_finalize(statement);
+	return OLHAR_OK;
+}
+
+/* Checks the history against the observations it belongs to. */
+static int history_problems(struct db *db, void (*report)(const char *, void *),
+			    void *data, int *problems, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT o.id, 'changed without history' FROM observation o "
+		       "WHERE o.updated_at <> o.created_at AND NOT EXISTS (SELECT 1 "
+		       "FROM observation_history h WHERE h.observation_id = o.id) "
+		       "UNION ALL SELECT h.observation_id, 'history has another uuid' "
+		       "FROM observation_history h JOIN observation o ON o.id = "
+		       "h.observation_id WHERE h.uuid <> o.uuid "
+		       "UNION ALL SELECT o.id, 'deleted flag disagrees with the last "
+		       "change' FROM observation o JOIN observation_history h ON "
+		       "h.id = (SELECT max(id) FROM observation_history WHERE "
+		       "observation_id = o.id) WHERE (h.change = 'delete') <> "
+		       "(o.deleted = 1) AND h.change <> 'update'",
+		       &statement, err))
+		return err->status;
+	while (sqlite3_step(statement) == SQLITE_ROW)
+		problem(report, data, problems, "observation %lld: %s",
+			(long long)sqlite3_column_int64(statement, 0),
+			(const char *)sqlite3_column_text(statement, 1));
+	sqlite3_finalize(statement);
+	return OLHAR_OK;
+}
+
+int db_check(struct db *db, void (*report)(const char *problem, void *data),
+	     void *data, struct olhar_error *err)
+{
+	int problems = 0;
+	int application_id = 0;
+	int64_t value = 0;
+	if (count_query(db, "PRAGMA application_id", &value, err))
+		return err->status;
+	application_id = (int)value;
+	if (application_id != DB_APPLICATION_ID)
+		problem(report, data, &problems,
+			"application_id is %d, not olhar's %d", application_id,
+			DB_APPLICATION_ID);
+	if (pragma_problems(db, "PRAGMA integrity_check", "integrity_check", report,
+			    data, &problems, err) ||
+	    pragma_problems(db, "PRAGMA foreign_key_check", "foreign_key_check",
+			    report, data, &problems, err) ||
+	    schema_problems(db, report, data, &problems, err) ||
+	    vocabulary_problems(db, "observation", report, data, &problems, err) ||
+	    vocabulary_problems(db, "observation_history", report, data, &problems,
+				err) ||
+	    folding_problems(db, "SELECT name, folded FROM emotion", "emotion",
+			     report, data, &problems, err) ||
+	    folding_problems(db, "SELECT alias, folded FROM emotion_alias", "alias",
+			     report, data, &problems, err) ||
+	    history_problems(db, report, data, &problems, err))
+		return err->status;
+	if (problems)
+		return error_set(err, OLHAR_INVALID,
+				 "%s: %d problem%s found; restore a backup ('olhar "
+				 "db backup' makes them)",
+				 db->path, problems, problems == 1 ? "" : "s");
+	return OLHAR_OK;
+}
+
+int db_backup(struct db *db, const char *path, struct olhar_error *err)
+{
+	struct strbuf temporary = {0};
+	strbuf_printf(&temporary, "%s.tmp-XXXXXX", path);
+	int descriptor = mkstemp(temporary.data);
+	if (descriptor < 0) {
+		int saved = errno;
+		strbuf_free(&temporary);
+		return error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
+				 strerror(saved));
+	}
+	close(descriptor);
+	sqlite3 *copy = NULL;
+	int status = OLHAR_OK;
+	if (sqlite3_open(temporary.data, &copy) != SQLITE_OK) {
+		status = error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
+				   sqlite3_errmsg(copy));
+	} else {
+		sqlite3_backup *backup = sqlite3_backup_init(copy, "main", db->handle,
+							     "main");
+		if (backup == NULL) {
+			status = error_set(err, OLHAR_IO, "%s: backup failed: %s", path,
+					   sqlite3_errmsg(copy));
+		} else {
+			int result;
+			/* Copy in steps, yielding while another process holds
+			 * the lock; a change made meanwhile restarts the copy. */
+			while ((result = sqlite3_backup_step(backup, 256)) == SQLITE_OK ||
+			       result == SQLITE_BUSY || result == SQLITE_LOCKED)
+				if (result != SQLITE_OK)
+					sqlite3_sleep(20);
+			sqlite3_backup_finish(backup);
+			if (result != SQLITE_DONE)
+				status = error_set(err, OLHAR_IO, "%s: backup failed: %s",
+						   path, sqlite3_errstr(result));
+		}
+	}
+	if (status == OLHAR_OK &&
+	    sqlite3_exec(copy, "PRAGMA journal_mode = DELETE", NULL, NULL, NULL) !=
+		    SQLITE_OK)
+		status = error_set(err, OLHAR_IO, "%s: backup failed: %s", path,
+				   sqlite3_errmsg(copy));
+	if (sqlite3_close(copy) != SQLITE_OK && status == OLHAR_OK)
+		status = error_set(err, OLHAR_IO, "%s: closing the backup failed",
+				   path);
+	if (status == OLHAR_OK && rename(temporary.data, path) != 0)
+		status = error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
+				   strerror(errno));
+	if (status != OLHAR_OK)
+		unlink(temporary.data);
+	strbuf_free(&temporary);
+	return status;
+}

@@ -1,0 +1,550 @@
+/*
+ * Observations: inserting (with the film, character, annotator and scene
+ * they belong to), reading, editing, soft-deleting and restoring, listing,
+ * and reading their history. The schema's triggers write the history.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "db/internal.h"
+
+/*
+ * The columns every observation query selects, in the order
+ * observation_from_row reads them. `o` is the observation table or its
+ * history, which share these columns.
+ */
+#define OBSERVATION_COLUMNS                                                    \
+	"o.id, o.uuid, f.title, c.name, s.start_ms, s.end_ms, f.fps, a.name, "     \
+	"e.name, o.role, o.intensity, o.brows_inner_l, o.brows_inner_r, "          \
+	"o.brows_medial_l, o.brows_medial_r, o.brows_outer_l, o.brows_outer_r, "   \
+	"o.lids_upper_l, o.lids_upper_r, o.lids_lower_l, o.lids_lower_r, "         \
+	"o.blink_rate, o.eyes_moisture, o.eyes_pupil, o.eyes_magnitude, "          \
+	"o.eyes_direction, o.eyes_frequency, o.head_pitch, o.head_yaw, "           \
+	"o.head_roll, o.notes, o.created_at, o.updated_at, o.deleted"
+#define OBSERVATION_JOINS                                                      \
+	" JOIN scene s ON s.id = o.scene_id JOIN film f ON f.id = s.film_id "      \
+	"JOIN character c ON c.id = s.character_id "                              \
+	"JOIN annotator a ON a.id = o.annotator_id "                              \
+	"JOIN emotion e ON e.id = o.emotion_id "
+#define FIRST_KEY_COLUMN 11
+
+void db_observation_free(struct db_observation *observation)
+{
+	free(observation->film);
+	free(observation->character);
+	free(observation->annotator);
+	free(observation->emotion);
+	free(observation->notes);
+	free(observation->created_at);
+	free(observation->updated_at);
+	memset(observation, 0, sizeof *observation);
+}
+
+/* Index of text in values, or 0 (neutral) when it is not there; the
+ * schema guarantees it is. */
+static int value_index(const char *const *values, int count, const char *text)
+{
+	for (int i = 0; i < count; i++)
+		if (strcmp(values[i], text) == 0)
+			return i;
+	return 0;
+}
+
+/* Fills observation from a row of OBSERVATION_COLUMNS. */
+static void observation_from_row(sqlite3_stmt *row,
+				 struct db_observation *observation)
+{
+	memset(observation, 0, sizeof *observation);
+	observation->id = sqlite3_column_int64(row, 0);
+	const unsigned char *uuid = sqlite3_column_text(row, 1);
+	snprintf(observation->uuid, sizeof observation->uuid, "%s",
+		 uuid ? (const char *)uuid : "");
+	observation->film = db_column_strdup(row, 2);
+	observation->character = db_column_strdup(row, 3);
+	observation->start_ms = sqlite3_column_int64(row, 4);
+	observation->end_ms = sqlite3_column_int64(row, 5);
+	observation->film_fps = sqlite3_column_double(row, 6);
+	observation->annotator = db_column_strdup(row, 7);
+	observation->emotion = db_column_strdup(row, 8);
+	observation->role = value_index(db_roles, DB_ROLE_COUNT,
+					(const char *)sqlite3_column_text(row, 9));
+	observation->has_intensity = sqlite3_column_type(row, 10) != SQLITE_NULL;
+	observation->intensity = sqlite3_column_double(row, 10);
+	for (int k = 0; k < DB_KEY_COUNT; k++) {
+		const struct db_key_info *key = db_key_info((enum db_key)k);
+		const char *text = (const char *)sqlite3_column_text(row,
+								     FIRST_KEY_COLUMN + k);
+		observation->values[k] = value_index(key->values, key->value_count,
+						     text ? text : "");
+	}
+	int next = FIRST_KEY_COLUMN + DB_KEY_COUNT;
+	observation->notes = db_column_strdup(row, next);
+	observation->created_at = db_column_strdup(row, next + 1);
+	observation->updated_at = db_column_strdup(row, next + 2);
+	observation->deleted = sqlite3_column_int(row, next + 3) != 0;
+}
+
+/* Finds or creates the row named name in a (find, insert) statement pair,
+ * with owner as the first parameter when non-zero. */
+static int named_row_id(struct db *db, struct db_cache *cache,
+			enum db_statement_id find, enum db_statement_id insert,
+			int64_t owner, const char *name, int64_t *id,
+			struct olhar_error *err)
+{
+	if (db_cache_find(cache, owner, name, id))
+		return OLHAR_OK;
+	sqlite3_stmt *statement;
+	int first = owner ? 2 : 1;
+	if (db_statement(db, find, &statement, err))
+		return err->status;
+	if (owner)
+		sqlite3_bind_int64(statement, 1, owner);
+	db_bind_text(statement, first, name);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW) {
+		*id = sqlite3_column_int64(statement, 0);
+		sqlite3_reset(statement);
+	} else {
+		sqlite3_reset(statement);
+		if (result != SQLITE_DONE)
+			return db_fail(db, "looking a name up", err);
+		if (db_statement(db, insert, &statement, err))
+			return err->status;
+		if (owner)
+			sqlite3_bind_int64(statement, 1, owner);
+		db_bind_text(statement, first, name);
+		result = sqlite3_step(statement);
+		sqlite3_reset(statement);
+		if (result != SQLITE_DONE)
+			return db_fail(db, "adding a name", err);
+		*id = sqlite3_last_insert_rowid(db->handle);
+	}
+	db_cache_store(cache, owner, name, *id);
+	return OLHAR_OK;
+}
+
+/* Resolves the film of an observation to its id, creating it when
+ * allowed. */
+static int film_id(struct db *db, const char *title, bool create_film,
+		   int64_t *id, struct olhar_error *err)
+{
+	if (db_cache_find(&db->films, 0, title, id))
+		return OLHAR_OK;
+	struct db_film film;
+	struct olhar_error lookup = {0};
+	int status = db_film_find(db, title, &film, &lookup);
+	if (status == OLHAR_OK) {
+		*id = film.id;
+		db_film_free(&film);
+	} else if (status == OLHAR_INVALID && create_film) {
+		struct db_film fresh = { .title = (char *)title };
+		if (db_film_add(db, &fresh, id, err))
+			return err->status;
+	} else {
+		*err = lookup;
+		return status;
+	}
+	db_cache_store(&db->films, 0, title, *id);
+	return OLHAR_OK;
+}
+
+/* The ids an observation's names resolve to. */
+struct resolved {
+	int64_t scene, annotator, emotion;
+};
+
+/* Checks an observation's values and resolves its names, creating the
+ * character, annotator and scene when new. */
+static int observation_resolve(struct db *db,
+			       const struct db_observation *observation,
+			       bool create_film, struct resolved *ids,
+			       struct olhar_error *err)
+{
+	if (observation->film == NULL || observation->film[0] == '\0')
+		return error_set(err, OLHAR_INVALID, "film: is required");
+	if (observation->emotion == NULL || observation->emotion[0] == '\0')
+		return error_set(err, OLHAR_INVALID, "emotion: is required");
+	if (observation->start_ms < 0 || observation->end_ms < observation->start_ms)
+		return error_set(err, OLHAR_INVALID,
+				 "end: must not be before start");
+	if (observation->role < 0 || observation->role >= DB_ROLE_COUNT)
+		return error_set(err, OLHAR_INVALID, "role: out of the vocabulary");
+	if (observation->has_intensity &&
+	    !(observation->intensity >= 0 && observation->intensity <= 1))
+		return error_set(err, OLHAR_INVALID,
+				 "intensity: %g is out of [0, 1]",
+				 observation->intensity);
+	for (int k = 0; k < DB_KEY_COUNT; k++) {
+		const struct db_key_info *key = db_key_info((enum db_key)k);
+		if (observation->values[k] < 0 ||
+		    observation->values[k] >= key->value_count)
+			return error_set(err, OLHAR_INVALID,
+					 "%s: out of the vocabulary", key->name);
+	}
+	/* Names that may be refused are resolved before anything is created,
+	 * so a refused row leaves no new character or scene behind. */
+	int64_t film, character;
+	if (db_emotion_lookup(db, observation->emotion, &ids->emotion, NULL, err) ||
+	    film_id(db, observation->film, create_film, &film, err) ||
+	    named_row_id(db, &db->characters, STATEMENT_CHARACTER_FIND,
+			 STATEMENT_CHARACTER_INSERT, film,
+			 observation->character ? observation->character : "",
+			 &character, err) ||
+	    named_row_id(db, &db->annotators, STATEMENT_ANNOTATOR_FIND,
+			 STATEMENT_ANNOTATOR_INSERT, 0,
+			 observation->annotator ? observation->annotator : "",
+			 &ids->annotator, err))
+		return err->status;
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_SCENE_FIND, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, film);
+	sqlite3_bind_int64(statement, 2, character);
+	sqlite3_bind_int64(statement, 3, observation->start_ms);
+	sqlite3_bind_int64(statement, 4, observation->end_ms);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW) {
+		ids->scene = sqlite3_column_int64(statement, 0);
+		sqlite3_reset(statement);
+		return OLHAR_OK;
+	}
+	sqlite3_reset(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "looking the scene up", err);
+	if (db_statement(db, STATEMENT_SCENE_INSERT, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, film);
+	sqlite3_bind_int64(statement, 2, character);
+	sqlite3_bind_int64(statement, 3, observation->start_ms);
+	sqlite3_bind_int64(statement, 4, observation->end_ms);
+	result = sqlite3_step(statement);
+	sqlite3_reset(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "adding the scene", err);
+	ids->scene = sqlite3_last_insert_rowid(db->handle);
+	return OLHAR_OK;
+}
+
+/* Binds role, intensity, the 19 keys and notes from position first on:
+ * the order both the insert and the update use. */
+static void bind_values(sqlite3_stmt *statement, int first,
+			const struct db_observation *observation)
+{
+	db_bind_text(statement, first, db_roles[observation->role]);
+	if (observation->has_intensity)
+		sqlite3_bind_double(statement, first + 1, observation->intensity);
+	else
+		sqlite3_bind_null(statement, first + 1);
+	for (int k = 0; k < DB_KEY_COUNT; k++) {
+		const struct db_key_info *key = db_key_info((enum db_key)k);
+		db_bind_text(statement, first + 2 + k,
+			     key->values[observation->values[k]]);
+	}
+	db_bind_text(statement, first + 2 + DB_KEY_COUNT,
+		     observation->notes ? observation->notes : "");
+}
+
+/* Makes a constraint failure on the uuid readable. */
+static int insert_failed(struct db *db, const struct db_observation *observation,
+			 struct olhar_error *err)
+{
+	int code = sqlite3_extended_errcode(db->handle);
+	const char *message = sqlite3_errmsg(db->handle);
+	if (code == SQLITE_CONSTRAINT_UNIQUE && strstr(message, "uuid"))
+		return error_set(err, OLHAR_INVALID,
+				 "uuid: an observation with uuid %s is already in "
+				 "the database",
+				 observation->uuid);
+	if ((code & 0xFF) == SQLITE_CONSTRAINT && strstr(message, "uuid"))
+		return error_set(err, OLHAR_INVALID,
+				 "uuid: '%s' is not a uuid (36 characters of "
+				 "lower-case hex digits and hyphens)",
+				 observation->uuid);
+	return db_fail(db, "adding the observation", err);
+}
+
+/* The body of db_observation_insert, inside a transaction. */
+static int observation_insert(struct db *db, struct db_observation *observation,
+			      bool create_film, struct olhar_error *err)
+{
+	struct resolved ids;
+	if (observation_resolve(db, observation, create_film, &ids, err))
+		return err->status;
+	if (observation->uuid[0] == '\0')
+		db_uuid_new(db, observation->uuid);
+	char now[40];
+	db_now(now);
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_OBSERVATION_INSERT, &statement, err))
+		return err->status;
+	db_bind_text(statement, 1, observation->uuid);
+	sqlite3_bind_int64(statement, 2, ids.scene);
+	sqlite3_bind_int64(statement, 3, ids.annotator);
+	sqlite3_bind_int64(statement, 4, ids.emotion);
+	bind_values(statement, 5, observation);
+	sqlite3_bind_text(statement, 27, now, -1, SQLITE_TRANSIENT);
+	int result = sqlite3_step(statement);
+	sqlite3_reset(statement);
+	if (result != SQLITE_DONE)
+		return insert_failed(db, observation, err);
+	observation->id = sqlite3_last_insert_rowid(db->handle);
+	return OLHAR_OK;
+}
+
+/* Ends a change: when it opened its own transaction (own), commits on
+ * success and rolls back on failure; inside the caller's, leaves it. */
+static int change_finish(struct db *db, bool own, int status,
+			 struct olhar_error *err)
+{
+	if (!own)
+		return status;
+	if (status != OLHAR_OK) {
+		db_rollback(db);
+		return status;
+	}
+	return db_commit(db, err);
+}
+
+int db_observation_insert(struct db *db, struct db_observation *observation,
+			  bool create_film, struct olhar_error *err)
+{
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = observation_insert(db, observation, create_film, err);
+	return change_finish(db, own, status, err);
+}
+
+int db_observation_get(struct db *db, int64_t id,
+		       struct db_observation *observation,
+		       struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT " OBSERVATION_COLUMNS " FROM observation o"
+		       OBSERVATION_JOINS "WHERE o.id = ?1",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int result = sqlite3_step(statement);
+	int status = OLHAR_OK;
+	if (result == SQLITE_ROW)
+		observation_from_row(statement, observation);
+	else if (result == SQLITE_DONE)
+		status = error_set(err, OLHAR_INVALID,
+				   "no observation with id %lld (see 'olhar "
+				   "annotate list')",
+				   (long long)id);
+	else
+		status = db_fail(db, "reading the observation", err);
+	sqlite3_finalize(statement);
+	return status;
+}
+
+/* The body of db_observation_update, inside a transaction. */
+static int observation_update(struct db *db,
+			      const struct db_observation *observation,
+			      struct olhar_error *err)
+{
+	struct db_observation current;
+	if (db_observation_get(db, observation->id, &current, err))
+		return err->status;
+	db_observation_free(&current);
+	struct resolved ids;
+	if (observation_resolve(db, observation, false, &ids, err))
+		return err->status;
+	char now[40];
+	db_now(now);
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "UPDATE observation SET scene_id = ?1, annotator_id = ?2, "
+		       "emotion_id = ?3, role = ?4, intensity = ?5, "
+		       "brows_inner_l = ?6, brows_inner_r = ?7, brows_medial_l = ?8, "
+		       "brows_medial_r = ?9, brows_outer_l = ?10, brows_outer_r = ?11, "
+		       "lids_upper_l = ?12, lids_upper_r = ?13, lids_lower_l = ?14, "
+		       "lids_lower_r = ?15, blink_rate = ?16, eyes_moisture = ?17, "
+		       "eyes_pupil = ?18, eyes_magnitude = ?19, eyes_direction = ?20, "
+		       "eyes_frequency = ?21, head_pitch = ?22, head_yaw = ?23, "
+		       "head_roll = ?24, notes = ?25, updated_at = ?26 WHERE id = ?27",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, ids.scene);
+	sqlite3_bind_int64(statement, 2, ids.annotator);
+	sqlite3_bind_int64(statement, 3, ids.emotion);
+	bind_values(statement, 4, observation);
+	sqlite3_bind_text(statement, 26, now, -1, SQLITE_TRANSIENT);
+	sqlite3_bind_int64(statement, 27, observation->id);
+	int result = sqlite3_step(statement);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "changing the observation", err);
+	return OLHAR_OK;
+}
+
+int db_observation_update(struct db *db,
+			  const struct db_observation *observation,
+			  struct olhar_error *err)
+{
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = observation_update(db, observation, err);
+	return change_finish(db, own, status, err);
+}
+
+/* The body of db_observation_set_deleted, inside a transaction. */
+static int observation_set_deleted(struct db *db, int64_t id, bool deleted,
+				   struct olhar_error *err)
+{
+	struct db_observation current;
+	if (db_observation_get(db, id, &current, err))
+		return err->status;
+	bool was_deleted = current.deleted;
+	db_observation_free(&current);
+	if (was_deleted == deleted)
+		return error_set(err, OLHAR_INVALID,
+				 deleted ? "observation %lld is already deleted"
+					 : "observation %lld is not deleted; nothing "
+					   "to restore",
+				 (long long)id);
+	char now[40];
+	db_now(now);
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "UPDATE observation SET deleted = ?1, updated_at = ?2 "
+		       "WHERE id = ?3",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int(statement, 1, deleted ? 1 : 0);
+	sqlite3_bind_text(statement, 2, now, -1, SQLITE_TRANSIENT);
+	sqlite3_bind_int64(statement, 3, id);
+	int result = sqlite3_step(statement);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, deleted ? "deleting the observation"
+					   : "restoring the observation",
+			       err);
+	return OLHAR_OK;
+}
+
+int db_observation_set_deleted(struct db *db, int64_t id, bool deleted,
+			       struct olhar_error *err)
+{
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = observation_set_deleted(db, id, deleted, err);
+	return change_finish(db, own, status, err);
+}
+
+/* Steps statement, a query of OBSERVATION_COLUMNS, through visit. */
+static int visit_rows(struct db *db, sqlite3_stmt *statement,
+		      int (*visit)(const struct db_observation *observation,
+				   void *data),
+		      void *data, struct olhar_error *err)
+{
+	int status = OLHAR_OK, result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		struct db_observation observation;
+		observation_from_row(statement, &observation);
+		status = visit(&observation, data);
+		db_observation_free(&observation);
+		if (status != OLHAR_OK)
+			return status;
+	}
+	if (result != SQLITE_DONE)
+		return db_fail(db, "reading the observations", err);
+	return OLHAR_OK;
+}
+
+int db_observation_each(struct db *db,
+			const struct db_observation_filter *filter,
+			int (*visit)(const struct db_observation *observation,
+				     void *data),
+			void *data, struct olhar_error *err)
+{
+	struct db_observation_filter none = {0};
+	if (filter == NULL)
+		filter = &none;
+	int64_t film = 0, emotion = 0;
+	if (filter->film) {
+		struct db_film found;
+		if (db_film_find(db, filter->film, &found, err))
+			return err->status;
+		film = found.id;
+		db_film_free(&found);
+	}
+	if (filter->emotion &&
+	    db_emotion_lookup(db, filter->emotion, &emotion, NULL, err))
+		return err->status;
+	sqlite3_stmt *statement;
+	const char *sql =
+		filter->in_id_order
+			? "SELECT " OBSERVATION_COLUMNS " FROM observation o"
+			  OBSERVATION_JOINS
+			  "WHERE (?1 = 0 OR s.film_id = ?1) AND (?2 = 0 OR "
+			  "o.emotion_id = ?2) AND (?3 IS NULL OR a.name = ?3) AND "
+			  "(?4 OR o.deleted = 0) ORDER BY o.id"
+			: "SELECT " OBSERVATION_COLUMNS " FROM observation o"
+			  OBSERVATION_JOINS
+			  "WHERE (?1 = 0 OR s.film_id = ?1) AND (?2 = 0 OR "
+			  "o.emotion_id = ?2) AND (?3 IS NULL OR a.name = ?3) AND "
+			  "(?4 OR o.deleted = 0) "
+			  "ORDER BY f.title, s.start_ms, c.name, o.id";
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, film);
+	sqlite3_bind_int64(statement, 2, emotion);
+	db_bind_text(statement, 3, filter->annotator);
+	sqlite3_bind_int(statement, 4, filter->include_deleted ? 1 : 0);
+	int status = visit_rows(db, statement, visit, data, err);
+	sqlite3_finalize(statement);
+	return status;
+}
+
+int db_observation_history(struct db *db, int64_t id,
+			   int (*visit)(const struct db_observation *version,
+					const char *change, const char *at,
+					void *data),
+			   void *data, struct olhar_error *err)
+{
+	struct db_observation current;
+	if (db_observation_get(db, id, &current, err))
+		return err->status;
+	db_observation_free(&current);
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT o.observation_id, o.uuid, f.title, c.name, s.start_ms, "
+		       "s.end_ms, f.fps, a.name, e.name, o.role, o.intensity, "
+		       "o.brows_inner_l, o.brows_inner_r, o.brows_medial_l, "
+		       "o.brows_medial_r, o.brows_outer_l, o.brows_outer_r, "
+		       "o.lids_upper_l, o.lids_upper_r, o.lids_lower_l, "
+		       "o.lids_lower_r, o.blink_rate, o.eyes_moisture, o.eyes_pupil, "
+		       "o.eyes_magnitude, o.eyes_direction, o.eyes_frequency, "
+		       "o.head_pitch, o.head_yaw, o.head_roll, o.notes, "
+		       "o.created_at, o.updated_at, o.deleted, o.change, o.changed_at "
+		       "FROM observation_history o" OBSERVATION_JOINS
+		       "WHERE o.observation_id = ?1 ORDER BY o.id",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int status = OLHAR_OK, result;
+	int change_column = FIRST_KEY_COLUMN + DB_KEY_COUNT + 4;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		struct db_observation version;
+		observation_from_row(statement, &version);
+		status = visit(&version,
+			       (const char *)sqlite3_column_text(statement,
+								 change_column),
+			       (const char *)sqlite3_column_text(statement,
+								 change_column + 1),
+			       data);
+		db_observation_free(&version);
+		if (status != OLHAR_OK)
+			break;
+	}
+	if (status == OLHAR_OK && result != SQLITE_DONE)
+		status = db_fail(db, "reading the history", err);
+	sqlite3_finalize(statement);
+	return status;
+}
