@@ -91,6 +91,7 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIBOLHAR)
 	$(CC) $(LDFLAGS_ALL) -o $@ $< $(LIBOLHAR) $(PKG_LIBS)
 
 check: $(BUILD)/olhar $(TEST_BIN)
+	@sh mk/deps.sh sqlite3
 	@OLHAR_BIN=$(abspath $(BUILD)/olhar) OLHAR_SOURCE=$(CURDIR) \
 		sh tests/run.sh $(TEST_BIN)
 
