@@ -275,8 +275,14 @@ int db_check(struct db *db, void (*report)(const char *problem, void *data),
 			     report, data, &problems, err) ||
 	    folding_problems(db, "SELECT alias, folded FROM emotion_alias", "alias",
 			     report, data, &problems, err) ||
-	    history_problems(db, report, data, &problems, err))
-		return err->status;
+	    history_problems(db, report, data, &problems, err)) {
+		/* Damage that stops a check is itself what check must report. */
+		int code = sqlite3_errcode(db->handle);
+		if (code != SQLITE_CORRUPT && code != SQLITE_NOTADB)
+			return err->status;
+		problem(report, data, &problems, "damaged: %s",
+			sqlite3_errmsg(db->handle));
+	}
 	if (problems)
 		return error_set(err, OLHAR_INVALID,
 				 "%s: %d problem%s found; restore a backup ('olhar "

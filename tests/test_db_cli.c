@@ -1,0 +1,230 @@
+/*
+ * olhar db init | check | backup | stats, end to end through the binary:
+ * output, exit statuses and messages.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/base.h"
+#include "tests/harness.h"
+
+struct fixture {
+	char *dir;
+	char *db;
+};
+
+static int setup(void **state)
+{
+	struct fixture *fixture = xcalloc(1, sizeof *fixture);
+	fixture->dir = scratch_dir();
+	fixture->db = path_join(fixture->dir, "olhar.db");
+	*state = fixture;
+	return 0;
+}
+
+static int teardown(void **state)
+{
+	struct fixture *fixture = *state;
+	scratch_remove(fixture->dir);
+	free(fixture->dir);
+	free(fixture->db);
+	free(fixture);
+	return 0;
+}
+
+/* Builds "PATH: rest" for expected messages. */
+static char *with_path(const char *path, const char *rest)
+{
+	struct strbuf buf = {0};
+	strbuf_printf(&buf, "%s%s", path, rest);
+	return strbuf_take(&buf);
+}
+
+/* init creates, is idempotent, and the database checks healthy. */
+static void test_init_check_stats(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
+			 0);
+	char *expected = with_path(fixture->db,
+				   ": olhar database ready (schema version 1)\n");
+	assert_string_equal(run.out, expected);
+	assert_string_equal(run.err, "");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
+			 0);
+	assert_string_equal(run.out, expected);
+	free(expected);
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "check",
+				   NULL),
+			 0);
+	expected = with_path(fixture->db, ": healthy (0 observations, 0 deleted)\n");
+	assert_string_equal(run.out, expected);
+	free(expected);
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
+				   NULL),
+			 0);
+	assert_string_equal(run.out, "films              0\n"
+				     "scenes             0\n"
+				     "observations       0\n"
+				     "deleted            0\n"
+				     "annotators         0\n"
+				     "characters         0\n"
+				     "emotions covered   0\n"
+				     "expressions        0\n");
+	run_result_free(&run);
+	assert_int_equal(shell(NULL, "sqlite3 '%s' 'PRAGMA application_id' | grep -qx "
+				     "1330399314", fixture->db),
+			 0);
+}
+
+/* $OLHAR_DB names the database when --db is absent. */
+static void test_database_from_environment(void **state)
+{
+	struct fixture *fixture = *state;
+	char *out = NULL;
+	assert_int_equal(shell(&out, "cd '%s' && OLHAR_DB=env.db '%s' db init && "
+				     "ls", fixture->dir, olhar_binary()),
+			 0);
+	assert_non_null(strstr(out, "env.db: olhar database ready"));
+	assert_non_null(strstr(out, "\nenv.db\n"));
+	free(out);
+	assert_int_equal(shell(&out, "cd '%s' && '%s' db init && ls olhar.db",
+			       fixture->dir, olhar_binary()),
+			 0);
+	assert_non_null(strstr(out, "olhar.db: olhar database ready"));
+	free(out);
+}
+
+/* A missing database is an I/O error that creates nothing. */
+static void test_missing_database(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
+				   NULL),
+			 3);
+	char *expected = NULL;
+	struct strbuf buf = {0};
+	strbuf_printf(&buf,
+		      "olhar: %s: no such database; create it with 'olhar --db %s "
+		      "db init'\n",
+		      fixture->db, fixture->db);
+	expected = strbuf_take(&buf);
+	assert_string_equal(run.err, expected);
+	assert_string_equal(run.out, "");
+	free(expected);
+	run_result_free(&run);
+	assert_false(file_exists(fixture->db));
+}
+
+/* check exits 1 and names each problem of a damaged database. */
+static void test_check_damaged(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
+			 0);
+	run_result_free(&run);
+	assert_int_equal(shell(NULL, "sqlite3 '%s' \"UPDATE emotion SET folded = "
+				     "'x' WHERE name = 'joy'\"",
+			       fixture->db),
+			 0);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "check",
+				   NULL),
+			 1);
+	assert_string_equal(run.out, "problem: emotion 'joy': its matching key is "
+				     "'x', not 'joy'\n");
+	char *expected = with_path(fixture->db, ": 1 problem found; restore a "
+						"backup ('olhar db backup' makes "
+						"them)\n");
+	char *full = with_path("olhar: ", expected);
+	assert_string_equal(run.err, full);
+	free(expected);
+	free(full);
+	run_result_free(&run);
+}
+
+/* backup writes a healthy copy; a bad target is an I/O error. */
+static void test_backup(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
+			 0);
+	run_result_free(&run);
+	char *copy = path_join(fixture->dir, "copy.db");
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
+				   copy, NULL),
+			 0);
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", copy, "db", "check", NULL), 0);
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
+				   "/nonexistent/dir/copy.db", NULL),
+			 3);
+	assert_non_null(strstr(run.err, "/nonexistent/dir/copy.db: cannot write"));
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
+				   NULL),
+			 2);
+	assert_string_equal(run.err, "olhar: missing argument (usage: olhar db backup "
+				     "FILE)\n");
+	run_result_free(&run);
+	free(copy);
+}
+
+/* Usage errors: unknown subcommand with a suggestion, --help, options. */
+static void test_usage(void **state)
+{
+	(void)state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "db", "chek", NULL), 2);
+	assert_string_equal(run.err, "olhar: unknown command 'db chek'; did you mean "
+				     "'check'? (see 'olhar help')\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "db", NULL), 2);
+	assert_string_equal(run.err, "olhar: 'db' needs a subcommand: init check "
+				     "backup stats (see 'olhar help db')\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "db", "init", "--help", NULL), 0);
+	assert_non_null(strstr(run.out, "usage: olhar db init\n"));
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "db", "init", "--froce", NULL), 2);
+	assert_string_equal(run.err, "olhar: unknown option '--froce' (usage: olhar db "
+				     "init)\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--version", NULL), 0);
+	assert_string_equal(run.out, "olhar " OLHAR_VERSION "\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--verbose", NULL), 2);
+	assert_string_equal(run.err, "olhar: unknown option '--verbose'; the global "
+				     "options are --db PATH, --version and --help\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "help", "db", NULL), 0);
+	assert_non_null(strstr(run.out, "olhar db commands:\n"));
+	run_result_free(&run);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test_setup_teardown(test_init_check_stats, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_database_from_environment, setup,
+						teardown),
+		cmocka_unit_test_setup_teardown(test_missing_database, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_check_damaged, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_backup, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_usage, setup, teardown),
+	};
+	return cmocka_run_group_tests_name("db command line", tests, NULL, NULL);
+}
