@@ -19,6 +19,10 @@ ifeq ($(SANITIZE),1)
 BUILD    ?= build/sanitize
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 OPT      := -O1
+else ifeq ($(FUZZ),1)
+BUILD    ?= build/fuzz
+SANFLAGS := -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+OPT      := -O1
 else
 BUILD    ?= build
 SANFLAGS :=
@@ -47,10 +51,13 @@ TEST_LIB_SRC := $(filter-out $(TEST_SRC),$(wildcard tests/*.c))
 TEST_LIB_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(TEST_LIB_SRC))
 BENCH_SRC := $(wildcard bench/*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_BIN := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz-bin/%,$(FUZZ_SRC))
+FUZZ_SECONDS ?= 30
 SCHEMA   := $(sort $(wildcard schema/[0-9][0-9][0-9]_*.sql))
 LIBOLHAR := $(BUILD)/libolhar.a
 
-.PHONY: all deps demo check bench install fuzz clean
+.PHONY: all deps demo check bench install fuzz fuzz-run clean
 all: $(BUILD)/olhar
 
 # The stamp keeps the package check off every incremental build.
@@ -101,6 +108,24 @@ demo: $(BUILD)/olhar
 bench: $(BUILD)/olhar $(BENCH_BIN)
 	@sh mk/deps.sh lua5.4
 	@OLHAR_BIN=$(abspath $(BUILD)/olhar) sh bench/run.sh $(BUILD)/bench $(BUILD)/bench-work docs/performance.md
+
+# Each tests/fuzz/fuzz_NAME.c is a libFuzzer harness whose seed corpus is
+# tests/fuzz/NAME/; new inputs found go to build/fuzz/corpus/NAME.
+fuzz:
+	@$(MAKE) --no-print-directory FUZZ=1 CC=clang fuzz-run
+
+$(BUILD)/fuzz-bin/%: $(BUILD)/obj/tests/fuzz/%.o $(LIBOLHAR)
+	@mkdir -p $(@D)
+	$(CC) -fsanitize=fuzzer,address,undefined -o $@ $< $(LIBOLHAR) $(PKG_LIBS)
+
+fuzz-run: $(FUZZ_BIN)
+	@for harness in $(FUZZ_BIN); do \
+		name=$$(basename $$harness | sed 's/^fuzz_//'); \
+		mkdir -p $(BUILD)/corpus/$$name; \
+		echo "== fuzz $$name for $(FUZZ_SECONDS) s"; \
+		$$harness -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+			$(BUILD)/corpus/$$name tests/fuzz/$$name || exit 1; \
+	done
 
 install: $(BUILD)/olhar
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1

@@ -1,0 +1,176 @@
+/*
+ * base: name folding, edit distance and suggestions, UTF-8 validation,
+ * growable strings and atomic files.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "base/base.h"
+#include "tests/harness.h"
+
+/* Checks that name folds to expected. */
+static void assert_folds(const char *name, const char *expected)
+{
+	char *folded = name_fold(name);
+	assert_string_equal(folded, expected);
+	free(folded);
+}
+
+static void test_name_fold(void **state)
+{
+	(void)state;
+	assert_folds("Arrogância", "arrogancia");
+	assert_folds("ARROGANCIA", "arrogancia");
+	assert_folds("  Gostar   de ", "gostar de");
+	assert_folds("Medos_confirmados", "medos confirmados");
+	assert_folds("Ódio", "odio");
+	assert_folds("Satisfação maliciosa", "satisfacao maliciosa");
+	assert_folds("Ciúmes", "ciumes");
+	assert_folds("Æther Straße", "aether strasse");
+	/* Decomposed accents (e + U+0301) fold like precomposed ones. */
+	assert_folds("Arroga\xcc\x82ncia", "arrogancia");
+	/* Characters outside Latin-1 letters are kept as they are. */
+	assert_folds("×÷ 日本", "×÷ 日本");
+	assert_folds("", "");
+}
+
+static void test_edit_distance(void **state)
+{
+	(void)state;
+	assert_int_equal(edit_distance("shame", "shamme"), 1);
+	assert_int_equal(edit_distance("help", "hlep"), 1);
+	assert_int_equal(edit_distance("", "abc"), 3);
+	assert_int_equal(edit_distance("kitten", "sitting"), 3);
+	assert_int_equal(edit_distance("same", "same"), 0);
+}
+
+static void test_suggest(void **state)
+{
+	(void)state;
+	const char *const names[] = { "joy", "shame", "fears-confirmed", "anger" };
+	assert_string_equal(name_suggest("shamme", names, 4), "shame");
+	assert_string_equal(name_suggest("SHAME", names, 4), "shame");
+	assert_string_equal(name_suggest("angr", names, 4), "anger");
+	assert_string_equal(name_suggest("fears", names, 4), "fears-confirmed");
+	assert_null(name_suggest("xylophone", names, 4));
+	assert_null(name_suggest("zz", names, 4));
+	struct strbuf message = {0};
+	strbuf_append(&message, "unknown emotion 'shamme'");
+	suggestion_append(&message, "shamme", names, 4);
+	assert_string_equal(message.data,
+			    "unknown emotion 'shamme'; did you mean 'shame'?");
+	strbuf_free(&message);
+}
+
+static void test_utf8(void **state)
+{
+	(void)state;
+	const char *good[] = { "plain", "Arrogância", "日本語", "\xf0\x9f\x98\x80", "" };
+	for (size_t i = 0; i < sizeof good / sizeof good[0]; i++)
+		assert_true(utf8_valid(good[i], strlen(good[i])));
+	const char *bad[] = {
+		"\xff",             /* never valid */
+		"\xc3",             /* truncated */
+		"\xc0\xaf",         /* overlong '/' */
+		"\xed\xa0\x80",     /* surrogate */
+		"\xf4\x90\x80\x80", /* above U+10FFFF */
+		"a\x80z",           /* lone continuation */
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
+		assert_false(utf8_valid(bad[i], strlen(bad[i])));
+}
+
+static void test_strbuf(void **state)
+{
+	(void)state;
+	struct strbuf buf = {0};
+	for (int i = 0; i < 1000; i++)
+		strbuf_printf(&buf, "%d,", i % 10);
+	assert_int_equal(buf.length, 2000);
+	assert_memory_equal(buf.data, "0,1,2,", 6);
+	strbuf_reset(&buf);
+	assert_string_equal(buf.data, "");
+	strbuf_append_bytes(&buf, "a\0b", 3);
+	assert_int_equal(buf.length, 3);
+	char *taken = strbuf_take(&buf);
+	assert_memory_equal(taken, "a\0b", 4);
+	assert_null(buf.data);
+	free(taken);
+}
+
+/* An aborted atomic file leaves the old content; a committed one replaces
+ * it; either way no temporary file is left. */
+static void test_atomic_file(void **state)
+{
+	(void)state;
+	char *dir = scratch_dir();
+	char *path = path_join(dir, "out.txt");
+	file_write(path, "old\n");
+	struct olhar_error err = {0};
+	struct atomic_file file;
+	assert_int_equal(atomic_file_open(&file, path, &err), OLHAR_OK);
+	fputs("half", file.stream);
+	atomic_file_abort(&file);
+	char *content = file_read(path);
+	assert_string_equal(content, "old\n");
+	free(content);
+	assert_int_equal(atomic_file_open(&file, path, &err), OLHAR_OK);
+	fputs("new\n", file.stream);
+	assert_int_equal(atomic_file_commit(&file, &err), OLHAR_OK);
+	content = file_read(path);
+	assert_string_equal(content, "new\n");
+	free(content);
+	char *listing = NULL;
+	assert_int_equal(shell(&listing, "ls -A '%s'", dir), 0);
+	assert_string_equal(listing, "out.txt\n");
+	free(listing);
+	char *unwritable = path_join(dir, "missing/out.txt");
+	assert_int_equal(atomic_file_open(&file, unwritable, &err), OLHAR_IO);
+	assert_non_null(strstr(err.message, "missing/out.txt: cannot write"));
+	free(unwritable);
+	scratch_remove(dir);
+	free(path);
+	free(dir);
+}
+
+static void test_file_read_all(void **state)
+{
+	(void)state;
+	char *dir = scratch_dir();
+	char *path = path_join(dir, "in.txt");
+	file_write(path, "0123456789");
+	struct olhar_error err = {0};
+	char *content = NULL;
+	size_t length = 0;
+	assert_int_equal(file_read_all(path, 0, &content, &length, &err), OLHAR_OK);
+	assert_int_equal(length, 10);
+	free(content);
+	assert_int_equal(file_read_all(path, 5, &content, &length, &err),
+			 OLHAR_INVALID);
+	assert_non_null(strstr(err.message, "larger than the limit of 5 bytes"));
+	char *missing = path_join(dir, "nope");
+	assert_int_equal(file_read_all(missing, 0, &content, &length, &err), OLHAR_IO);
+	assert_non_null(strstr(err.message, "nope: cannot open"));
+	free(missing);
+	scratch_remove(dir);
+	free(path);
+	free(dir);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_name_fold),    cmocka_unit_test(test_edit_distance),
+		cmocka_unit_test(test_suggest),      cmocka_unit_test(test_utf8),
+		cmocka_unit_test(test_strbuf),       cmocka_unit_test(test_atomic_file),
+		cmocka_unit_test(test_file_read_all),
+	};
+	return cmocka_run_group_tests_name("base", tests, NULL, NULL);
+}
