@@ -97,7 +97,12 @@ $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIBOLHAR)
 	@mkdir -p $(@D)
 	$(CC) $(LDFLAGS_ALL) -o $@ $< $(LIBOLHAR) $(PKG_LIBS)
 
-check: $(BUILD)/olhar $(TEST_BIN)
+# The browser tests' Debian chromium and npm packages, installed when missing.
+.PHONY: browser-deps
+browser-deps:
+	@sh mk/browser-deps.sh
+
+check: $(BUILD)/olhar $(TEST_BIN) browser-deps
 	@sh mk/deps.sh sqlite3
 	@OLHAR_BIN=$(abspath $(BUILD)/olhar) OLHAR_SOURCE=$(CURDIR) \
 		sh tests/run.sh $(TEST_BIN)
