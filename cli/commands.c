@@ -10,6 +10,31 @@ extern const struct cmd_entry cmd_db_init_entry;
 extern const struct cmd_entry cmd_db_check_entry;
 extern const struct cmd_entry cmd_db_backup_entry;
 extern const struct cmd_entry cmd_db_stats_entry;
+extern const struct cmd_entry cmd_film_add_entry;
+extern const struct cmd_entry cmd_film_list_entry;
+extern const struct cmd_entry cmd_emotion_list_entry;
+extern const struct cmd_entry cmd_emotion_add_entry;
+extern const struct cmd_entry cmd_emotion_alias_entry;
+extern const struct cmd_entry cmd_annotate_add_entry;
+extern const struct cmd_entry cmd_annotate_edit_entry;
+extern const struct cmd_entry cmd_annotate_rm_entry;
+extern const struct cmd_entry cmd_annotate_restore_entry;
+extern const struct cmd_entry cmd_annotate_history_entry;
+extern const struct cmd_entry cmd_annotate_show_entry;
+extern const struct cmd_entry cmd_annotate_list_entry;
+extern const struct cmd_entry cmd_annotate_import_entry;
+extern const struct cmd_entry cmd_annotate_export_entry;
+extern const struct cmd_entry cmd_annotate_form_entry;
+extern const struct cmd_entry cmd_gdl_check_entry;
+extern const struct cmd_entry cmd_gdl_fmt_entry;
+extern const struct cmd_entry cmd_gdl_show_entry;
+extern const struct cmd_entry cmd_gdl_import_entry;
+extern const struct cmd_entry cmd_gdl_export_entry;
+extern const struct cmd_entry cmd_compile_entry;
+extern const struct cmd_entry cmd_coverage_entry;
+extern const struct cmd_entry cmd_agreement_entry;
+extern const struct cmd_entry cmd_plot_entry;
+extern const struct cmd_entry cmd_preview_entry;
 
 const struct cmd_entry *const cli_commands[] = {
 	&cmd_help_entry,
@@ -18,5 +43,30 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_db_check_entry,
 	&cmd_db_backup_entry,
 	&cmd_db_stats_entry,
+	&cmd_film_add_entry,
+	&cmd_film_list_entry,
+	&cmd_emotion_list_entry,
+	&cmd_emotion_add_entry,
+	&cmd_emotion_alias_entry,
+	&cmd_annotate_add_entry,
+	&cmd_annotate_edit_entry,
+	&cmd_annotate_rm_entry,
+	&cmd_annotate_restore_entry,
+	&cmd_annotate_history_entry,
+	&cmd_annotate_show_entry,
+	&cmd_annotate_list_entry,
+	&cmd_annotate_import_entry,
+	&cmd_annotate_export_entry,
+	&cmd_annotate_form_entry,
+	&cmd_gdl_check_entry,
+	&cmd_gdl_fmt_entry,
+	&cmd_gdl_show_entry,
+	&cmd_gdl_import_entry,
+	&cmd_gdl_export_entry,
+	&cmd_compile_entry,
+	&cmd_coverage_entry,
+	&cmd_agreement_entry,
+	&cmd_plot_entry,
+	&cmd_preview_entry,
 	NULL,
 };

@@ -231,4 +231,37 @@ const char *gdl_direction_name(enum gdl_direction direction);
 void gdl_behaviour_defaults(enum gdl_behaviour_kind kind,
 			    struct gdl_behaviour *behaviour);
 
+/* The lookTo form of a direction ("lup", "rdown", ...), which the emitter
+ * writes; and the lookup of a direction by either form ("lup" or
+ * "up-left"): returns false when name is neither. */
+const char *gdl_look_direction_name(enum gdl_direction direction);
+bool gdl_direction_from_name(const char *name, enum gdl_direction *direction);
+
+/* "an expression", "a storyboard" or "a face profile", for messages. */
+const char *gdl_document_kind_name(enum gdl_document_kind kind);
+
+/*
+ * The canonical text of a GDL source, as `gdl fmt` prints it: the file's
+ * leading comment (its first lines, when they are "--" comments) kept,
+ * then gdl_emit of the loaded document, appended to out. Fails as gdl_load
+ * does, leaving out as it was.
+ */
+int gdl_format(const char *name, const char *text, size_t length,
+	       unsigned expected, struct strbuf *out,
+	       struct gdl_problems *problems, struct olhar_error *err);
+
+/* The text of the leading "--" comment lines of a source, one line per
+ * line without the "--" and one space; NULL when there is none. The caller
+ * frees it. */
+char *gdl_leading_comment(const char *text, size_t length);
+
+/*
+ * Writes number the canonical way into out: the fewest significant digits
+ * (1 to 17) that read back to the same double, in fixed notation when its
+ * decimal exponent is in -7..15 (0.00001, 3000), else with one (1e+21);
+ * with as_float, a number that would read as an integer gets ".0" (1.0,
+ * 3000.0), as GDL writes intensities, degrees and FAP values.
+ */
+void gdl_format_number(double number, bool as_float, char out[40]);
+
 #endif

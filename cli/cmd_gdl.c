@@ -1,0 +1,533 @@
+/*
+ * olhar gdl check | fmt | import | show | export: the Gaze Description
+ * Language as files, and the behavioural database's expressions as GDL.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli/cli.h"
+#include "db/db.h"
+#include "gdl/gdl.h"
+
+/* Prints every problem of a file on stderr, one a line. */
+static void print_problems(const struct gdl_problems *problems)
+{
+	for (size_t i = 0; i < problems->count; i++)
+		fprintf(stderr, "%s\n", problems->messages[i]);
+}
+
+/* Reads the command's options when it takes none but --help. Returns
+ * OLHAR_OK to go on, or -1 when the command must return err->status. */
+static int no_options(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = { { 0, 0, 0, 0 } };
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		;
+	return got < 0 ? -1 : OLHAR_OK;
+}
+
+/* The word for a document kind in `gdl check`'s report. */
+static const char *kind_word(enum gdl_document_kind kind)
+{
+	switch (kind) {
+	case GDL_DOCUMENT_EXPRESSION:
+		return "expression";
+	case GDL_DOCUMENT_STORYBOARD:
+		return "storyboard";
+	case GDL_DOCUMENT_FACE:
+		return "face profile";
+	}
+	return "document";
+}
+
+/* ---- gdl check ---- */
+
+/* Checks one file: prints "FILE: ok (kind)" on stdout or its problems on
+ * stderr. Returns the file's status. */
+static int check_one(const char *path)
+{
+	struct gdl_document document;
+	struct gdl_problems problems;
+	struct olhar_error file_err = { OLHAR_OK, "" };
+	int status = gdl_load_file(path, 0, &document, &problems, &file_err);
+	if (status == OLHAR_OK) {
+		printf("%s: ok (%s)\n", path, kind_word(document.kind));
+		gdl_document_free(&document);
+	} else if (problems.count > 0) {
+		print_problems(&problems);
+	} else {
+		fprintf(stderr, "%s\n", file_err.message);
+	}
+	gdl_problems_free(&problems);
+	return status;
+}
+
+static int gdl_check_exec(struct cli_context *context, struct olhar_error *err)
+{
+	if (no_options(context, err) < 0)
+		return err->status;
+	if (cli_require_operands(context, 1, -1, err))
+		return err->status;
+	int count = cli_operand_count(context);
+	char **paths = cli_operands(context);
+	int worst = OLHAR_OK, failed = 0;
+	for (int i = 0; i < count; i++) {
+		int status = check_one(paths[i]);
+		if (status != OLHAR_OK) {
+			failed++;
+			if (status > worst)
+				worst = status;
+		}
+	}
+	if (failed == 0)
+		return OLHAR_OK;
+	return error_set(err, worst, "gdl check: %d of %d file%s failed", failed,
+			 count, count == 1 ? "" : "s");
+}
+
+const struct cmd_entry cmd_gdl_check_entry = {
+	"gdl", "check", "gdl check FILE...",
+	"check GDL files: expressions, storyboards, face profiles",
+	"Loads each FILE in olhar's sandbox and validates it. A valid file is\n"
+	"reported on standard output as 'FILE: ok (expression)'; every problem\n"
+	"of every file goes to standard error, one a line, as\n"
+	"'FILE:LINE: message' or 'FILE: Key.path: message'. '-' reads standard\n"
+	"input. Exit status 1 when any file is invalid, 3 when one cannot be\n"
+	"read. docs/gdl.md is the language reference.\n",
+	gdl_check_exec,
+};
+
+/* ---- gdl fmt ---- */
+
+/*
+ * Formats one file. With in_place, rewrites it (atomically, only when
+ * valid and not already canonical); else prints the canonical text.
+ */
+static int format_one(const char *path, bool in_place,
+		      struct olhar_error *err)
+{
+	char *text = NULL;
+	size_t length = 0;
+	int status = file_read_all(path, GDL_FILE_LIMIT, &text, &length, err);
+	if (status != OLHAR_OK)
+		return status;
+	struct strbuf canonical = {0};
+	struct gdl_problems problems;
+	status = gdl_format(path, text, length, 0, &canonical, &problems, err);
+	if (status != OLHAR_OK) {
+		print_problems(&problems);
+		gdl_problems_free(&problems);
+		error_set(err, status, "%s: not formatted: the file is invalid",
+			  path);
+	} else if (!in_place) {
+		fputs(canonical.data, stdout);
+	} else if (canonical.length != length ||
+		   memcmp(canonical.data, text, length) != 0) {
+		struct atomic_file file;
+		status = atomic_file_open(&file, path, err);
+		if (status == OLHAR_OK) {
+			fputs(canonical.data, file.stream);
+			status = atomic_file_commit(&file, err);
+		}
+	}
+	strbuf_free(&canonical);
+	free(text);
+	return status;
+}
+
+static int gdl_fmt_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "in-place", no_argument, NULL, 'i' },
+		{ 0, 0, 0, 0 },
+	};
+	bool in_place = false;
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		if (option == 'i')
+			in_place = true;
+	if (got < 0)
+		return err->status;
+	if (cli_require_operands(context, 1, in_place ? -1 : 1, err))
+		return err->status;
+	int count = cli_operand_count(context);
+	char **paths = cli_operands(context);
+	for (int i = 0; in_place && i < count; i++)
+		if (strcmp(paths[i], "-") == 0)
+			return error_set(err, OLHAR_USAGE,
+					 "--in-place cannot rewrite standard "
+					 "input (usage: olhar %s)",
+					 context->entry->usage);
+	int worst = OLHAR_OK;
+	struct olhar_error file_err;
+	for (int i = 0; i < count; i++) {
+		error_clear(&file_err);
+		int status = format_one(paths[i], in_place, &file_err);
+		if (status == OLHAR_OK)
+			continue;
+		if (count > 1)
+			fprintf(stderr, "olhar: %s\n", file_err.message);
+		if (status > worst) {
+			worst = status;
+			*err = file_err;
+		}
+	}
+	if (worst != OLHAR_OK && count > 1)
+		return error_set(err, worst, "gdl fmt: some files were not "
+				 "formatted");
+	return worst;
+}
+
+const struct cmd_entry cmd_gdl_fmt_entry = {
+	"gdl", "fmt", "gdl fmt FILE [--in-place]",
+	"print a GDL file in canonical form, or rewrite it",
+	"Prints FILE's canonical text on standard output: the style of\n"
+	"docs/gdl.md, keys in a fixed order, every behaviour parameter written\n"
+	"out, numbers with the fewest digits that read back exactly. The file's\n"
+	"leading '--' comment lines are kept; other comments are not. fmt is\n"
+	"idempotent. An invalid file is reported as 'gdl check' does and\n"
+	"nothing is printed.\n\n"
+	"  --in-place   rewrite FILE (several may be given) instead, atomically\n"
+	"               and only when it is valid\n",
+	gdl_fmt_exec,
+};
+
+/* ---- gdl import ---- */
+
+/* The affective state a file is named after: its base name without a
+ * ".gdl" ending (a new string the caller frees). */
+static char *name_from_path(const char *path)
+{
+	const char *slash = strrchr(path, '/');
+	const char *base = slash ? slash + 1 : path;
+	size_t length = strlen(base);
+	if (length > 4 && strcmp(base + length - 4, ".gdl") == 0)
+		length -= 4;
+	char *name = xmalloc(length + 1);
+	memcpy(name, base, length);
+	name[length] = '\0';
+	return name;
+}
+
+/* Stores text as the authored expression of name (resolved through the
+ * vocabulary) in the database at database_path. *canonical gets the
+ * state's canonical name (caller frees). */
+static int store_authored(const char *database_path, const char *name,
+			  const char *text, char **canonical,
+			  struct olhar_error *err)
+{
+	struct db *db = NULL;
+	int status = db_open(database_path, false, false, &db, err);
+	if (status != OLHAR_OK)
+		return status;
+	status = db_emotion_resolve(db, name, canonical, err);
+	if (status == OLHAR_OK) {
+		struct db_expression expression = { 0 };
+		expression.name = *canonical;
+		expression.source = DB_SOURCE_AUTHORED;
+		expression.gdl = (char *)text;
+		status = db_expression_put(db, &expression, err);
+	}
+	db_close(db);
+	return status;
+}
+
+static int gdl_import_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "as", required_argument, NULL, 'a' },
+		{ 0, 0, 0, 0 },
+	};
+	const char *as_name = NULL;
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		if (option == 'a')
+			as_name = optarg;
+	if (got < 0)
+		return err->status;
+	if (cli_require_operands(context, 1, 1, err))
+		return err->status;
+	const char *path = cli_operands(context)[0];
+	if (strcmp(path, "-") == 0 && as_name == NULL)
+		return error_set(err, OLHAR_USAGE,
+				 "importing standard input needs --as NAME "
+				 "(usage: olhar %s)",
+				 context->entry->usage);
+	char *text = NULL;
+	size_t length = 0;
+	int status = file_read_all(path, GDL_FILE_LIMIT, &text, &length, err);
+	if (status != OLHAR_OK)
+		return status;
+	struct strbuf canonical = {0};
+	struct gdl_problems problems;
+	status = gdl_format(path, text, length, 1u << GDL_DOCUMENT_EXPRESSION,
+			    &canonical, &problems, err);
+	free(text);
+	if (status != OLHAR_OK) {
+		print_problems(&problems);
+		gdl_problems_free(&problems);
+		strbuf_free(&canonical);
+		return error_set(err, status,
+				 "%s: not imported: the file is invalid; the "
+				 "database was not changed",
+				 path);
+	}
+	char *name = as_name ? xstrdup(as_name) : name_from_path(path);
+	char *state = NULL;
+	status = store_authored(context->database_path, name, canonical.data,
+				&state, err);
+	if (status == OLHAR_OK)
+		printf("%s: imported as the authored expression of '%s'\n", path,
+		       state);
+	free(state);
+	free(name);
+	strbuf_free(&canonical);
+	return status;
+}
+
+const struct cmd_entry cmd_gdl_import_entry = {
+	"gdl", "import", "gdl import FILE [--as NAME]",
+	"store a hand-authored expression in the behavioural database",
+	"Validates FILE (an expression, Animation = {...}) and stores its\n"
+	"canonical text (as 'gdl fmt' prints it) as the authored expression of\n"
+	"the affective state it is named after: its base name without '.gdl'\n"
+	"(anger.gdl is anger), or NAME. The name may be an alias or differ in\n"
+	"case and accents ('Raiva' is anger); it must be a known state (see\n"
+	"'olhar emotion list'). An authored expression replaces the state's\n"
+	"previous authored one; 'olhar compile' never overwrites it. An invalid\n"
+	"file changes nothing.\n\n"
+	"  --as NAME    the affective state to store it for\n",
+	gdl_import_exec,
+};
+
+/* ---- gdl show ---- */
+
+/* Parses --source's value. */
+static int parse_source(const char *text, int *source, struct olhar_error *err)
+{
+	if (strcmp(text, "authored") == 0)
+		*source = DB_SOURCE_AUTHORED;
+	else if (strcmp(text, "compiled") == 0)
+		*source = DB_SOURCE_COMPILED;
+	else
+		return error_set(err, OLHAR_USAGE,
+				 "--source: '%s' is not a source; allowed: "
+				 "authored, compiled",
+				 text);
+	return OLHAR_OK;
+}
+
+/* Reads the expression of the resolved state from source, or authored
+ * then compiled when source < 0. */
+static int find_expression(struct db *db, const char *state, int source,
+			   struct db_expression *expression, bool *found,
+			   struct olhar_error *err)
+{
+	int first = source < 0 ? DB_SOURCE_AUTHORED : source;
+	int status = db_expression_get(db, state, first, expression, found, err);
+	if (status == OLHAR_OK && !*found && source < 0)
+		status = db_expression_get(db, state, DB_SOURCE_COMPILED,
+					   expression, found, err);
+	return status;
+}
+
+static int gdl_show_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "source", required_argument, NULL, 's' },
+		{ 0, 0, 0, 0 },
+	};
+	int source = -1;
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		if (option == 's' && parse_source(optarg, &source, err))
+			return err->status;
+	if (got < 0)
+		return err->status;
+	if (cli_require_operands(context, 1, 1, err))
+		return err->status;
+	const char *name = cli_operands(context)[0];
+	struct db *db = NULL;
+	int status = db_open(context->database_path, false, true, &db, err);
+	if (status != OLHAR_OK)
+		return status;
+	char *state = NULL;
+	status = db_emotion_resolve(db, name, &state, err);
+	struct db_expression expression = { 0 };
+	bool found = false;
+	if (status == OLHAR_OK)
+		status = find_expression(db, state, source, &expression, &found,
+					 err);
+	if (status == OLHAR_OK && !found)
+		status = error_set(err, OLHAR_INVALID,
+				   "'%s' has no %s expression in %s; import one "
+				   "with 'olhar gdl import FILE' or compile "
+				   "observations with 'olhar compile'",
+				   state,
+				   source == DB_SOURCE_AUTHORED   ? "authored"
+				   : source == DB_SOURCE_COMPILED ? "compiled"
+								  : "authored or compiled",
+				   context->database_path);
+	if (status == OLHAR_OK) {
+		fputs(expression.gdl, stdout);
+		size_t length = strlen(expression.gdl);
+		if (length == 0 || expression.gdl[length - 1] != '\n')
+			putchar('\n');
+	}
+	db_expression_free(&expression);
+	free(state);
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_gdl_show_entry = {
+	"gdl", "show", "gdl show NAME [--source authored|compiled]",
+	"print an affective state's expression from the database",
+	"Prints the GDL text of NAME's expression (a state's name or alias):\n"
+	"the authored one when there is one, else the compiled one.\n\n"
+	"  --source S   only the authored or only the compiled expression\n",
+	gdl_show_exec,
+};
+
+/* ---- gdl export ---- */
+
+/* One expression chosen for export. */
+struct export_item {
+	char *name;
+	int source;
+	char *gdl;
+};
+
+/* What export collects: one item per state, authored winning. */
+struct export_list {
+	size_t count;
+	struct export_item *items;
+};
+
+/* db_expression_each visitor: keeps each state's authored expression
+ * over its compiled one. */
+static int collect_expression(const struct db_expression *expression,
+			      void *data)
+{
+	struct export_list *list = data;
+	for (size_t i = 0; i < list->count; i++) {
+		struct export_item *item = &list->items[i];
+		if (strcmp(item->name, expression->name) != 0)
+			continue;
+		if (expression->source == DB_SOURCE_AUTHORED) {
+			free(item->gdl);
+			item->gdl = xstrdup(expression->gdl);
+			item->source = DB_SOURCE_AUTHORED;
+		}
+		return OLHAR_OK;
+	}
+	list->items = xrealloc(list->items,
+			       (list->count + 1) * sizeof *list->items);
+	list->items[list->count++] = (struct export_item){
+		xstrdup(expression->name), (int)expression->source,
+		xstrdup(expression->gdl)
+	};
+	return OLHAR_OK;
+}
+
+/* Frees the collected items. */
+static void export_list_free(struct export_list *list)
+{
+	for (size_t i = 0; i < list->count; i++) {
+		free(list->items[i].name);
+		free(list->items[i].gdl);
+	}
+	free(list->items);
+}
+
+/* Creates dir when it does not exist yet. */
+static int ensure_directory(const char *dir, struct olhar_error *err)
+{
+	struct stat info;
+	if (stat(dir, &info) == 0) {
+		if (S_ISDIR(info.st_mode))
+			return OLHAR_OK;
+		return error_set(err, OLHAR_IO, "--out-dir %s: not a directory",
+				 dir);
+	}
+	if (mkdir(dir, 0777) != 0)
+		return error_set(err, OLHAR_IO, "--out-dir %s: cannot create: %s",
+				 dir, strerror(errno));
+	return OLHAR_OK;
+}
+
+/* Writes one item as DIR/NAME.gdl, atomically. */
+static int export_one(const char *dir, const struct export_item *item,
+		      struct olhar_error *err)
+{
+	if (strchr(item->name, '/') != NULL || item->name[0] == '.')
+		return error_set(err, OLHAR_INVALID,
+				 "the state '%s' cannot be a file name",
+				 item->name);
+	struct strbuf path = {0};
+	strbuf_printf(&path, "%s/%s.gdl", dir, item->name);
+	struct atomic_file file;
+	int status = atomic_file_open(&file, path.data, err);
+	if (status == OLHAR_OK) {
+		fputs(item->gdl, file.stream);
+		size_t length = strlen(item->gdl);
+		if (length == 0 || item->gdl[length - 1] != '\n')
+			fputc('\n', file.stream);
+		status = atomic_file_commit(&file, err);
+	}
+	if (status == OLHAR_OK)
+		printf("%s\n", path.data);
+	strbuf_free(&path);
+	return status;
+}
+
+static int gdl_export_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "out-dir", required_argument, NULL, 'o' },
+		{ 0, 0, 0, 0 },
+	};
+	const char *dir = NULL;
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		if (option == 'o')
+			dir = optarg;
+	if (got < 0)
+		return err->status;
+	if (cli_require_operands(context, 0, 0, err))
+		return err->status;
+	if (dir == NULL)
+		return error_set(err, OLHAR_USAGE,
+				 "--out-dir DIR is required (usage: olhar %s)",
+				 context->entry->usage);
+	struct db *db = NULL;
+	int status = db_open(context->database_path, false, true, &db, err);
+	if (status != OLHAR_OK)
+		return status;
+	struct export_list list = { 0, NULL };
+	status = db_expression_each(db, collect_expression, &list, err);
+	db_close(db);
+	if (status == OLHAR_OK && list.count > 0)
+		status = ensure_directory(dir, err);
+	for (size_t i = 0; status == OLHAR_OK && i < list.count; i++)
+		status = export_one(dir, &list.items[i], err);
+	if (status == OLHAR_OK && list.count == 0)
+		fprintf(stderr, "gdl export: %s holds no expressions; nothing "
+			"was written\n", context->database_path);
+	export_list_free(&list);
+	return status;
+}
+
+const struct cmd_entry cmd_gdl_export_entry = {
+	"gdl", "export", "gdl export --out-dir DIR",
+	"write every expression of the database as DIR/NAME.gdl",
+	"Writes each affective state's expression to DIR/NAME.gdl (DIR is\n"
+	"created when missing), the authored one when a state has both, each\n"
+	"file written atomically. Prints the paths written.\n\n"
+	"  --out-dir DIR   where to write\n",
+	gdl_export_exec,
+};
