@@ -1,0 +1,335 @@
+/*
+ * annotate: what researchers log about film scenes (DESIGN.md §4-§5).
+ *
+ * This module turns text into observations and observations into text:
+ * timecodes, the KEY=VALUE words of `olhar annotate add|edit`, the columns
+ * of CSV and JSON files, streaming import and export, the tables of
+ * `annotate list`, and the interactive form of `annotate form`. It checks
+ * every value against the vocabulary of db/db.h before the database sees
+ * it, so errors name where, what was found and what is allowed.
+ *
+ * Functions return an enum olhar_status and fill a struct olhar_error;
+ * they never print errors. Functions that write text write to the stream
+ * they are given.
+ */
+#ifndef OLHAR_ANNOTATE_H
+#define OLHAR_ANNOTATE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "base/base.h"
+#include "db/db.h"
+
+/* ---- timecodes ---- */
+
+/* Room for any formatted timecode, with its terminating NUL. */
+#define ANNOTATE_TIMECODE_SIZE 32
+
+/* The forms a timecode may take, for messages. */
+#define ANNOTATE_TIMECODE_FORMS \
+	"HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or HH:MM:SS:FF"
+
+/*
+ * Parses a timecode in one of the four forms of DESIGN.md §5 into
+ * milliseconds: HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and HH:MM:SS:FF, where
+ * FF counts frames at fps (0 <= FF < fps). Hours have 1 to 4 digits,
+ * minutes, seconds and frames 1 or 2, milliseconds 1 to 3 (".5" is 500 ms).
+ * Surrounding spaces are ignored. Anything else, such as "00:04:",
+ * "1:2:3:4:5" or "-00:00:01", fails with OLHAR_INVALID and a message that
+ * says what is wrong and which forms are allowed (without saying where:
+ * the caller prefixes that).
+ */
+int annotate_timecode_parse(const char *text, double fps, int64_t *ms,
+			    struct olhar_error *err);
+
+/* Writes ms as HH:MM:SS.mmm into text (hours grow past two digits when
+ * needed). */
+void annotate_timecode_format(int64_t ms, char text[ANNOTATE_TIMECODE_SIZE]);
+
+/* The index of the frame nearest to ms at fps (frames counted from 0). */
+int64_t annotate_frame_index(int64_t ms, double fps);
+
+/* ---- columns: the names of CSV/JSON fields and of KEY=VALUE words ---- */
+
+/*
+ * Every column of an exported file, in export order. The 19 vocabulary
+ * keys follow ANNOTATE_COLUMN_KEYS in enum db_key order, so
+ * ANNOTATE_COLUMN_KEYS + key is the column of key.
+ */
+enum annotate_column {
+	ANNOTATE_COLUMN_ID,
+	ANNOTATE_COLUMN_UUID,
+	ANNOTATE_COLUMN_FILM,
+	ANNOTATE_COLUMN_CHARACTER,
+	ANNOTATE_COLUMN_START,
+	ANNOTATE_COLUMN_END,
+	ANNOTATE_COLUMN_START_FRAME,
+	ANNOTATE_COLUMN_END_FRAME,
+	ANNOTATE_COLUMN_ANNOTATOR,
+	ANNOTATE_COLUMN_EMOTION,
+	ANNOTATE_COLUMN_ROLE,
+	ANNOTATE_COLUMN_INTENSITY,
+	ANNOTATE_COLUMN_KEYS,
+	ANNOTATE_COLUMN_NOTES = ANNOTATE_COLUMN_KEYS + DB_KEY_COUNT,
+	ANNOTATE_COLUMN_COUNT
+};
+
+/* The column's name as files write it ("film", "brows.inner.l"). */
+const char *annotate_column_name(enum annotate_column column);
+
+/*
+ * Finds a column by name, case-insensitively; a key may also be written
+ * with underscores, as its database column ("brows_inner_l"). Fails
+ * (OLHAR_INVALID) with "unknown column 'X'; did you mean 'Y'?".
+ */
+int annotate_column_find(const char *name, enum annotate_column *column,
+			 struct olhar_error *err);
+
+/* True for the columns KEY=VALUE may set: all but id, uuid, start_frame
+ * and end_frame. */
+bool annotate_column_is_settable(enum annotate_column column);
+
+/*
+ * The text values of one observation by column, as a file or the command
+ * line gives them. NULL means "not given"; "" means "empty" (the neutral
+ * value, no intensity, no character...). The strings belong to whoever
+ * filled the struct and must outlive its use.
+ */
+struct annotate_fields {
+	const char *values[ANNOTATE_COLUMN_COUNT];
+};
+
+/*
+ * Applies one KEY=VALUE word to fields: KEY is a settable column or a key
+ * without its side ("brows.inner", "lids.upper"), which sets both sides.
+ * The value points into word. Fails (OLHAR_INVALID) naming the word, with
+ * a suggestion for a misspelt key.
+ */
+int annotate_assignment_apply(struct annotate_fields *fields, const char *word,
+			      struct olhar_error *err);
+
+/* ---- values ---- */
+
+/*
+ * Matches text against key's values (case-insensitively, surrounding
+ * spaces ignored; "" is the neutral value, index 0). Fails (OLHAR_INVALID)
+ * with "unknown value 'upleft'; did you mean 'up-left'? (allowed: default,
+ * left, ...)" (the caller names the key).
+ */
+int annotate_key_value_parse(enum db_key key, const char *text, int *value,
+			     struct olhar_error *err);
+
+/* The same for a role (db_roles; "" is "unknown"). */
+int annotate_role_parse(const char *text, int *role, struct olhar_error *err);
+
+/* Parses an intensity: "" is none (*has false), else a number in [0, 1]. */
+int annotate_intensity_parse(const char *text, bool *has, double *value,
+			     struct olhar_error *err);
+
+/* Writes a number with the fewest digits that read back exactly. */
+void annotate_number_format(double value, char text[ANNOTATE_TIMECODE_SIZE]);
+
+/* ---- building observations ---- */
+
+/*
+ * Looks films and emotions up in the database for many observations,
+ * remembering the answers (a bounded cache) so an import of a million
+ * rows asks the database once per film and emotion name. With
+ * create_film, an unknown film is accepted (db_observation_insert creates
+ * it at 24 fps). Free with annotate_lookup_free.
+ */
+struct annotate_lookup;
+struct annotate_lookup *annotate_lookup_new(struct db *db, bool create_film);
+void annotate_lookup_free(struct annotate_lookup *lookup);
+
+/* Makes observation neutral and empty: every key neutral, role unknown,
+ * no intensity, empty strings (owned by it; free with
+ * db_observation_free). */
+void annotate_observation_init(struct db_observation *observation);
+
+/* Called for each problem of a record: the column it is in and the
+ * message (without the column). */
+typedef void annotate_problem_fn(enum annotate_column column,
+				 const char *message, void *data);
+
+/*
+ * Sets the fields given (non-NULL) on observation, checking each: the film
+ * exists (its title and fps are copied), timecodes (FF at the film's fps),
+ * end >= start, the emotion resolves, role, intensity and keys are in the
+ * vocabulary, names hold no control characters, text is UTF-8, a uuid is
+ * well formed. Each problem is passed to problem and the observation may be
+ * partly changed; returns OLHAR_INVALID when there was any, OLHAR_IO (err
+ * set) when the database failed, else OLHAR_OK.
+ */
+int annotate_fields_apply(struct annotate_lookup *lookup,
+			  const struct annotate_fields *fields,
+			  struct db_observation *observation,
+			  annotate_problem_fn *problem, void *data,
+			  struct olhar_error *err);
+
+/* True when a and b hold the same values in every column a user sets
+ * (film, character, times, annotator, emotion, role, intensity, keys,
+ * notes). */
+bool annotate_observation_same(const struct db_observation *a,
+			       const struct db_observation *b);
+
+/* Reports each required column (film, start, end, emotion) that is
+ * missing or empty in fields; returns how many were. */
+int annotate_fields_require(const struct annotate_fields *fields,
+			    annotate_problem_fn *problem, void *data);
+
+/* ---- reading files ---- */
+
+enum annotate_format { ANNOTATE_FORMAT_CSV, ANNOTATE_FORMAT_JSON };
+
+/* Finds a format by name ("csv", "json"); usage error naming option. */
+int annotate_format_parse(const char *option, const char *text,
+			  enum annotate_format *format,
+			  struct olhar_error *err);
+
+/*
+ * One record of a CSV or JSON file, valid during the visit only. line is
+ * the physical line it starts on (CSV: its first field; JSON: its '{'),
+ * item its number among the records (1 for the first after the header).
+ * problems are the record's own faults the reader found ("row has 3
+ * fields; the header has 5", "notes: not valid UTF-8"), one per line.
+ */
+struct annotate_record {
+	uint64_t line;
+	uint64_t item;
+	struct annotate_fields fields;
+	size_t problem_count;
+	char **problems;
+};
+
+/* Called for each record; a non-zero return stops the reading and is
+ * returned by the reader. */
+typedef int annotate_record_fn(const struct annotate_record *record,
+			       void *data);
+
+/*
+ * Reads CSV (RFC 4180: a BOM, CRLF or LF, quoted commas, quotes and line
+ * breaks) from stream one record at a time, in memory that does not grow
+ * with the file. The first record is the header: names in any order, each
+ * a column, film, start, end and emotion required. A bad header or
+ * malformed CSV fails (OLHAR_INVALID, "NAME:LINE: ..."); a record's own
+ * faults go in its problems. name is the file name for messages.
+ */
+int annotate_csv_read(FILE *stream, const char *name, annotate_record_fn *visit,
+		      void *data, struct olhar_error *err);
+
+/*
+ * Reads a JSON array of objects whose names are the columns from stream,
+ * one object at a time (memory bounded by the largest object). Values are
+ * strings, numbers (for intensity, id and the frames) or null (not given).
+ * A file that is not such an array fails (OLHAR_INVALID,
+ * "NAME:LINE: ..."); a malformed or unknown member is a problem of its
+ * record.
+ */
+int annotate_json_read(FILE *stream, const char *name,
+		       annotate_record_fn *visit, void *data,
+		       struct olhar_error *err);
+
+/* ---- import and export ---- */
+
+struct annotate_import_options {
+	enum annotate_format format;
+	bool skip_invalid;   /* import the good rows, report the others */
+	bool create_film;    /* accept films the database does not have */
+	/* Each problem of a bad row, as "NAME:LINE: column: message". */
+	void (*reject)(const char *message, void *data);
+	/* Called every few thousand rows with the count so far; may be NULL. */
+	void (*progress)(uint64_t rows, void *data);
+	void *data;
+};
+
+struct annotate_import_result {
+	uint64_t rows;       /* records read */
+	uint64_t imported;   /* observations added */
+	uint64_t rejected;   /* bad rows */
+};
+
+/*
+ * Imports path ("-" is stdin) in one transaction. Every bad row is passed
+ * to options->reject. Without skip_invalid one bad row means nothing is
+ * imported and the result is OLHAR_INVALID; with it, the good rows are
+ * committed and the result is OLHAR_OK. A uuid that the database (or an
+ * earlier row) already has is a bad row: an import never overwrites.
+ */
+int annotate_import(struct db *db, const char *path,
+		    const struct annotate_import_options *options,
+		    struct annotate_import_result *result,
+		    struct olhar_error *err);
+
+/*
+ * Writes the observations filter selects as CSV (a header, then one row
+ * each) or JSON (an array, one object a line): id, uuid, every column and
+ * start_frame/end_frame. Importing it into another database reproduces the
+ * observations, uuids included.
+ */
+int annotate_export(struct db *db, const struct db_observation_filter *filter,
+		    enum annotate_format format, FILE *stream,
+		    struct olhar_error *err);
+
+/* Writes the observations filter selects as an aligned table: id, film,
+ * start, end, character, annotator, emotion and the non-neutral values. */
+int annotate_list_table(struct db *db,
+			const struct db_observation_filter *filter,
+			FILE *stream, struct olhar_error *err);
+
+/* Writes every field of observation, one "name: value" line each. */
+void annotate_show(const struct db_observation *observation, FILE *stream);
+
+/* Writes the history of observation id: each earlier version with what
+ * changed, then the current one. */
+int annotate_history(struct db *db, int64_t id, FILE *stream,
+		     struct olhar_error *err);
+
+/* ---- aligned tables ---- */
+
+/*
+ * A table printed with aligned columns in two passes, so rows need not be
+ * kept: annotate_table_measure every row, then annotate_table_print_header
+ * and annotate_table_print_row every row again. Widths count UTF-8
+ * characters.
+ */
+struct annotate_table {
+	size_t columns;
+	const char *const *headers;
+	size_t *widths;
+};
+void annotate_table_init(struct annotate_table *table, size_t columns,
+			 const char *const *headers);
+void annotate_table_measure(struct annotate_table *table,
+			    const char *const *cells);
+void annotate_table_print_header(const struct annotate_table *table,
+				 FILE *stream);
+void annotate_table_print_row(const struct annotate_table *table,
+			      const char *const *cells, FILE *stream);
+void annotate_table_free(struct annotate_table *table);
+
+/* ---- the interactive form ---- */
+
+struct annotate_form_options {
+	const char *film;       /* the first scene's film, or NULL to ask */
+	const char *annotator;  /* who logs, or NULL to ask once */
+};
+
+/*
+ * Runs the form of `annotate form`: reads answers a line at a time from in
+ * and writes questions to out. It asks for the scene (film, start, end,
+ * character, role), then the annotator once, then for each observation the
+ * emotion, intensity, each key (a number or a prefix picks a value, Enter
+ * keeps the neutral one) and notes; re-asks a bad answer with the reason;
+ * shows the observation and saves it when confirmed; then offers another
+ * observation of the same scene, a new scene, or quitting. The end of the
+ * input ends the form, saving nothing half-entered. *saved counts the
+ * observations saved. Fails only when the database does (OLHAR_IO).
+ */
+int annotate_form_run(struct db *db, FILE *in, FILE *out,
+		      const struct annotate_form_options *options,
+		      int *saved, struct olhar_error *err);
+
+#endif

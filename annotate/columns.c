@@ -1,0 +1,252 @@
+/*
+ * Column names, KEY=VALUE words and the matching of values against the
+ * vocabulary (DESIGN.md §5), with suggestions for misspellings.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "annotate/annotate.h"
+
+/* Names of the columns that are not vocabulary keys, by column. */
+static const char *const plain_column_names[ANNOTATE_COLUMN_KEYS] = {
+	"id",	     "uuid",	     "film",	  "character",
+	"start",     "end",	     "start_frame", "end_frame",
+	"annotator", "emotion",	     "role",	  "intensity",
+};
+
+/* Keys written without their side set both sides (brows.inner=up). */
+static const char *const sideless_keys[] = {
+	"brows.inner", "brows.medial", "brows.outer", "lids.upper", "lids.lower",
+};
+#define SIDELESS_KEY_COUNT (sizeof sideless_keys / sizeof sideless_keys[0])
+
+const char *annotate_column_name(enum annotate_column column)
+{
+	if (column < ANNOTATE_COLUMN_KEYS)
+		return plain_column_names[column];
+	if (column == ANNOTATE_COLUMN_NOTES)
+		return "notes";
+	return db_key_info((enum db_key)(column - ANNOTATE_COLUMN_KEYS))->name;
+}
+
+bool annotate_column_is_settable(enum annotate_column column)
+{
+	return column != ANNOTATE_COLUMN_ID && column != ANNOTATE_COLUMN_UUID &&
+	       column != ANNOTATE_COLUMN_START_FRAME &&
+	       column != ANNOTATE_COLUMN_END_FRAME;
+}
+
+/* Copies the text between the surrounding spaces of text into a new
+ * string the caller frees. */
+static char *trimmed_copy(const char *text, size_t length)
+{
+	size_t start = 0, end = length;
+	while (start < end && (text[start] == ' ' || text[start] == '\t'))
+		start++;
+	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
+		end--;
+	char *copy = xmalloc(end - start + 1);
+	memcpy(copy, text + start, end - start);
+	copy[end - start] = '\0';
+	return copy;
+}
+
+/* Finds a column by name without messages; true when found. */
+static bool column_match(const char *name, enum annotate_column *column)
+{
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++) {
+		bool same = strcasecmp(name, annotate_column_name(c)) == 0;
+		if (!same && c >= ANNOTATE_COLUMN_KEYS &&
+		    c < ANNOTATE_COLUMN_NOTES)
+			same = strcasecmp(name, db_key_info((enum db_key)(c -
+					ANNOTATE_COLUMN_KEYS))->column) == 0;
+		if (same) {
+			*column = (enum annotate_column)c;
+			return true;
+		}
+	}
+	return false;
+}
+
+int annotate_column_find(const char *name, enum annotate_column *column,
+			 struct olhar_error *err)
+{
+	char *trimmed = trimmed_copy(name, strlen(name));
+	bool found = column_match(trimmed, column);
+	if (!found) {
+		const char *names[ANNOTATE_COLUMN_COUNT];
+		for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
+			names[c] = annotate_column_name(c);
+		struct strbuf message = {0};
+		strbuf_printf(&message, "unknown column '%s'", trimmed);
+		suggestion_append(&message, trimmed, names, ANNOTATE_COLUMN_COUNT);
+		error_set(err, OLHAR_INVALID, "%s", message.data);
+		strbuf_free(&message);
+	}
+	free(trimmed);
+	return found ? OLHAR_OK : OLHAR_INVALID;
+}
+
+/* Fails for an assignment whose key is unknown, suggesting the nearest of
+ * the settable columns and side-less keys. */
+static int unknown_key(const char *key, const char *word,
+		       struct olhar_error *err)
+{
+	const char *names[ANNOTATE_COLUMN_COUNT + SIDELESS_KEY_COUNT];
+	size_t count = 0;
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
+		if (annotate_column_is_settable(c))
+			names[count++] = annotate_column_name(c);
+	for (size_t i = 0; i < SIDELESS_KEY_COUNT; i++)
+		names[count++] = sideless_keys[i];
+	struct strbuf message = {0};
+	strbuf_printf(&message, "unknown key '%s' in '%s'", key, word);
+	suggestion_append(&message, key, names, count);
+	error_set(err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_INVALID;
+}
+
+/* Sets both sides of a side-less key; false when key is not one. */
+static bool apply_sideless(struct annotate_fields *fields, const char *key,
+			   const char *value)
+{
+	for (size_t i = 0; i < SIDELESS_KEY_COUNT; i++) {
+		if (strcasecmp(key, sideless_keys[i]) != 0)
+			continue;
+		for (int side = 0; side < 2; side++) {
+			char name[64];
+			snprintf(name, sizeof name, "%s.%c", sideless_keys[i],
+				 side == 0 ? 'l' : 'r');
+			enum annotate_column column;
+			if (column_match(name, &column))
+				fields->values[column] = value;
+		}
+		return true;
+	}
+	return false;
+}
+
+int annotate_assignment_apply(struct annotate_fields *fields, const char *word,
+			      struct olhar_error *err)
+{
+	const char *equals = strchr(word, '=');
+	if (equals == NULL)
+		return error_set(err, OLHAR_INVALID,
+				 "'%s' is not KEY=VALUE (for example "
+				 "eyes.direction=up or brows.inner=down)",
+				 word);
+	char *key = trimmed_copy(word, (size_t)(equals - word));
+	const char *value = equals + 1;
+	int status = OLHAR_OK;
+	enum annotate_column column;
+	if (key[0] == '\0')
+		status = error_set(err, OLHAR_INVALID,
+				   "'%s' has no key before '='", word);
+	else if (column_match(key, &column) && annotate_column_is_settable(column))
+		fields->values[column] = value;
+	else if (!apply_sideless(fields, key, value))
+		status = unknown_key(key, word, err);
+	free(key);
+	return status;
+}
+
+/* Matches text against a list of names (case-insensitively, trimmed);
+ * "" matches the first. On failure, the message says what (kind) was not
+ * recognised, suggests the nearest and lists what is allowed. */
+static int vocabulary_match(const char *kind, const char *text,
+			    const char *const *names, int count, int *index,
+			    struct olhar_error *err)
+{
+	char *trimmed = trimmed_copy(text, strlen(text));
+	int found = trimmed[0] == '\0' ? 0 : -1;
+	for (int i = 0; found < 0 && i < count; i++)
+		if (strcasecmp(trimmed, names[i]) == 0)
+			found = i;
+	if (found >= 0) {
+		*index = found;
+		free(trimmed);
+		return OLHAR_OK;
+	}
+	struct strbuf message = {0};
+	strbuf_printf(&message, "unknown %s '%s'", kind, trimmed);
+	suggestion_append(&message, trimmed, names, (size_t)count);
+	strbuf_append(&message, " (allowed: ");
+	for (int i = 0; i < count; i++)
+		strbuf_printf(&message, "%s%s", i ? ", " : "", names[i]);
+	strbuf_append(&message, ")");
+	error_set(err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
+	free(trimmed);
+	return OLHAR_INVALID;
+}
+
+int annotate_key_value_parse(enum db_key key, const char *text, int *value,
+			     struct olhar_error *err)
+{
+	const struct db_key_info *info = db_key_info(key);
+	return vocabulary_match("value", text, info->values, info->value_count,
+				value, err);
+}
+
+int annotate_role_parse(const char *text, int *role, struct olhar_error *err)
+{
+	return vocabulary_match("role", text, db_roles, DB_ROLE_COUNT, role, err);
+}
+
+int annotate_intensity_parse(const char *text, bool *has, double *value,
+			     struct olhar_error *err)
+{
+	char *trimmed = trimmed_copy(text, strlen(text));
+	int status = OLHAR_OK;
+	if (trimmed[0] == '\0') {
+		*has = false;
+		*value = 0;
+	} else {
+		char *end = NULL;
+		errno = 0;
+		double parsed = strtod(trimmed, &end);
+		if (*end != '\0' || errno == ERANGE || !isfinite(parsed))
+			status = error_set(err, OLHAR_INVALID,
+					   "'%s' is not a number (allowed: "
+					   "empty, or a number in [0, 1])",
+					   trimmed);
+		else if (parsed < 0 || parsed > 1)
+			status = error_set(err, OLHAR_INVALID,
+					   "%s is out of [0, 1]", trimmed);
+		else {
+			*has = true;
+			*value = parsed;
+		}
+	}
+	free(trimmed);
+	return status;
+}
+
+void annotate_number_format(double value, char text[ANNOTATE_TIMECODE_SIZE])
+{
+	for (int digits = 1; digits <= 17; digits++) {
+		snprintf(text, ANNOTATE_TIMECODE_SIZE, "%.*g", digits, value);
+		if (strtod(text, NULL) == value)
+			return;
+	}
+}
+
+int annotate_format_parse(const char *option, const char *text,
+			  enum annotate_format *format,
+			  struct olhar_error *err)
+{
+	static const char *const names[] = { "csv", "json" };
+	int index = 0;
+	struct olhar_error local;
+	if (text[0] == '\0' ||
+	    vocabulary_match("format", text, names, 2, &index, &local))
+		return error_set(err, OLHAR_USAGE, "%s: %s", option,
+				 text[0] ? local.message
+					 : "empty format (allowed: csv, json)");
+	*format = index == 0 ? ANNOTATE_FORMAT_CSV : ANNOTATE_FORMAT_JSON;
+	return OLHAR_OK;
+}

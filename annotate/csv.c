@@ -1,0 +1,321 @@
+/*
+ * Reading CSV files of observations with libcsv (RFC 4180), one record at
+ * a time: the memory used depends on the longest record, not on the file.
+ *
+ * libcsv reports fields and record ends but not where they were. The
+ * physical line a record starts on is counted from what it reports: each
+ * record end and each reported line break outside a record (CSV_REPALL_NL)
+ * ends a line, a CR and the LF after it counting once, and the line breaks
+ * inside quoted fields are counted from the fields themselves.
+ */
+#include <csv.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "annotate/internal.h"
+
+/* How much of the file is read at a time. */
+#define CSV_CHUNK_SIZE 65536
+
+/* The state of one CSV reading, shared with libcsv's callbacks. */
+struct csv_reader {
+	const char *name;
+	annotate_record_fn *visit;
+	void *data;
+	struct olhar_error *err;
+	int status;                /* non-zero: stop; returned by the reader */
+
+	bool header_read;
+	size_t column_count;       /* fields of the header */
+	enum annotate_column *columns; /* the column of each header field */
+
+	struct strbuf arena;       /* the current record's fields, NUL-ended */
+	size_t *offsets;           /* where each field starts in arena */
+	size_t *lengths;
+	size_t field_count;
+	size_t field_capacity;
+
+	uint64_t line;             /* the physical line being read */
+	uint64_t record_line;      /* where the current record started */
+	uint64_t items;            /* records after the header */
+	bool after_cr;             /* the last line ended with a lone CR */
+	struct problem_list problems;
+};
+
+/* Counts the line breaks in a field (CR LF once). */
+static uint64_t line_breaks(const char *text, size_t length)
+{
+	uint64_t count = 0;
+	for (size_t i = 0; i < length; i++) {
+		if (text[i] == '\n') {
+			count++;
+		} else if (text[i] == '\r') {
+			count++;
+			if (i + 1 < length && text[i + 1] == '\n')
+				i++;
+		}
+	}
+	return count;
+}
+
+/* libcsv's field callback: keeps the field for the record's end. */
+static void csv_field(void *text, size_t length, void *data)
+{
+	struct csv_reader *reader = data;
+	if (reader->status)
+		return;
+	if (reader->field_count == 0)
+		reader->record_line = reader->line;
+	if (reader->field_count == reader->field_capacity) {
+		reader->field_capacity = reader->field_capacity
+						 ? reader->field_capacity * 2
+						 : 64;
+		reader->offsets = xrealloc(reader->offsets,
+					   reader->field_capacity *
+						   sizeof *reader->offsets);
+		reader->lengths = xrealloc(reader->lengths,
+					   reader->field_capacity *
+						   sizeof *reader->lengths);
+	}
+	reader->offsets[reader->field_count] = reader->arena.length;
+	reader->lengths[reader->field_count] = length;
+	strbuf_append_bytes(&reader->arena, text ? text : "", text ? length : 0);
+	strbuf_append_char(&reader->arena, '\0');
+	reader->field_count++;
+	reader->line += line_breaks(text ? text : "", text ? length : 0);
+}
+
+/* The text of field i of the current record. */
+static const char *field_text(const struct csv_reader *reader, size_t i)
+{
+	return reader->arena.data + reader->offsets[i];
+}
+
+/* Fails the reading with a message about the header. */
+static void header_error(struct csv_reader *reader, const char *message)
+{
+	reader->status = error_set(reader->err, OLHAR_INVALID, "%s:%llu: %s",
+				   reader->name,
+				   (unsigned long long)reader->record_line,
+				   message);
+}
+
+/* Reads the header: every name a column, none twice, the required ones
+ * there. */
+static void read_header(struct csv_reader *reader)
+{
+	reader->column_count = reader->field_count;
+	reader->columns = xcalloc(reader->column_count, sizeof *reader->columns);
+	bool seen[ANNOTATE_COLUMN_COUNT] = { false };
+	struct olhar_error local;
+	for (size_t i = 0; i < reader->field_count && !reader->status; i++) {
+		const char *name = field_text(reader, i);
+		if (!utf8_valid(name, reader->lengths[i]) ||
+		    memchr(name, '\0', reader->lengths[i])) {
+			header_error(reader, "the header is not valid UTF-8 text");
+		} else if (annotate_column_find(name, &reader->columns[i], &local)) {
+			struct strbuf message = {0};
+			strbuf_printf(&message, "header: %s (the columns are those "
+				      "of 'olhar annotate export')",
+				      local.message);
+			header_error(reader, message.data);
+			strbuf_free(&message);
+		} else if (seen[reader->columns[i]]) {
+			char message[160];
+			snprintf(message, sizeof message,
+				 "header: column '%s' appears twice",
+				 annotate_column_name(reader->columns[i]));
+			header_error(reader, message);
+		} else {
+			seen[reader->columns[i]] = true;
+		}
+	}
+	static const enum annotate_column required[] = {
+		ANNOTATE_COLUMN_FILM, ANNOTATE_COLUMN_START, ANNOTATE_COLUMN_END,
+		ANNOTATE_COLUMN_EMOTION,
+	};
+	for (size_t i = 0; i < 4 && !reader->status; i++) {
+		if (seen[required[i]])
+			continue;
+		char message[160];
+		snprintf(message, sizeof message,
+			 "header: the required column '%s' is missing "
+			 "(required: film, start, end, emotion)",
+			 annotate_column_name(required[i]));
+		header_error(reader, message);
+	}
+	reader->header_read = true;
+}
+
+/* True when the record is one field of nothing but spaces: a blank line. */
+static bool blank_record(const struct csv_reader *reader)
+{
+	if (reader->field_count != 1)
+		return false;
+	for (const char *p = field_text(reader, 0); *p; p++)
+		if (*p != ' ' && *p != '\t')
+			return false;
+	return true;
+}
+
+/* Hands one data record to the visitor. */
+static void read_record(struct csv_reader *reader)
+{
+	struct annotate_record record = { 0 };
+	record.line = reader->record_line;
+	record.item = ++reader->items;
+	problem_list_clear(&reader->problems);
+	if (reader->field_count != reader->column_count) {
+		char message[160];
+		snprintf(message, sizeof message,
+			 "row has %zu field%s; the header has %zu",
+			 reader->field_count, reader->field_count == 1 ? "" : "s",
+			 reader->column_count);
+		problem_list_add(&reader->problems, NULL, message);
+	} else {
+		for (size_t i = 0; i < reader->field_count; i++) {
+			enum annotate_column column = reader->columns[i];
+			const char *text = field_text(reader, i);
+			if (field_text_check(&reader->problems, column, text,
+					     reader->lengths[i]))
+				record.fields.values[column] = text;
+		}
+	}
+	record.problem_count = reader->problems.count;
+	record.problems = reader->problems.messages;
+	reader->status = reader->visit(&record, reader->data);
+}
+
+/* libcsv's record callback: c is the character that ended the record (CR
+ * or LF), or -1 at the end of the file. With no fields it is a line break
+ * outside any record. */
+static void csv_record_end(int c, void *data)
+{
+	struct csv_reader *reader = data;
+	if (reader->status)
+		return;
+	if (reader->field_count == 0) {
+		if (c == '\n' && reader->after_cr) {
+			reader->after_cr = false;
+			return;
+		}
+		if (c != -1)
+			reader->line++;
+		reader->after_cr = c == '\r';
+		return;
+	}
+	if (!reader->header_read)
+		read_header(reader);
+	else if (!blank_record(reader))
+		read_record(reader);
+	if (c != -1)
+		reader->line++;
+	reader->after_cr = c == '\r';
+	reader->field_count = 0;
+	strbuf_reset(&reader->arena);
+}
+
+/* libcsv's space test: none, so spaces belong to fields (RFC 4180). */
+static int csv_no_space(unsigned char c)
+{
+	(void)c;
+	return 0;
+}
+
+/* Frees what the reader holds. */
+static void reader_free(struct csv_reader *reader)
+{
+	free(reader->columns);
+	free(reader->offsets);
+	free(reader->lengths);
+	strbuf_free(&reader->arena);
+	problem_list_free(&reader->problems);
+}
+
+/* Counts LF bytes, for the line of a syntax error. */
+static uint64_t count_newlines(const char *bytes, size_t length)
+{
+	uint64_t count = 0;
+	for (size_t i = 0; i < length; i++)
+		count += bytes[i] == '\n';
+	return count;
+}
+
+/* Fails for malformed CSV at raw line. */
+static int malformed(struct csv_reader *reader, uint64_t line,
+		     const char *what)
+{
+	return error_set(reader->err, OLHAR_INVALID,
+			 "%s:%llu: malformed CSV: %s", reader->name,
+			 (unsigned long long)line, what);
+}
+
+/* Feeds the stream through the parser chunk by chunk, skipping a BOM. */
+static int parse_stream(struct csv_parser *parser, FILE *stream,
+			struct csv_reader *reader)
+{
+	char *chunk = xmalloc(CSV_CHUNK_SIZE);
+	uint64_t raw_lines = 0;
+	bool first = true;
+	size_t got;
+	while (!reader->status &&
+	       (got = fread(chunk, 1, CSV_CHUNK_SIZE, stream)) > 0) {
+		size_t skip = 0;
+		if (first && got >= 3 && memcmp(chunk, "\xEF\xBB\xBF", 3) == 0)
+			skip = 3;
+		first = false;
+		size_t used = csv_parse(parser, chunk + skip, got - skip, csv_field,
+					csv_record_end, reader);
+		if (reader->status)
+			break;
+		if (used != got - skip) {
+			uint64_t line = 1 + raw_lines +
+					count_newlines(chunk + skip, used);
+			free(chunk);
+			return malformed(reader, line,
+					 "a quote inside an unquoted field, or "
+					 "text after a closing quote (write \"\" "
+					 "for a quote inside a quoted field)");
+		}
+		raw_lines += count_newlines(chunk + skip, got - skip);
+	}
+	free(chunk);
+	if (reader->status)
+		return reader->status;
+	if (ferror(stream))
+		return error_set(reader->err, OLHAR_IO, "%s: read failed",
+				 reader->name);
+	uint64_t open_line = reader->field_count ? reader->record_line
+						 : reader->line;
+	if (csv_fini(parser, csv_field, csv_record_end, reader) != 0 &&
+	    !reader->status)
+		return malformed(reader, open_line,
+				 "a quoted field is not closed before the end "
+				 "of the file");
+	return reader->status;
+}
+
+int annotate_csv_read(FILE *stream, const char *name, annotate_record_fn *visit,
+		      void *data, struct olhar_error *err)
+{
+	struct csv_reader reader = { 0 };
+	reader.name = name;
+	reader.visit = visit;
+	reader.data = data;
+	reader.err = err;
+	reader.line = 1;
+	struct csv_parser parser;
+	if (csv_init(&parser, CSV_STRICT | CSV_REPALL_NL | CSV_STRICT_FINI) != 0)
+		return error_set(err, OLHAR_IO, "%s: cannot start the CSV reader",
+				 name);
+	csv_set_space_func(&parser, csv_no_space);
+	int status = parse_stream(&parser, stream, &reader);
+	if (status == OLHAR_OK && !reader.header_read)
+		status = error_set(err, OLHAR_INVALID,
+				   "%s:1: empty file; the first line must be the "
+				   "header, e.g. film,start,end,emotion",
+				   name);
+	csv_free(&parser);
+	reader_free(&reader);
+	return status;
+}

@@ -1,0 +1,162 @@
+/*
+ * Importing CSV and JSON files of observations: every record checked and
+ * inserted inside one transaction, every bad row reported, nothing kept
+ * unless all rows are good (or the bad ones are to be skipped).
+ */
+#include <errno.h>
+#include <string.h>
+
+#include "annotate/annotate.h"
+
+/* How often, in rows, progress is reported. */
+#define PROGRESS_EVERY 10000
+
+/* What the record visitor needs. */
+struct import_state {
+	struct db *db;
+	const char *name;
+	const struct annotate_import_options *options;
+	struct annotate_import_result *result;
+	struct annotate_lookup *lookup;
+	struct olhar_error *err;
+	uint64_t line;        /* the current record's line */
+	int problems;         /* the current record's problems so far */
+	struct strbuf message;
+};
+
+/* Passes one problem of the current record on as "NAME:LINE: text". */
+static void reject(struct import_state *state, const char *column,
+		   const char *text)
+{
+	state->problems++;
+	if (state->options->reject == NULL)
+		return;
+	strbuf_reset(&state->message);
+	strbuf_printf(&state->message, "%s:%llu: ", state->name,
+		      (unsigned long long)state->line);
+	if (column)
+		strbuf_printf(&state->message, "%s: ", column);
+	strbuf_append(&state->message, text);
+	state->options->reject(state->message.data, state->options->data);
+}
+
+/* annotate_problem_fn for the checks of annotate_fields_*. */
+static void column_problem(enum annotate_column column, const char *message,
+			   void *data)
+{
+	reject(data, annotate_column_name(column), message);
+}
+
+/* Checks and inserts one good record. Returns OLHAR_IO (err set) when the
+ * database failed; a refused row is reported and counted. */
+static int import_fields(struct import_state *state,
+			 const struct annotate_fields *given)
+{
+	/* A required column left empty is reported here, once, and not
+	 * checked again. */
+	struct annotate_fields fields = *given;
+	static const enum annotate_column required[] = {
+		ANNOTATE_COLUMN_FILM, ANNOTATE_COLUMN_START, ANNOTATE_COLUMN_END,
+		ANNOTATE_COLUMN_EMOTION,
+	};
+	for (size_t i = 0; i < sizeof required / sizeof required[0]; i++) {
+		const char *value = fields.values[required[i]];
+		if (value == NULL || value[strspn(value, " \t")] == '\0') {
+			reject(state, annotate_column_name(required[i]),
+			       "missing value; this column is required");
+			fields.values[required[i]] = NULL;
+		}
+	}
+	struct db_observation observation;
+	annotate_observation_init(&observation);
+	int status = annotate_fields_apply(state->lookup, &fields, &observation,
+					   column_problem, state, state->err);
+	if (status == OLHAR_OK && state->problems == 0) {
+		struct olhar_error refused;
+		error_clear(&refused);
+		status = db_observation_insert(state->db, &observation,
+					       state->options->create_film,
+					       &refused);
+		if (status == OLHAR_INVALID)
+			reject(state, NULL, refused.message);
+		else if (status != OLHAR_OK)
+			*state->err = refused;
+	}
+	db_observation_free(&observation);
+	return status == OLHAR_IO || status == OLHAR_USAGE ? OLHAR_IO : OLHAR_OK;
+}
+
+/* annotate_record_fn: one record of the file. */
+static int import_record(const struct annotate_record *record, void *data)
+{
+	struct import_state *state = data;
+	state->result->rows++;
+	state->line = record->line;
+	state->problems = 0;
+	for (size_t i = 0; i < record->problem_count; i++)
+		reject(state, NULL, record->problems[i]);
+	if (record->problem_count == 0 &&
+	    import_fields(state, &record->fields) != OLHAR_OK)
+		return OLHAR_IO;
+	if (state->problems)
+		state->result->rejected++;
+	else
+		state->result->imported++;
+	if (state->options->progress && state->result->rows % PROGRESS_EVERY == 0)
+		state->options->progress(state->result->rows, state->options->data);
+	return OLHAR_OK;
+}
+
+/* Reads the open stream in the chosen format, inside the transaction. */
+static int import_stream(struct import_state *state, FILE *stream)
+{
+	if (state->options->format == ANNOTATE_FORMAT_JSON)
+		return annotate_json_read(stream, state->name, import_record,
+					  state, state->err);
+	return annotate_csv_read(stream, state->name, import_record, state,
+				 state->err);
+}
+
+int annotate_import(struct db *db, const char *path,
+		    const struct annotate_import_options *options,
+		    struct annotate_import_result *result,
+		    struct olhar_error *err)
+{
+	memset(result, 0, sizeof *result);
+	bool from_stdin = strcmp(path, "-") == 0;
+	FILE *stream = from_stdin ? stdin : fopen(path, "rb");
+	if (stream == NULL)
+		return error_set(err, OLHAR_IO, "%s: cannot open: %s", path,
+				 strerror(errno));
+	struct import_state state = { 0 };
+	state.db = db;
+	state.name = from_stdin ? "stdin" : path;
+	state.options = options;
+	state.result = result;
+	state.lookup = annotate_lookup_new(db, options->create_film);
+	state.err = err;
+	int status = db_begin(db, err);
+	if (status == OLHAR_OK) {
+		status = import_stream(&state, stream);
+		if (status == OLHAR_OK && result->rejected && !options->skip_invalid)
+			status = error_set(err, OLHAR_INVALID,
+					   "%s: %llu of %llu rows are invalid; "
+					   "nothing was imported (fix them, or "
+					   "import the others with "
+					   "--skip-invalid)",
+					   state.name,
+					   (unsigned long long)result->rejected,
+					   (unsigned long long)result->rows);
+		if (status == OLHAR_OK)
+			status = db_commit(db, err);
+		else
+			db_rollback(db);
+	}
+	if (status != OLHAR_OK)
+		result->imported = 0;
+	annotate_lookup_free(state.lookup);
+	strbuf_free(&state.message);
+	if (!from_stdin)
+		fclose(stream);
+	return status;
+}

@@ -1,0 +1,440 @@
+/*
+ * Building observations from text fields: every value checked against the
+ * vocabulary and the database, with cached film and emotion lookups so a
+ * large import asks the database once per name.
+ */
+#include <ctype.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "annotate/annotate.h"
+
+/* A lookup table holds at most LOOKUP_LIMIT names in LOOKUP_SLOTS slots;
+ * when it is full it is emptied and refilled, so memory stays bounded. */
+#define LOOKUP_SLOTS 1024
+#define LOOKUP_LIMIT 768
+
+/* The frame rate of a film that an import creates (DESIGN.md §4). */
+#define DEFAULT_FPS 24.0
+
+/* One remembered answer: the name as written and what it resolved to. */
+struct lookup_entry {
+	char *key;
+	char *value;
+	double fps;
+};
+
+/* An open-addressing hash table of names. */
+struct lookup_table {
+	struct lookup_entry slots[LOOKUP_SLOTS];
+	size_t used;
+};
+
+struct annotate_lookup {
+	struct db *db;
+	bool create_film;
+	struct lookup_table films;
+	struct lookup_table emotions;
+};
+
+struct annotate_lookup *annotate_lookup_new(struct db *db, bool create_film)
+{
+	struct annotate_lookup *lookup = xcalloc(1, sizeof *lookup);
+	lookup->db = db;
+	lookup->create_film = create_film;
+	return lookup;
+}
+
+/* Frees every entry of table and marks it empty. */
+static void table_clear(struct lookup_table *table)
+{
+	for (size_t i = 0; i < LOOKUP_SLOTS; i++) {
+		free(table->slots[i].key);
+		free(table->slots[i].value);
+		table->slots[i] = (struct lookup_entry){ NULL, NULL, 0 };
+	}
+	table->used = 0;
+}
+
+void annotate_lookup_free(struct annotate_lookup *lookup)
+{
+	if (lookup == NULL)
+		return;
+	table_clear(&lookup->films);
+	table_clear(&lookup->emotions);
+	free(lookup);
+}
+
+/* FNV-1a hash of a string. */
+static size_t name_hash(const char *name)
+{
+	size_t hash = 2166136261u;
+	for (const unsigned char *p = (const unsigned char *)name; *p; p++)
+		hash = (hash ^ *p) * 16777619u;
+	return hash;
+}
+
+/* The slot holding key, or the empty slot where it would go. */
+static struct lookup_entry *table_slot(struct lookup_table *table,
+				       const char *key)
+{
+	size_t index = name_hash(key) % LOOKUP_SLOTS;
+	while (table->slots[index].key &&
+	       strcmp(table->slots[index].key, key) != 0)
+		index = (index + 1) % LOOKUP_SLOTS;
+	return &table->slots[index];
+}
+
+/* Remembers key → value (copies both); returns the entry. */
+static struct lookup_entry *table_put(struct lookup_table *table,
+				      const char *key, const char *value,
+				      double fps)
+{
+	if (table->used >= LOOKUP_LIMIT)
+		table_clear(table);
+	struct lookup_entry *entry = table_slot(table, key);
+	entry->key = xstrdup(key);
+	entry->value = xstrdup(value);
+	entry->fps = fps;
+	table->used++;
+	return entry;
+}
+
+/*
+ * Resolves a film title to the stored title and its fps. The returned
+ * entry belongs to the lookup (valid until the next lookup). NULL with err
+ * set when the film is unknown (INVALID) or the database failed (IO).
+ */
+static const struct lookup_entry *film_resolve(struct annotate_lookup *lookup,
+					       const char *title,
+					       struct olhar_error *err)
+{
+	struct lookup_entry *entry = table_slot(&lookup->films, title);
+	if (entry->key)
+		return entry;
+	struct db_film film = {0};
+	int status = db_film_find(lookup->db, title, &film, err);
+	if (status == OLHAR_OK) {
+		entry = table_put(&lookup->films, title, film.title, film.fps);
+		db_film_free(&film);
+		return entry;
+	}
+	if (status == OLHAR_INVALID && lookup->create_film) {
+		error_clear(err);
+		return table_put(&lookup->films, title, title, DEFAULT_FPS);
+	}
+	return NULL;
+}
+
+/* Resolves an emotion name or alias to its canonical name (owned by the
+ * lookup); NULL with err set otherwise. */
+static const char *emotion_resolve(struct annotate_lookup *lookup,
+				   const char *name, struct olhar_error *err)
+{
+	struct lookup_entry *entry = table_slot(&lookup->emotions, name);
+	if (entry->key)
+		return entry->value;
+	char *canonical = NULL;
+	if (db_emotion_resolve(lookup->db, name, &canonical, err) != OLHAR_OK)
+		return NULL;
+	entry = table_put(&lookup->emotions, name, canonical, 0);
+	free(canonical);
+	return entry->value;
+}
+
+void annotate_observation_init(struct db_observation *observation)
+{
+	memset(observation, 0, sizeof *observation);
+	observation->film = xstrdup("");
+	observation->character = xstrdup("");
+	observation->annotator = xstrdup("");
+	observation->emotion = xstrdup("");
+	observation->notes = xstrdup("");
+	observation->film_fps = DEFAULT_FPS;
+}
+
+/* Replaces *slot (owned) by a copy of text. */
+static void replace_text(char **slot, const char *text)
+{
+	char *copy = xstrdup(text);
+	free(*slot);
+	*slot = copy;
+}
+
+/* A copy of text without surrounding spaces and tabs; the caller frees. */
+static char *trim(const char *text)
+{
+	size_t start = 0, end = strlen(text);
+	while (start < end && (text[start] == ' ' || text[start] == '\t'))
+		start++;
+	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
+		end--;
+	char *copy = xmalloc(end - start + 1);
+	memcpy(copy, text + start, end - start);
+	copy[end - start] = '\0';
+	return copy;
+}
+
+/* True when text holds a control character (a name must fit on a line). */
+static bool has_control(const char *text)
+{
+	for (const unsigned char *p = (const unsigned char *)text; *p; p++)
+		if (*p < 0x20 || *p == 0x7F)
+			return true;
+	return false;
+}
+
+/* What annotate_fields_apply carries from field to field. */
+struct apply_state {
+	struct annotate_lookup *lookup;
+	struct db_observation *observation;
+	annotate_problem_fn *problem;
+	void *data;
+	int problems;
+	struct olhar_error *err;   /* for database failures */
+	bool failed;               /* the database failed */
+};
+
+/* Reports a problem of column. */
+static void report(struct apply_state *state, enum annotate_column column,
+		   const char *message)
+{
+	state->problems++;
+	if (state->problem)
+		state->problem(column, message, state->data);
+}
+
+/* Checks and sets a uuid: 8-4-4-4-12 hex digits (stored lower case), or
+ * "" for a new one. */
+static void apply_uuid(struct apply_state *state, const char *text)
+{
+	char *value = trim(text);
+	size_t length = strlen(value);
+	bool good = length == 0 || length == 36;
+	for (size_t i = 0; good && i < length; i++) {
+		bool dash = i == 8 || i == 13 || i == 18 || i == 23;
+		good = dash ? value[i] == '-' : isxdigit((unsigned char)value[i]);
+		value[i] = (char)tolower((unsigned char)value[i]);
+	}
+	if (!good) {
+		char message[160];
+		snprintf(message, sizeof message,
+			 "'%.60s' is not a uuid (allowed: empty for a new one, "
+			 "or 8-4-4-4-12 hexadecimal digits)", value);
+		report(state, ANNOTATE_COLUMN_UUID, message);
+	} else {
+		snprintf(state->observation->uuid,
+			 sizeof state->observation->uuid, "%s", value);
+	}
+	free(value);
+}
+
+/* Checks and sets the film, copying its stored title and fps. */
+static void apply_film(struct apply_state *state, const char *text)
+{
+	char *title = trim(text);
+	struct olhar_error local;
+	error_clear(&local);
+	if (title[0] == '\0') {
+		report(state, ANNOTATE_COLUMN_FILM, "missing value; a film title "
+		       "is required");
+	} else if (has_control(title)) {
+		report(state, ANNOTATE_COLUMN_FILM,
+		       "contains a control character");
+	} else {
+		const struct lookup_entry *film =
+			film_resolve(state->lookup, title, &local);
+		if (film) {
+			replace_text(&state->observation->film, film->value);
+			state->observation->film_fps = film->fps;
+		} else if (local.status == OLHAR_INVALID) {
+			report(state, ANNOTATE_COLUMN_FILM, local.message);
+		} else {
+			error_set(state->err, local.status, "%s", local.message);
+			state->failed = true;
+		}
+	}
+	free(title);
+}
+
+/* Checks and sets a name (character or annotator; "" allowed). */
+static void apply_name(struct apply_state *state, enum annotate_column column,
+		       char **slot, const char *text)
+{
+	char *name = trim(text);
+	if (has_control(name))
+		report(state, column, "contains a control character");
+	else
+		replace_text(slot, name);
+	free(name);
+}
+
+/* Checks and sets the emotion, resolved through the aliases. */
+static void apply_emotion(struct apply_state *state, const char *text)
+{
+	char *name = trim(text);
+	struct olhar_error local;
+	error_clear(&local);
+	if (name[0] == '\0') {
+		report(state, ANNOTATE_COLUMN_EMOTION,
+		       "missing value; an affective state is required (see "
+		       "'olhar emotion list')");
+	} else {
+		const char *canonical =
+			emotion_resolve(state->lookup, name, &local);
+		if (canonical) {
+			replace_text(&state->observation->emotion, canonical);
+		} else if (local.status == OLHAR_INVALID) {
+			report(state, ANNOTATE_COLUMN_EMOTION, local.message);
+		} else {
+			error_set(state->err, local.status, "%s", local.message);
+			state->failed = true;
+		}
+	}
+	free(name);
+}
+
+/* Checks and sets role, intensity and the vocabulary keys. */
+static void apply_vocabulary(struct apply_state *state,
+			     const struct annotate_fields *fields)
+{
+	struct olhar_error local;
+	const char *role = fields->values[ANNOTATE_COLUMN_ROLE];
+	if (role && annotate_role_parse(role, &state->observation->role, &local))
+		report(state, ANNOTATE_COLUMN_ROLE, local.message);
+	const char *intensity = fields->values[ANNOTATE_COLUMN_INTENSITY];
+	if (intensity &&
+	    annotate_intensity_parse(intensity, &state->observation->has_intensity,
+				     &state->observation->intensity, &local))
+		report(state, ANNOTATE_COLUMN_INTENSITY, local.message);
+	for (int key = 0; key < DB_KEY_COUNT; key++) {
+		const char *value = fields->values[ANNOTATE_COLUMN_KEYS + key];
+		if (value && annotate_key_value_parse(
+				     (enum db_key)key, value,
+				     &state->observation->values[key], &local))
+			report(state, ANNOTATE_COLUMN_KEYS + key, local.message);
+	}
+}
+
+/* Checks and sets start and end (at the film's fps), then end >= start. */
+static void apply_times(struct apply_state *state,
+			const struct annotate_fields *fields)
+{
+	struct db_observation *observation = state->observation;
+	const char *start = fields->values[ANNOTATE_COLUMN_START];
+	const char *end = fields->values[ANNOTATE_COLUMN_END];
+	bool start_good = true, end_good = true;
+	struct olhar_error local;
+	if (start) {
+		start_good = annotate_timecode_parse(start, observation->film_fps,
+						     &observation->start_ms,
+						     &local) == OLHAR_OK;
+		if (!start_good)
+			report(state, ANNOTATE_COLUMN_START, local.message);
+	}
+	if (end) {
+		end_good = annotate_timecode_parse(end, observation->film_fps,
+						   &observation->end_ms,
+						   &local) == OLHAR_OK;
+		if (!end_good)
+			report(state, ANNOTATE_COLUMN_END, local.message);
+	}
+	if ((start || end) && start_good && end_good &&
+	    observation->end_ms < observation->start_ms) {
+		char from[ANNOTATE_TIMECODE_SIZE], to[ANNOTATE_TIMECODE_SIZE];
+		char message[160];
+		annotate_timecode_format(observation->start_ms, from);
+		annotate_timecode_format(observation->end_ms, to);
+		snprintf(message, sizeof message,
+			 "%s is before the start %s (allowed: an end at or "
+			 "after the start)", to, from);
+		report(state, ANNOTATE_COLUMN_END, message);
+	}
+}
+
+/* Reports each given field that is not valid UTF-8; true when all are. */
+static bool check_utf8(struct apply_state *state,
+		       const struct annotate_fields *fields)
+{
+	bool good = true;
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++) {
+		const char *value = fields->values[c];
+		if (value && !utf8_valid(value, strlen(value))) {
+			report(state, c, "not valid UTF-8");
+			good = false;
+		}
+	}
+	return good;
+}
+
+int annotate_fields_apply(struct annotate_lookup *lookup,
+			  const struct annotate_fields *fields,
+			  struct db_observation *observation,
+			  annotate_problem_fn *problem, void *data,
+			  struct olhar_error *err)
+{
+	struct apply_state state = { lookup, observation, problem, data, 0, err,
+				     false };
+	if (!check_utf8(&state, fields))
+		return OLHAR_INVALID;
+	const char *const *values = fields->values;
+	if (values[ANNOTATE_COLUMN_UUID])
+		apply_uuid(&state, values[ANNOTATE_COLUMN_UUID]);
+	if (values[ANNOTATE_COLUMN_FILM])
+		apply_film(&state, values[ANNOTATE_COLUMN_FILM]);
+	if (!state.failed && values[ANNOTATE_COLUMN_CHARACTER])
+		apply_name(&state, ANNOTATE_COLUMN_CHARACTER,
+			   &observation->character,
+			   values[ANNOTATE_COLUMN_CHARACTER]);
+	if (!state.failed && values[ANNOTATE_COLUMN_ANNOTATOR])
+		apply_name(&state, ANNOTATE_COLUMN_ANNOTATOR,
+			   &observation->annotator,
+			   values[ANNOTATE_COLUMN_ANNOTATOR]);
+	if (!state.failed && values[ANNOTATE_COLUMN_EMOTION])
+		apply_emotion(&state, values[ANNOTATE_COLUMN_EMOTION]);
+	if (state.failed)
+		return OLHAR_IO;
+	apply_vocabulary(&state, fields);
+	if (values[ANNOTATE_COLUMN_NOTES])
+		replace_text(&observation->notes, values[ANNOTATE_COLUMN_NOTES]);
+	apply_times(&state, fields);
+	return state.problems ? OLHAR_INVALID : OLHAR_OK;
+}
+
+int annotate_fields_require(const struct annotate_fields *fields,
+			    annotate_problem_fn *problem, void *data)
+{
+	static const enum annotate_column required[] = {
+		ANNOTATE_COLUMN_FILM, ANNOTATE_COLUMN_START, ANNOTATE_COLUMN_END,
+		ANNOTATE_COLUMN_EMOTION,
+	};
+	int missing = 0;
+	for (size_t i = 0; i < sizeof required / sizeof required[0]; i++) {
+		const char *value = fields->values[required[i]];
+		bool blank = true;
+		for (const char *p = value; p && *p && blank; p++)
+			blank = *p == ' ' || *p == '\t';
+		if (blank) {
+			missing++;
+			if (problem)
+				problem(required[i], "missing value; this column "
+					"is required", data);
+		}
+	}
+	return missing;
+}
+
+bool annotate_observation_same(const struct db_observation *a,
+			       const struct db_observation *b)
+{
+	if (strcmp(a->film, b->film) != 0 ||
+	    strcmp(a->character, b->character) != 0 ||
+	    a->start_ms != b->start_ms || a->end_ms != b->end_ms ||
+	    strcmp(a->annotator, b->annotator) != 0 ||
+	    strcmp(a->emotion, b->emotion) != 0 || a->role != b->role ||
+	    a->has_intensity != b->has_intensity ||
+	    (a->has_intensity && a->intensity != b->intensity) ||
+	    strcmp(a->notes, b->notes) != 0)
+		return false;
+	return memcmp(a->values, b->values, sizeof a->values) == 0;
+}

@@ -1,0 +1,231 @@
+/*
+ * Timecodes (DESIGN.md §5): HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and
+ * HH:MM:SS:FF in, integer milliseconds stored, HH:MM:SS.mmm out.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "annotate/annotate.h"
+
+/* At most four fields: hours, minutes, seconds, frames. */
+#define TIMECODE_MAX_FIELDS 4
+
+/* One ':'-separated field of a timecode, as found in the text. */
+struct timecode_field {
+	const char *text;
+	size_t length;
+};
+
+/* The names of the fields of a timecode with count fields. */
+static const char *field_name(size_t count, size_t index)
+{
+	static const char *const two[] = { "minutes", "seconds" };
+	static const char *const three[] = { "hours", "minutes", "seconds" };
+	static const char *const four[] = { "hours", "minutes", "seconds",
+					    "frames" };
+	if (count == 2)
+		return two[index];
+	if (count == 3)
+		return three[index];
+	return four[index];
+}
+
+/* True when the length bytes at text are all ASCII digits. */
+static bool all_digits(const char *text, size_t length)
+{
+	for (size_t i = 0; i < length; i++)
+		if (text[i] < '0' || text[i] > '9')
+			return false;
+	return true;
+}
+
+/* The value of the length digits at text (length <= 4). */
+static long digits_value(const char *text, size_t length)
+{
+	long value = 0;
+	for (size_t i = 0; i < length; i++)
+		value = value * 10 + (text[i] - '0');
+	return value;
+}
+
+/* Fails with the message for timecode text, then the allowed forms. */
+static int timecode_error(struct olhar_error *err, const char *text,
+			  const char *problem)
+{
+	return error_set(err, OLHAR_INVALID,
+			 "timecode '%s' %s (allowed: " ANNOTATE_TIMECODE_FORMS ")",
+			 text, problem);
+}
+
+/*
+ * Splits text (length bytes, already trimmed) at ':' into fields. Returns
+ * the number of fields, which may exceed TIMECODE_MAX_FIELDS (only the
+ * first ones are stored then).
+ */
+static size_t split_fields(const char *text, size_t length,
+			   struct timecode_field fields[TIMECODE_MAX_FIELDS])
+{
+	size_t count = 0;
+	size_t start = 0;
+	for (size_t i = 0; i <= length; i++) {
+		if (i < length && text[i] != ':')
+			continue;
+		if (count < TIMECODE_MAX_FIELDS) {
+			fields[count].text = text + start;
+			fields[count].length = i - start;
+		}
+		count++;
+		start = i + 1;
+	}
+	return count;
+}
+
+/* Splits the seconds field "SS.mmm" into whole seconds and milliseconds.
+ * Fails naming what is wrong with the fraction. */
+static int split_fraction(const char *original, struct timecode_field *seconds,
+			  long *milliseconds, struct olhar_error *err)
+{
+	*milliseconds = 0;
+	const char *dot = memchr(seconds->text, '.', seconds->length);
+	if (dot == NULL)
+		return OLHAR_OK;
+	size_t whole = (size_t)(dot - seconds->text);
+	size_t digits = seconds->length - whole - 1;
+	char problem[128];
+	if (digits == 0)
+		return timecode_error(err, original,
+				      "is incomplete: the milliseconds after "
+				      "'.' are missing");
+	if (!all_digits(dot + 1, digits)) {
+		snprintf(problem, sizeof problem,
+			 "has milliseconds '%.*s' that are not digits",
+			 (int)digits, dot + 1);
+		return timecode_error(err, original, problem);
+	}
+	if (digits > 3)
+		return timecode_error(err, original,
+				      "has more than 3 digits of milliseconds");
+	long value = digits_value(dot + 1, digits);
+	for (size_t i = digits; i < 3; i++)
+		value *= 10;
+	*milliseconds = value;
+	seconds->length = whole;
+	return OLHAR_OK;
+}
+
+/* Checks one whole-number field: present, digits only, not too long, and
+ * below limit (limit 0: no limit). Sets *value. */
+static int field_value(const char *original, size_t count, size_t index,
+		       const struct timecode_field *field, long limit,
+		       long *value, struct olhar_error *err)
+{
+	const char *name = field_name(count, index);
+	size_t max_digits = (count >= 3 && index == 0) ? 4 : 2;
+	char problem[160];
+	if (field->length == 0) {
+		snprintf(problem, sizeof problem,
+			 "is incomplete: the %s are missing", name);
+		return timecode_error(err, original, problem);
+	}
+	if (!all_digits(field->text, field->length)) {
+		snprintf(problem, sizeof problem, "has %s '%.*s' that are not "
+			 "digits", name, (int)field->length, field->text);
+		return timecode_error(err, original, problem);
+	}
+	if (field->length > max_digits) {
+		snprintf(problem, sizeof problem,
+			 "has more than %zu digits of %s", max_digits, name);
+		return timecode_error(err, original, problem);
+	}
+	*value = digits_value(field->text, field->length);
+	if (limit > 0 && *value >= limit)
+		return error_set(err, OLHAR_INVALID,
+				 "timecode '%s': %s %ld is out of range "
+				 "(allowed: 0 to %ld)",
+				 original, name, *value, limit - 1);
+	return OLHAR_OK;
+}
+
+/* Checks the frames field against fps and converts it to milliseconds. */
+static int frames_to_ms(const char *original, const struct timecode_field *field,
+			double fps, long *ms, struct olhar_error *err)
+{
+	long frames = 0;
+	if (field_value(original, 4, 3, field, 0, &frames, err))
+		return OLHAR_INVALID;
+	if (!(fps > 0)) {
+		return error_set(err, OLHAR_INVALID,
+				 "timecode '%s' counts frames, but the film's "
+				 "frame rate is unknown", original);
+	}
+	if ((double)frames >= fps)
+		return error_set(err, OLHAR_INVALID,
+				 "timecode '%s': frame %ld is out of range at "
+				 "%g fps (allowed: 0 to %ld)",
+				 original, frames, fps, (long)ceil(fps) - 1);
+	*ms = (long)llround((double)frames * 1000.0 / fps);
+	return OLHAR_OK;
+}
+
+int annotate_timecode_parse(const char *text, double fps, int64_t *ms,
+			    struct olhar_error *err)
+{
+	size_t start = 0, end = strlen(text);
+	while (start < end && (text[start] == ' ' || text[start] == '\t'))
+		start++;
+	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
+		end--;
+	if (start == end)
+		return error_set(err, OLHAR_INVALID,
+				 "empty timecode (allowed: "
+				 ANNOTATE_TIMECODE_FORMS ")");
+	if (text[start] == '-')
+		return timecode_error(err, text, "is negative");
+	struct timecode_field fields[TIMECODE_MAX_FIELDS];
+	size_t count = split_fields(text + start, end - start, fields);
+	char problem[128];
+	if (count < 2 || count > TIMECODE_MAX_FIELDS) {
+		snprintf(problem, sizeof problem, "has %zu field%s", count,
+			 count == 1 ? "" : "s");
+		return timecode_error(err, text, problem);
+	}
+	size_t seconds_index = count == 2 ? 1 : 2;
+	long milliseconds = 0;
+	if (count == 4 && memchr(fields[2].text, '.', fields[2].length))
+		return timecode_error(err, text,
+				      "has both milliseconds and frames");
+	if (split_fraction(text, &fields[seconds_index], &milliseconds, err))
+		return OLHAR_INVALID;
+	long hours = 0, minutes = 0, seconds = 0;
+	size_t index = 0;
+	if (count >= 3 &&
+	    field_value(text, count, index++, &fields[0], 0, &hours, err))
+		return OLHAR_INVALID;
+	if (field_value(text, count, index, &fields[index], 60, &minutes, err))
+		return OLHAR_INVALID;
+	index++;
+	if (field_value(text, count, index, &fields[index], 60, &seconds, err))
+		return OLHAR_INVALID;
+	if (count == 4 && frames_to_ms(text, &fields[3], fps, &milliseconds, err))
+		return OLHAR_INVALID;
+	*ms = ((int64_t)hours * 3600 + minutes * 60 + seconds) * 1000 +
+	      milliseconds;
+	return OLHAR_OK;
+}
+
+void annotate_timecode_format(int64_t ms, char text[ANNOTATE_TIMECODE_SIZE])
+{
+	const char *sign = ms < 0 ? "-" : "";
+	int64_t magnitude = ms < 0 ? -ms : ms;
+	snprintf(text, ANNOTATE_TIMECODE_SIZE, "%s%02lld:%02lld:%02lld.%03lld",
+		 sign, (long long)(magnitude / 3600000),
+		 (long long)(magnitude / 60000 % 60),
+		 (long long)(magnitude / 1000 % 60),
+		 (long long)(magnitude % 1000));
+}
+
+int64_t annotate_frame_index(int64_t ms, double fps)
+{
+	return (int64_t)llround((double)ms * fps / 1000.0);
+}
