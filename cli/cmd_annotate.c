@@ -1,0 +1,508 @@
+/*
+ * olhar annotate add | edit | rm | restore | history | show | list: logging
+ * one observation at a time, correcting it, and reading observations back.
+ * (import, export and form are in cmd_annotate_io.c.)
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "annotate/annotate.h"
+#include "cli/cli.h"
+#include "db/db.h"
+
+/* The problems of the fields of one observation: each but the last is
+ * printed as it comes, the last becomes the command's error. */
+struct problem_report {
+	int count;
+	struct strbuf last;
+};
+
+/* annotate_problem_fn: prints the previous problem, keeps this one. */
+static void report_problem(enum annotate_column column, const char *message,
+			   void *data)
+{
+	struct problem_report *report = data;
+	if (report->count > 0)
+		fprintf(stderr, "olhar: %s\n", report->last.data);
+	strbuf_reset(&report->last);
+	strbuf_printf(&report->last, "%s: %s", annotate_column_name(column),
+		      message);
+	report->count++;
+}
+
+/* Turns the problems into the command's error: the only one, or (after
+ * printing the last) their count. Returns OLHAR_INVALID. */
+static int report_finish(struct problem_report *report, struct olhar_error *err)
+{
+	if (report->count == 1) {
+		error_set(err, OLHAR_INVALID, "%s", report->last.data);
+	} else {
+		fprintf(stderr, "olhar: %s\n", report->last.data);
+		error_set(err, OLHAR_INVALID, "%d problems; nothing was saved",
+			  report->count);
+	}
+	strbuf_free(&report->last);
+	return OLHAR_INVALID;
+}
+
+/* Parses the ID operand of edit, rm, restore, history and show. */
+static int parse_id(const char *text, int64_t *id, struct olhar_error *err)
+{
+	long value = 0;
+	if (cli_parse_long("ID", text, 1, LONG_MAX, &value, err))
+		return err->status;
+	*id = value;
+	return OLHAR_OK;
+}
+
+/* Applies the KEY=VALUE operands from index first on to fields. */
+static int apply_assignments(struct cli_context *context, int first,
+			     struct annotate_fields *fields,
+			     struct olhar_error *err)
+{
+	char **words = cli_operands(context);
+	for (int i = first; i < cli_operand_count(context); i++)
+		if (annotate_assignment_apply(fields, words[i], err))
+			return err->status;
+	return OLHAR_OK;
+}
+
+/* Checks fields and sets them on observation; INVALID with the problems. */
+static int apply_fields(struct db *db, bool create_film,
+			const struct annotate_fields *fields,
+			struct db_observation *observation,
+			struct olhar_error *err)
+{
+	struct annotate_lookup *lookup = annotate_lookup_new(db, create_film);
+	struct problem_report report = { 0, { 0 } };
+	int status = annotate_fields_apply(lookup, fields, observation,
+					   report_problem, &report, err);
+	annotate_lookup_free(lookup);
+	if (status == OLHAR_INVALID)
+		return report_finish(&report, err);
+	strbuf_free(&report.last);
+	return status;
+}
+
+/* Option values of annotate add that are columns. */
+enum add_option {
+	ADD_FILM = 256, ADD_START, ADD_END, ADD_EMOTION, ADD_CHARACTER,
+	ADD_ANNOTATOR, ADD_ROLE, ADD_INTENSITY, ADD_NOTES, ADD_CREATE_FILM,
+};
+
+/* The column each option of annotate add sets. */
+static enum annotate_column add_option_column(int option)
+{
+	static const enum annotate_column columns[] = {
+		ANNOTATE_COLUMN_FILM,	   ANNOTATE_COLUMN_START,
+		ANNOTATE_COLUMN_END,	   ANNOTATE_COLUMN_EMOTION,
+		ANNOTATE_COLUMN_CHARACTER, ANNOTATE_COLUMN_ANNOTATOR,
+		ANNOTATE_COLUMN_ROLE,	   ANNOTATE_COLUMN_INTENSITY,
+		ANNOTATE_COLUMN_NOTES,
+	};
+	return columns[option - ADD_FILM];
+}
+
+/* Reads annotate add's options and KEY=VALUE words into fields. */
+static int add_arguments(struct cli_context *context,
+			 struct annotate_fields *fields, bool *create_film,
+			 struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "film", required_argument, NULL, ADD_FILM },
+		{ "start", required_argument, NULL, ADD_START },
+		{ "end", required_argument, NULL, ADD_END },
+		{ "emotion", required_argument, NULL, ADD_EMOTION },
+		{ "character", required_argument, NULL, ADD_CHARACTER },
+		{ "annotator", required_argument, NULL, ADD_ANNOTATOR },
+		{ "role", required_argument, NULL, ADD_ROLE },
+		{ "intensity", required_argument, NULL, ADD_INTENSITY },
+		{ "notes", required_argument, NULL, ADD_NOTES },
+		{ "create-film", no_argument, NULL, ADD_CREATE_FILM },
+		{ 0, 0, 0, 0 },
+	};
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1) {
+		if (option == ADD_CREATE_FILM)
+			*create_film = true;
+		else
+			fields->values[add_option_column(option)] = optarg;
+	}
+	if (got < 0)
+		return -1;
+	if (apply_assignments(context, 0, fields, err))
+		return -1;
+	static const char *const required[] = { "--film", "--start", "--end",
+						"--emotion" };
+	static const enum annotate_column columns[] = {
+		ANNOTATE_COLUMN_FILM, ANNOTATE_COLUMN_START, ANNOTATE_COLUMN_END,
+		ANNOTATE_COLUMN_EMOTION,
+	};
+	for (int i = 0; i < 4; i++)
+		if (fields->values[columns[i]] == NULL) {
+			error_set(err, OLHAR_USAGE, "missing %s (usage: olhar %s)",
+				  required[i], context->entry->usage);
+			return -1;
+		}
+	return 0;
+}
+
+static int annotate_add_exec(struct cli_context *context,
+			     struct olhar_error *err)
+{
+	struct annotate_fields fields = { { NULL } };
+	bool create_film = false;
+	if (add_arguments(context, &fields, &create_film, err))
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, false, &db, err))
+		return err->status;
+	struct db_observation observation;
+	annotate_observation_init(&observation);
+	int status = apply_fields(db, create_film, &fields, &observation, err);
+	if (status == OLHAR_OK)
+		status = db_observation_insert(db, &observation, create_film, err);
+	if (status == OLHAR_OK)
+		printf("%lld\n", (long long)observation.id);
+	db_observation_free(&observation);
+	db_close(db);
+	return status;
+}
+
+/* The vocabulary, for the help of add and edit. */
+#define KEYS_HELP                                                              \
+	"Keys (KEY=VALUE; the first value is neutral, and empty or absent means\n" \
+	"neutral; a key without .l/.r sets both sides, as brows.inner=up):\n"     \
+	"  brows.inner.l/.r brows.medial.l/.r brows.outer.l/.r  center up down\n" \
+	"  lids.upper.l/.r lids.lower.l/.r       default raised lowered\n"        \
+	"  blink.rate                            default fast slow\n"             \
+	"  eyes.moisture                         default dry wet tears\n"         \
+	"  eyes.pupil                            default dilated narrowed\n"      \
+	"  eyes.magnitude                        default large small none\n"      \
+	"  eyes.direction                        default left up-left up "        \
+	"up-right\n"                                                              \
+	"                                        right down-right down "          \
+	"down-left\n"                                                             \
+	"  eyes.frequency                        default fast slow fixation\n"    \
+	"  head.pitch                            default up down\n"               \
+	"  head.yaw  head.roll                   default left right\n"            \
+	"  role                                  unknown talking listening "      \
+	"silent\n"                                                                \
+	"  intensity                             empty, or a number in [0, 1]\n"  \
+	"  notes                                 free text\n"                     \
+	"Left and right are the character's own.\n"
+
+const struct cmd_entry cmd_annotate_add_entry = {
+	"annotate", "add",
+	"annotate add --film F --start TC --end TC --emotion E [--character C] "
+	"[--annotator A] [--role R] [--intensity X] [KEY=VALUE ...] "
+	"[--notes TEXT] [--create-film]",
+	"log one observation of a scene; prints its id",
+	"  --film F          the film (it must exist, see 'olhar film add',\n"
+	"                    unless --create-film adds it at 24 fps)\n"
+	"  --start, --end TC the scene's timecodes: HH:MM:SS, HH:MM:SS.mmm,\n"
+	"                    MM:SS(.mmm) or HH:MM:SS:FF (frames at the film's fps)\n"
+	"  --emotion E       the character's affective state, by name or alias\n"
+	"                    (see 'olhar emotion list'; Vergonha is shame)\n"
+	"  --character C     who is observed\n"
+	"  --annotator A     who observes\n"
+	"  --role R, --intensity X, --notes TEXT: as the keys below\n\n"
+	KEYS_HELP
+	"\nExample:\n"
+	"  olhar annotate add --film 'Ice Age' --start 00:13:05 --end 00:13:06 \\\n"
+	"      --emotion Arrogância --character Manny eyes.direction=up-left \\\n"
+	"      brows.inner=down\n",
+	annotate_add_exec,
+};
+
+/* Reads a command's options when it has none but --help. */
+static int no_options(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = { { 0, 0, 0, 0 } };
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		;
+	return got < 0 ? -1 : 0;
+}
+
+/* Applies the assignments to observation id and stores the result. */
+static int edit_observation(struct db *db, int64_t id,
+			    const struct annotate_fields *fields,
+			    struct olhar_error *err)
+{
+	struct db_observation before, after;
+	if (db_observation_get(db, id, &before, err))
+		return err->status;
+	int status = db_observation_get(db, id, &after, err);
+	if (status == OLHAR_OK && before.deleted)
+		status = error_set(err, OLHAR_INVALID,
+				   "observation %lld is deleted; restore it "
+				   "first with 'olhar annotate restore %lld'",
+				   (long long)id, (long long)id);
+	if (status == OLHAR_OK)
+		status = apply_fields(db, false, fields, &after, err);
+	if (status == OLHAR_OK && annotate_observation_same(&before, &after)) {
+		fprintf(stderr, "olhar: observation %lld unchanged\n",
+			(long long)id);
+	} else if (status == OLHAR_OK) {
+		status = db_observation_update(db, &after, err);
+		if (status == OLHAR_OK)
+			fprintf(stderr, "olhar: observation %lld changed (see "
+				"'olhar annotate history %lld')\n",
+				(long long)id, (long long)id);
+	}
+	db_observation_free(&after);
+	db_observation_free(&before);
+	return status;
+}
+
+static int annotate_edit_exec(struct cli_context *context,
+			      struct olhar_error *err)
+{
+	if (no_options(context, err) || cli_require_operands(context, 2, -1, err))
+		return err->status;
+	int64_t id = 0;
+	struct annotate_fields fields = { { NULL } };
+	if (parse_id(cli_operands(context)[0], &id, err) ||
+	    apply_assignments(context, 1, &fields, err))
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, false, &db, err))
+		return err->status;
+	int status = edit_observation(db, id, &fields, err);
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_annotate_edit_entry = {
+	"annotate", "edit", "annotate edit ID KEY=VALUE ...",
+	"change fields of an observation, keeping the old version",
+	"Sets each KEY to VALUE in observation ID. Besides the keys below, KEY\n"
+	"may be film, character, start, end, annotator or emotion. The version\n"
+	"before the change is kept (see 'olhar annotate history ID').\n\n"
+	KEYS_HELP
+	"\nExample:\n"
+	"  olhar annotate edit 12 emotion=shame eyes.direction=down notes='...'\n",
+	annotate_edit_exec,
+};
+
+/* Soft-deletes or restores the observation of the single operand. */
+static int set_deleted(struct cli_context *context, bool deleted,
+		       struct olhar_error *err)
+{
+	if (no_options(context, err) || cli_require_operands(context, 1, 1, err))
+		return err->status;
+	int64_t id = 0;
+	if (parse_id(cli_operands(context)[0], &id, err))
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, false, &db, err))
+		return err->status;
+	int status = db_observation_set_deleted(db, id, deleted, err);
+	db_close(db);
+	if (status == OLHAR_OK && deleted)
+		fprintf(stderr, "olhar: observation %lld deleted (bring it back "
+			"with 'olhar annotate restore %lld')\n",
+			(long long)id, (long long)id);
+	else if (status == OLHAR_OK)
+		fprintf(stderr, "olhar: observation %lld restored\n",
+			(long long)id);
+	return status;
+}
+
+static int annotate_rm_exec(struct cli_context *context, struct olhar_error *err)
+{
+	return set_deleted(context, true, err);
+}
+
+const struct cmd_entry cmd_annotate_rm_entry = {
+	"annotate", "rm", "annotate rm ID",
+	"delete an observation (it is kept, and can be restored)",
+	"Marks observation ID deleted: lists, exports and the compiler leave it\n"
+	"out, but it stays in the database with its history, and 'olhar\n"
+	"annotate restore ID' brings it back.\n",
+	annotate_rm_exec,
+};
+
+static int annotate_restore_exec(struct cli_context *context,
+				 struct olhar_error *err)
+{
+	return set_deleted(context, false, err);
+}
+
+const struct cmd_entry cmd_annotate_restore_entry = {
+	"annotate", "restore", "annotate restore ID",
+	"bring a deleted observation back",
+	"Undoes 'olhar annotate rm ID'; the history records both.\n",
+	annotate_restore_exec,
+};
+
+/* Reads the single ID operand of history and show; *id stays 0 after
+ * --help. */
+static int read_id(struct cli_context *context, int64_t *id,
+		   struct olhar_error *err)
+{
+	*id = 0;
+	if (no_options(context, err) || cli_require_operands(context, 1, 1, err))
+		return err->status;
+	return parse_id(cli_operands(context)[0], id, err);
+}
+
+static int annotate_history_exec(struct cli_context *context,
+				 struct olhar_error *err)
+{
+	int64_t id;
+	if (read_id(context, &id, err) || id == 0)
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, true, &db, err))
+		return err->status;
+	int status = annotate_history(db, id, stdout, err);
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_annotate_history_entry = {
+	"annotate", "history", "annotate history ID",
+	"show every change made to an observation",
+	"Prints when observation ID was created and with which values, then each\n"
+	"later change (update, delete, restore) with its time and the fields it\n"
+	"changed, as 'key: old -> new'.\n",
+	annotate_history_exec,
+};
+
+static int annotate_show_exec(struct cli_context *context,
+			      struct olhar_error *err)
+{
+	int64_t id;
+	if (read_id(context, &id, err) || id == 0)
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, true, &db, err))
+		return err->status;
+	struct db_observation observation;
+	int status = db_observation_get(db, id, &observation, err);
+	if (status == OLHAR_OK) {
+		annotate_show(&observation, stdout);
+		db_observation_free(&observation);
+	}
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_annotate_show_entry = {
+	"annotate", "show", "annotate show ID",
+	"show every field of one observation",
+	"Prints one 'name: value' line per field of observation ID, deleted or\n"
+	"not: its uuid, film, character, timecodes (with frame numbers), the\n"
+	"annotator, the emotion, every key, the notes as written, and when it\n"
+	"was created and last changed.\n",
+	annotate_show_exec,
+};
+
+/* The options of annotate list. */
+struct list_options {
+	struct db_observation_filter filter;
+	bool table;
+	enum annotate_format format;
+};
+
+/* Reads annotate list's options. */
+static int list_arguments(struct cli_context *context,
+			  struct list_options *list, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "film", required_argument, NULL, 256 },
+		{ "emotion", required_argument, NULL, 257 },
+		{ "annotator", required_argument, NULL, 258 },
+		{ "format", required_argument, NULL, 259 },
+		{ "include-deleted", no_argument, NULL, 260 },
+		{ 0, 0, 0, 0 },
+	};
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1) {
+		if (option == 256)
+			list->filter.film = optarg;
+		else if (option == 257)
+			list->filter.emotion = optarg;
+		else if (option == 258)
+			list->filter.annotator = optarg;
+		else if (option == 260)
+			list->filter.include_deleted = true;
+		else if (strcmp(optarg, "table") == 0)
+			list->table = true;
+		else if (annotate_format_parse("--format", optarg, &list->format,
+					       err) == OLHAR_OK)
+			list->table = false;
+		else
+			return error_set(err, OLHAR_USAGE,
+					 "--format: unknown format '%s'; allowed: "
+					 "table, csv, json",
+					 optarg);
+	}
+	if (got < 0)
+		return -1;
+	return cli_require_operands(context, 0, 0, err);
+}
+
+/* Checks the film and emotion of a filter, so an error names the option;
+ * the emotion becomes its canonical name (*canonical, caller frees). */
+static int check_filter(struct db *db, struct db_observation_filter *filter,
+			char **canonical, struct olhar_error *err)
+{
+	struct olhar_error local;
+	if (filter->film) {
+		struct db_film film;
+		int status = db_film_find(db, filter->film, &film, &local);
+		if (status)
+			return error_set(err, status, "--film: %s", local.message);
+		db_film_free(&film);
+	}
+	if (filter->emotion) {
+		int status = db_emotion_resolve(db, filter->emotion, canonical,
+						&local);
+		if (status)
+			return error_set(err, status, "--emotion: %s",
+					 local.message);
+		filter->emotion = *canonical;
+	}
+	return OLHAR_OK;
+}
+
+static int annotate_list_exec(struct cli_context *context,
+			      struct olhar_error *err)
+{
+	struct list_options list = { { 0 }, true, ANNOTATE_FORMAT_CSV };
+	if (list_arguments(context, &list, err))
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, true, &db, err))
+		return err->status;
+	char *canonical = NULL;
+	int status = check_filter(db, &list.filter, &canonical, err);
+	if (status == OLHAR_OK && list.table)
+		status = annotate_list_table(db, &list.filter, stdout, err);
+	else if (status == OLHAR_OK)
+		status = annotate_export(db, &list.filter, list.format, stdout, err);
+	free(canonical);
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_annotate_list_entry = {
+	"annotate", "list",
+	"annotate list [--film F] [--emotion E] [--annotator A] "
+	"[--format table|csv|json] [--include-deleted]",
+	"list observations, by film and start",
+	"  --film F            only the observations of film F\n"
+	"  --emotion E         only those of affective state E (a name or alias)\n"
+	"  --annotator A       only those logged by A\n"
+	"  --format FORMAT     table (the default: id, film, times, character,\n"
+	"                      annotator, emotion and the non-neutral values),\n"
+	"                      or csv or json with every column, as 'olhar\n"
+	"                      annotate export' writes them\n"
+	"  --include-deleted   list deleted observations too\n",
+	annotate_list_exec,
+};

@@ -1,0 +1,194 @@
+/*
+ * olhar film add | list: the films observations are taken from.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "annotate/annotate.h"
+#include "cli/cli.h"
+#include "db/db.h"
+
+/* Reads film add's options into film; -1 after --help or a bad option. */
+static int film_add_options(struct cli_context *context, struct db_film *film,
+			    struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "year", required_argument, NULL, 'y' },
+		{ "studio", required_argument, NULL, 's' },
+		{ "style", required_argument, NULL, 't' },
+		{ "fps", required_argument, NULL, 'f' },
+		{ 0, 0, 0, 0 },
+	};
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1) {
+		long year;
+		switch (option) {
+		case 'y':
+			if (cli_parse_long("--year", optarg, -100000, 100000, &year,
+					   err))
+				return -1;
+			film->year = (int)year;
+			break;
+		case 's':
+			film->studio = optarg;
+			break;
+		case 't':
+			film->style = optarg;
+			break;
+		case 'f':
+			if (cli_parse_double("--fps", optarg, &film->fps, err))
+				return -1;
+			if (film->fps <= 0) {
+				error_set(err, OLHAR_INVALID,
+					  "--fps: %s is out of range; allowed: "
+					  "more than 0 and at most 1000",
+					  optarg);
+				return -1;
+			}
+			break;
+		}
+	}
+	return got < 0 ? -1 : 0;
+}
+
+/* A copy of text without surrounding spaces; the caller frees. */
+static char *trimmed(const char *text)
+{
+	size_t start = strspn(text, " \t");
+	size_t end = strlen(text);
+	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
+		end--;
+	char *copy = xmalloc(end - start + 1);
+	memcpy(copy, text + start, end - start);
+	copy[end - start] = '\0';
+	return copy;
+}
+
+static int film_add_exec(struct cli_context *context, struct olhar_error *err)
+{
+	struct db_film film = { 0 };
+	if (film_add_options(context, &film, err))
+		return err->status;
+	if (cli_require_operands(context, 1, 1, err))
+		return err->status;
+	char *title = trimmed(cli_operands(context)[0]);
+	char *studio = film.studio ? trimmed(film.studio) : NULL;
+	film.title = title;
+	film.studio = studio && studio[0] ? studio : NULL;
+	int status = OLHAR_OK;
+	if (title[0] == '\0' || !utf8_valid(title, strlen(title)))
+		status = error_set(err, OLHAR_INVALID,
+				   "TITLE: a film needs a title in UTF-8 text");
+	struct db *db = NULL;
+	if (status == OLHAR_OK)
+		status = cli_open_database(context, false, false, &db, err);
+	int64_t id = 0;
+	if (status == OLHAR_OK)
+		status = db_film_add(db, &film, &id, err);
+	if (status == OLHAR_OK)
+		printf("%lld\n", (long long)id);
+	if (db)
+		db_close(db);
+	free(title);
+	free(studio);
+	return status;
+}
+
+const struct cmd_entry cmd_film_add_entry = {
+	"film", "add",
+	"film add TITLE [--year Y] [--studio S] [--style S] [--fps F]",
+	"add a film that observations are taken from; prints its id",
+	"TITLE is the film's title as observations name it (matched later in\n"
+	"any case and without accents).\n\n"
+	"  --year Y      the year it came out (1850 to 2200)\n"
+	"  --studio S    who made it\n"
+	"  --style S     its film language: cartoon-human, realistic-human,\n"
+	"                cartoon-nonhuman or other (the default)\n"
+	"  --fps F       its frame rate, for HH:MM:SS:FF timecodes and exported\n"
+	"                frame numbers (default 24)\n\n"
+	"Example:\n"
+	"  olhar film add 'The Incredibles' --year 2004 --studio Pixar \\\n"
+	"      --style cartoon-human\n",
+	film_add_exec,
+};
+
+/* The cells of one row of film list; free with film_cells_free. */
+static void film_cells(const struct db_film *film, char *cells[6])
+{
+	struct strbuf text = {0};
+	strbuf_printf(&text, "%lld", (long long)film->id);
+	cells[0] = strbuf_take(&text);
+	cells[1] = xstrdup(film->title);
+	if (film->year)
+		strbuf_printf(&text, "%d", film->year);
+	else
+		strbuf_append(&text, "-");
+	cells[2] = strbuf_take(&text);
+	cells[3] = xstrdup(film->studio && film->studio[0] ? film->studio : "-");
+	cells[4] = xstrdup(film->style);
+	char fps[ANNOTATE_TIMECODE_SIZE];
+	annotate_number_format(film->fps, fps);
+	cells[5] = xstrdup(fps);
+}
+
+static void film_cells_free(char *cells[6])
+{
+	for (int i = 0; i < 6; i++)
+		free(cells[i]);
+}
+
+/* The two passes of film list. */
+struct film_list {
+	struct annotate_table table;
+	bool printing;
+};
+
+/* db_film_each visitor: measures or prints one film. */
+static int film_list_one(const struct db_film *film, void *data)
+{
+	struct film_list *list = data;
+	char *cells[6];
+	film_cells(film, cells);
+	if (list->printing)
+		annotate_table_print_row(&list->table, (const char *const *)cells,
+					 stdout);
+	else
+		annotate_table_measure(&list->table, (const char *const *)cells);
+	film_cells_free(cells);
+	return OLHAR_OK;
+}
+
+static int film_list_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = { { 0, 0, 0, 0 } };
+	static const char *const headers[] = { "ID", "TITLE", "YEAR", "STUDIO",
+					       "STYLE", "FPS" };
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		;
+	if (got < 0 || cli_require_operands(context, 0, 0, err))
+		return err->status;
+	struct db *db;
+	if (cli_open_database(context, false, true, &db, err))
+		return err->status;
+	struct film_list list = { { 0 }, false };
+	annotate_table_init(&list.table, 6, headers);
+	int status = db_film_each(db, film_list_one, &list, err);
+	if (status == OLHAR_OK) {
+		annotate_table_print_header(&list.table, stdout);
+		list.printing = true;
+		status = db_film_each(db, film_list_one, &list, err);
+	}
+	annotate_table_free(&list.table);
+	db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_film_list_entry = {
+	"film", "list", "film list",
+	"list the films, by title",
+	"Prints a table of the films: id, title, year, studio, film style and\n"
+	"frame rate.\n",
+	film_list_exec,
+};
