@@ -1,0 +1,195 @@
+/*
+ * olhar compile: observations → expressions and behaviour parameter sets
+ * in the database, and GDL files with --out-dir (DESIGN.md §7,
+ * docs/compile.md).
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "compile/compile.h"
+#include "db/db.h"
+
+/* What the options asked for. */
+struct compile_arguments {
+	struct compile_options options;
+	char **emotions;            /* as written; resolved after opening */
+	size_t emotion_count;
+};
+
+/* Parses --behaviour's value. */
+static int parse_behaviour(const char *text, enum compile_behaviour_choice *choice,
+			   struct olhar_error *err)
+{
+	static const char *const names[] = { "seed", "observed" };
+	for (int i = 0; i < 2; i++) {
+		if (strcmp(text, names[i]) == 0) {
+			*choice = i == 0 ? COMPILE_BEHAVIOUR_SEED : COMPILE_BEHAVIOUR_OBSERVED;
+			return OLHAR_OK;
+		}
+	}
+	struct strbuf message = {0};
+	strbuf_printf(&message, "--behaviour: unknown behaviour source '%s'; allowed: "
+		      "seed, observed", text);
+	suggestion_append(&message, text, names, 2);
+	error_set(err, OLHAR_USAGE, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_USAGE;
+}
+
+/* Parses --min-obs: a whole number, at least 1. */
+static int parse_min_observations(const char *text, long *value,
+				  struct olhar_error *err)
+{
+	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
+		return err->status;
+	if (*value < 1)
+		return error_set(err, OLHAR_USAGE,
+				 "--min-obs: %ld is too small; a state needs at least 1 "
+				 "live observation (allowed: 1 or more)", *value);
+	return OLHAR_OK;
+}
+
+/* Reads the options into arguments. */
+static int parse_arguments(struct cli_context *context,
+			   struct compile_arguments *arguments,
+			   struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "out-dir", required_argument, NULL, 'o' },
+		{ "min-obs", required_argument, NULL, 'm' },
+		{ "emotion", required_argument, NULL, 'e' },
+		{ "behaviour", required_argument, NULL, 'b' },
+		{ 0, 0, 0, 0 },
+	};
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1) {
+		int status = OLHAR_OK;
+		switch (option) {
+		case 'o':
+			arguments->options.out_dir = optarg;
+			break;
+		case 'm':
+			status = parse_min_observations(optarg,
+							&arguments->options.min_observations,
+							err);
+			break;
+		case 'e':
+			arguments->emotions = xrealloc(arguments->emotions,
+						       (arguments->emotion_count + 1) *
+							       sizeof *arguments->emotions);
+			arguments->emotions[arguments->emotion_count++] = optarg;
+			break;
+		case 'b':
+			status = parse_behaviour(optarg, &arguments->options.behaviour, err);
+			break;
+		}
+		if (status)
+			return status;
+	}
+	if (got < 0)
+		return err->status == OLHAR_OK ? -1 : (int)err->status;
+	return cli_require_operands(context, 0, 0, err);
+}
+
+/* Resolves the --emotion names to canonical ones (owned by *resolved). */
+static int resolve_emotions(struct db *db, const struct compile_arguments *arguments,
+			    char ***resolved, struct olhar_error *err)
+{
+	*resolved = xcalloc(arguments->emotion_count + 1, sizeof **resolved);
+	for (size_t i = 0; i < arguments->emotion_count; i++) {
+		struct olhar_error lookup;
+		error_clear(&lookup);
+		if (db_emotion_resolve(db, arguments->emotions[i], &(*resolved)[i], &lookup))
+			return error_set(err, lookup.status, "--emotion: %s", lookup.message);
+	}
+	return OLHAR_OK;
+}
+
+/* Prints what the run did. */
+static void print_report(const struct compile_report *report, const char *db_path)
+{
+	for (size_t i = 0; i < report->done_count; i++) {
+		const struct compile_done *done = &report->done[i];
+		printf("compiled %s from %lld observation%s: %s (rule %d, share %.2f)",
+		       done->emotion, (long long)done->observations,
+		       done->observations == 1 ? "" : "s", done->behaviour, (int)done->rule,
+		       done->rule_support);
+		if (done->path)
+			printf(" -> %s", done->path);
+		printf("\n");
+	}
+	for (size_t i = 0; i < report->skipped_count; i++) {
+		const struct compile_skipped *skipped = &report->skipped[i];
+		if (skipped->observations == 0)
+			printf("skipped %s: no live observations (all %lld deleted)\n",
+			       skipped->emotion, (long long)skipped->deleted);
+		else
+			printf("skipped %s: %lld live observation%s, fewer than --min-obs\n",
+			       skipped->emotion, (long long)skipped->observations,
+			       skipped->observations == 1 ? "" : "s");
+	}
+	printf("%zu expression%s compiled into %s\n", report->done_count,
+	       report->done_count == 1 ? "" : "s", db_path);
+}
+
+static int compile_exec(struct cli_context *context, struct olhar_error *err)
+{
+	struct compile_arguments arguments = { 0 };
+	arguments.options.min_observations = 1;
+	arguments.options.behaviour = COMPILE_BEHAVIOUR_SEED;
+	int status = parse_arguments(context, &arguments, err);
+	if (status) {
+		free(arguments.emotions);
+		return status < 0 ? OLHAR_OK : status;
+	}
+	struct db *db = NULL;
+	char **resolved = NULL;
+	status = db_open(context->database_path, false, false, &db, err);
+	if (status == OLHAR_OK)
+		status = resolve_emotions(db, &arguments, &resolved, err);
+	if (status == OLHAR_OK) {
+		arguments.options.emotions = (const char *const *)resolved;
+		arguments.options.emotion_count = arguments.emotion_count;
+		struct compile_report report;
+		status = compile_run(db, &arguments.options, &report, err);
+		if (status == OLHAR_OK)
+			print_report(&report, context->database_path);
+		compile_report_free(&report);
+	}
+	for (size_t i = 0; resolved && i < arguments.emotion_count; i++)
+		free(resolved[i]);
+	free(resolved);
+	free(arguments.emotions);
+	if (db)
+		db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_compile_entry = {
+	NULL, "compile",
+	"compile [--out-dir DIR] [--min-obs N] [--emotion E ...] [--behaviour seed|observed]",
+	"compile the observations into gaze expressions and behaviour parameters",
+	"For each affective state with at least --min-obs live observations\n"
+	"(default 1), counts every key's values and derives the expression (brows,\n"
+	"lids, blink, moisture, pupil, head, mouth), the eye behaviour and the\n"
+	"behaviour parameter set by the rules of docs/compile.md. They replace the\n"
+	"earlier compiled ones in the database, in one transaction; expressions\n"
+	"imported with 'olhar gdl import' are never touched.\n"
+	"\n"
+	"  --out-dir DIR     also write DIR/NAME.gdl for each state (DIR is created)\n"
+	"  --min-obs N       live observations a state needs (1 or more; default 1)\n"
+	"  --emotion E       compile only E (repeatable; a name or an alias); the\n"
+	"                    other compiled expressions are kept\n"
+	"  --behaviour seed|observed\n"
+	"                    seed (default): the behaviour the rules choose;\n"
+	"                    observed: Lee's engine with the direction weights,\n"
+	"                    magnitude and interval scales estimated from the data\n"
+	"\n"
+	"Each file starts with a comment saying what it was compiled from; the same\n"
+	"observations give the same bytes. If anything fails, the database and the\n"
+	"files in DIR are left as they were.\n",
+	compile_exec,
+};

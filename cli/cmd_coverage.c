@@ -1,0 +1,207 @@
+/*
+ * olhar coverage: what the behavioural database covers, per affective
+ * state; with --require, a check that exits 1 naming each state that
+ * falls short (DESIGN.md §7, docs/compile.md).
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "compile/compile.h"
+#include "db/db.h"
+
+/*
+ * The output formats: a name and the writer that renders the report. A
+ * new format is one more row here.
+ */
+struct coverage_format {
+	const char *name;
+	void (*write)(const struct coverage_report *report, struct strbuf *buf);
+};
+
+static const struct coverage_format coverage_formats[] = {
+	{ "table", coverage_write_table },
+	{ "csv", coverage_write_csv },
+	{ "json", coverage_write_json },
+};
+#define COVERAGE_FORMAT_COUNT (sizeof coverage_formats / sizeof coverage_formats[0])
+
+/* Finds --format's writer; a usage error naming the formats otherwise. */
+static int find_format(const char *name, const struct coverage_format **format,
+		       struct olhar_error *err)
+{
+	const char *names[COVERAGE_FORMAT_COUNT];
+	for (size_t i = 0; i < COVERAGE_FORMAT_COUNT; i++) {
+		names[i] = coverage_formats[i].name;
+		if (strcmp(name, coverage_formats[i].name) == 0) {
+			*format = &coverage_formats[i];
+			return OLHAR_OK;
+		}
+	}
+	struct strbuf message = {0};
+	strbuf_printf(&message, "--format: unknown format '%s'; allowed:", name);
+	for (size_t i = 0; i < COVERAGE_FORMAT_COUNT; i++)
+		strbuf_printf(&message, "%s %s", i ? "," : "", names[i]);
+	suggestion_append(&message, name, names, COVERAGE_FORMAT_COUNT);
+	error_set(err, OLHAR_USAGE, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_USAGE;
+}
+
+/* Parses --min-obs: a whole number, at least 1. */
+static int parse_min_observations(const char *text, long *value,
+				  struct olhar_error *err)
+{
+	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
+		return err->status;
+	if (*value < 1)
+		return error_set(err, OLHAR_USAGE,
+				 "--min-obs: %ld is too small; a state needs at least 1 "
+				 "live observation (allowed: 1 or more)", *value);
+	return OLHAR_OK;
+}
+
+/* The required names, split from the --require lists as written. */
+struct name_list {
+	char **names;
+	size_t count;
+};
+
+/* Adds the comma-separated names of text (spaces around them trimmed). */
+static int add_required(struct name_list *list, const char *text,
+			struct olhar_error *err)
+{
+	const char *start = text;
+	while (true) {
+		const char *end = strchr(start, ',');
+		size_t length = end ? (size_t)(end - start) : strlen(start);
+		while (length > 0 && *start == ' ')
+			start++, length--;
+		while (length > 0 && start[length - 1] == ' ')
+			length--;
+		if (length == 0)
+			return error_set(err, OLHAR_USAGE,
+					 "--require '%s': an empty name; give states "
+					 "separated by commas (--require anger,fear)",
+					 text);
+		list->names = xrealloc(list->names, (list->count + 1) * sizeof *list->names);
+		struct strbuf name = {0};
+		strbuf_append_bytes(&name, start, length);
+		list->names[list->count++] = strbuf_take(&name);
+		if (end == NULL)
+			return OLHAR_OK;
+		start = end + 1;
+	}
+}
+
+static void name_list_free(struct name_list *list)
+{
+	for (size_t i = 0; i < list->count; i++)
+		free(list->names[i]);
+	free(list->names);
+}
+
+/* Replaces each required name by its canonical one. */
+static int resolve_required(struct db *db, struct name_list *list,
+			    struct olhar_error *err)
+{
+	for (size_t i = 0; i < list->count; i++) {
+		char *canonical = NULL;
+		struct olhar_error lookup;
+		error_clear(&lookup);
+		if (db_emotion_resolve(db, list->names[i], &canonical, &lookup))
+			return error_set(err, lookup.status, "--require: %s", lookup.message);
+		free(list->names[i]);
+		list->names[i] = canonical;
+	}
+	return OLHAR_OK;
+}
+
+/* Prints the report, then checks the requirement. */
+static int report_and_check(struct db *db, const struct coverage_format *format,
+			    long min_observations, const struct name_list *required,
+			    struct olhar_error *err)
+{
+	struct coverage_report report;
+	if (coverage_collect(db, min_observations, &report, err))
+		return err->status;
+	struct strbuf out = {0};
+	format->write(&report, &out);
+	fputs(out.data, stdout);
+	strbuf_free(&out);
+	struct strbuf problems = {0};
+	size_t failing = coverage_require(&report, (const char *const *)required->names,
+					  required->count, &problems);
+	int status = OLHAR_OK;
+	if (failing)
+		status = error_set(err, OLHAR_INVALID,
+				   "coverage: %zu of %zu required state%s fall%s short of "
+				   "--min-obs %ld: %s",
+				   failing, required->count, required->count == 1 ? "" : "s",
+				   failing == 1 ? "s" : "", min_observations, problems.data);
+	strbuf_free(&problems);
+	coverage_report_free(&report);
+	return status;
+}
+
+static int coverage_exec(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = {
+		{ "format", required_argument, NULL, 'f' },
+		{ "min-obs", required_argument, NULL, 'm' },
+		{ "require", required_argument, NULL, 'r' },
+		{ 0, 0, 0, 0 },
+	};
+	const struct coverage_format *format = &coverage_formats[0];
+	long min_observations = 1;
+	struct name_list required = { 0 };
+	int got = 0, option, status = OLHAR_OK;
+	while (status == OLHAR_OK &&
+	       (got = cli_next_option(context, options, &option, err)) == 1) {
+		if (option == 'f')
+			status = find_format(optarg, &format, err);
+		else if (option == 'm')
+			status = parse_min_observations(optarg, &min_observations, err);
+		else if (option == 'r')
+			status = add_required(&required, optarg, err);
+	}
+	if (status == OLHAR_OK && got < 0)
+		status = err->status;
+	else if (status == OLHAR_OK)
+		status = cli_require_operands(context, 0, 0, err);
+	if (status != OLHAR_OK || got < 0) {
+		name_list_free(&required);
+		return status;
+	}
+	struct db *db = NULL;
+	status = db_open(context->database_path, false, true, &db, err);
+	if (status == OLHAR_OK)
+		status = resolve_required(db, &required, err);
+	if (status == OLHAR_OK)
+		status = report_and_check(db, format, min_observations, &required, err);
+	if (db)
+		db_close(db);
+	name_list_free(&required);
+	return status;
+}
+
+const struct cmd_entry cmd_coverage_entry = {
+	NULL, "coverage", "coverage [--format table|csv|json] [--min-obs N] [--require E,...]",
+	"show what the behavioural database covers, per affective state",
+	"For every affective state: its live (and deleted) observations, scenes,\n"
+	"films, film styles and annotators; the behaviour the compiler's rules\n"
+	"choose and the share it holds at; the disputed keys (the winner's support\n"
+	"is under 0.5) and the uninformative ones (no non-neutral observation);\n"
+	"whether an authored or a compiled expression exists; and the states with\n"
+	"no data. docs/compile.md describes every field.\n"
+	"\n"
+	"  --format F        table (default), csv or json\n"
+	"  --min-obs N       the live observations a state needs (1 or more;\n"
+	"                    default 1): the 'enough' column\n"
+	"  --require E,...   check that each state named (names or aliases) has\n"
+	"                    --min-obs live observations; exit 1 naming each one\n"
+	"                    that falls short, and why\n",
+	coverage_exec,
+};

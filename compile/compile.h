@@ -1,0 +1,402 @@
+/*
+ * compile: observations → the behavioural database (DESIGN.md §7,
+ * docs/compile.md). Three layers:
+ *
+ *  1. the tally: observations (struct db_observation) counted per
+ *     affective state: every key's values, intensities, roles, and the
+ *     distinct scenes, films, film styles and annotators behind them;
+ *  2. the derivation: one state's tally turned into a gaze expression
+ *     (struct gdl_expression) and a behaviour parameter set by §7's rules,
+ *     plus the provenance comment and the statistics of what it came from;
+ *  3. the runs that read a database: compile_run (store expressions and
+ *     parameter sets, write GDL files), coverage_collect and
+ *     agreement_collect, with writers for their table, CSV and JSON forms.
+ *
+ * Layers 1 and 2 are pure: they never touch a database or a file, so the
+ * rules can be tested on hand-made observation sets. Only the CLI prints;
+ * the writers here fill a strbuf.
+ */
+#ifndef OLHAR_COMPILE_H
+#define OLHAR_COMPILE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "base/base.h"
+#include "db/db.h"
+#include "gdl/gdl.h"
+
+/* ---- the vocabulary the rules name (DESIGN.md §5, in its order) ---- */
+
+/* The most values any key has (eyes.direction: default + 8). */
+#define COMPILE_MAX_VALUES 9
+
+/*
+ * Value indices of the keys the rules look at; index 0 is always the
+ * neutral value. They follow the order of DESIGN.md §5's table, which is
+ * also db_key_info()'s (tests/test_compile.c checks the two agree).
+ */
+enum compile_brow_value { COMPILE_BROW_CENTER, COMPILE_BROW_UP, COMPILE_BROW_DOWN };
+enum compile_lid_value { COMPILE_LID_DEFAULT, COMPILE_LID_RAISED, COMPILE_LID_LOWERED };
+enum compile_blink_value { COMPILE_BLINK_DEFAULT, COMPILE_BLINK_FAST, COMPILE_BLINK_SLOW };
+enum compile_moisture_value {
+	COMPILE_MOISTURE_DEFAULT, COMPILE_MOISTURE_DRY, COMPILE_MOISTURE_WET,
+	COMPILE_MOISTURE_TEARS,
+};
+enum compile_pupil_value {
+	COMPILE_PUPIL_DEFAULT, COMPILE_PUPIL_DILATED, COMPILE_PUPIL_NARROWED,
+};
+enum compile_magnitude_value {
+	COMPILE_MAGNITUDE_DEFAULT, COMPILE_MAGNITUDE_LARGE, COMPILE_MAGNITUDE_SMALL,
+	COMPILE_MAGNITUDE_NONE,
+};
+/* eyes.direction: 0 is default, then 1 + enum gdl_direction. */
+#define COMPILE_DIRECTION_DEFAULT 0
+enum compile_frequency_value {
+	COMPILE_FREQUENCY_DEFAULT, COMPILE_FREQUENCY_FAST, COMPILE_FREQUENCY_SLOW,
+	COMPILE_FREQUENCY_FIXATION,
+};
+enum compile_pitch_value { COMPILE_PITCH_DEFAULT, COMPILE_PITCH_UP, COMPILE_PITCH_DOWN };
+enum compile_turn_value { COMPILE_TURN_DEFAULT, COMPILE_TURN_LEFT, COMPILE_TURN_RIGHT };
+enum compile_role_value {
+	COMPILE_ROLE_UNKNOWN, COMPILE_ROLE_TALKING, COMPILE_ROLE_LISTENING,
+	COMPILE_ROLE_SILENT,
+};
+
+/* The number of values of each key and of the role, by the table above. */
+int compile_key_value_count(enum db_key key);
+
+/* Lee's direction table (DESIGN.md §8, 7.79 for down-right), normalised to
+ * sum 1, in enum gdl_direction order. */
+extern const double compile_lee_directions[GDL_DIRECTION_COUNT];
+
+/* ---- 1. the tally ---- */
+
+/* What was counted for one affective state. Owned by the tally. */
+struct compile_state {
+	const char *emotion;          /* canonical name */
+	int64_t observations;         /* live observations */
+	int64_t deleted;              /* deleted observations seen */
+	int64_t scenes, films, annotators; /* distinct, over live ones; an
+	                                      observation without annotator
+	                                      counts no annotator */
+	size_t film_style_count;      /* distinct styles of those films, */
+	const char **film_styles;     /* sorted by name (films unknown to
+	                                 the tally have no style) */
+	int64_t value_counts[DB_KEY_COUNT][COMPILE_MAX_VALUES];
+	/* Sum and number of the intensities given, per key and value. */
+	double intensity_sums[DB_KEY_COUNT][COMPILE_MAX_VALUES];
+	int64_t intensity_counts[DB_KEY_COUNT][COMPILE_MAX_VALUES];
+	int64_t role_counts[DB_ROLE_COUNT];
+};
+
+/* The running counts of every state; opaque. */
+struct compile_tally;
+
+/* A new, empty tally (free with compile_tally_free). */
+struct compile_tally *compile_tally_new(void);
+void compile_tally_free(struct compile_tally *tally);
+
+/* Tells the tally a film's style (before the film's observations are
+ * added), so that states can count their film styles. */
+void compile_tally_add_film(struct compile_tally *tally, const char *title,
+			    const char *style);
+
+/* Counts one observation (a deleted one only counts as deleted). The
+ * observation's text is copied where it is kept. */
+void compile_tally_add(struct compile_tally *tally,
+		       const struct db_observation *observation);
+
+/* Ends the counting (no more adds) and orders the states by name. */
+void compile_tally_finish(struct compile_tally *tally);
+
+/* After finish: the number of states seen, the i-th in name order, and the
+ * state of a canonical name (NULL when no observation named it). */
+size_t compile_tally_state_count(const struct compile_tally *tally);
+const struct compile_state *compile_tally_state(const struct compile_tally *tally,
+						size_t index);
+const struct compile_state *compile_tally_find(const struct compile_tally *tally,
+					       const char *emotion);
+
+/* ---- 2. the derivation ---- */
+
+/* Which eye behaviour the expression carries (--behaviour). */
+enum compile_behaviour_choice {
+	COMPILE_BEHAVIOUR_SEED,     /* the six rules of §7 */
+	COMPILE_BEHAVIOUR_OBSERVED, /* the "observed" tuple of the estimates */
+};
+
+/* The §7 behaviour rules, numbered in the order they are tried. */
+enum compile_rule {
+	COMPILE_RULE_DISCOMFORT = 1,   /* frequency fast */
+	COMPILE_RULE_DISTRESS,         /* directions down, down-left, down-right */
+	COMPILE_RULE_IRONY,            /* directions up, up-left, up-right */
+	COMPILE_RULE_LOOK_TO,          /* one side direction: left or right */
+	COMPILE_RULE_CONCENTRATION,    /* fixation/slow, or magnitude none/small */
+	COMPILE_RULE_DEFAULT,          /* none of the above */
+};
+
+/* A short name of a rule ("discomfort", ..., "default"). */
+const char *compile_rule_name(enum compile_rule rule);
+
+/* The sections of an expression, for the support the comment reports. */
+enum compile_section {
+	COMPILE_SECTION_EYEBROWS, COMPILE_SECTION_EYELIDS,
+	COMPILE_SECTION_EYEBALLS, COMPILE_SECTION_HEAD, COMPILE_SECTION_MOUTH,
+};
+#define COMPILE_SECTION_COUNT 5
+const char *compile_section_name(enum compile_section section);
+
+/* The winner of one key among a state's observations. */
+struct compile_key_summary {
+	int winner;          /* value index; ties: neutral, then vocabulary order */
+	int64_t count;       /* observations with the winning value */
+	double support;      /* count / observations */
+	double strength;     /* mean intensity given for them; 1.0 if none */
+	bool informative;    /* some observation has a non-neutral value */
+};
+
+/* Everything compiling one state gives. */
+struct compile_derivation {
+	struct compile_key_summary keys[DB_KEY_COUNT];
+	struct compile_key_summary role;
+	enum compile_rule rule;             /* the seed rule that held */
+	double rule_support;                /* the share it held at */
+	struct gdl_behaviour seed_behaviour;     /* what the rule gives */
+	struct gdl_behaviour observed_behaviour; /* the "observed" tuple */
+	/* The parameter set (the estimates behind "observed"). */
+	double directions[GDL_DIRECTION_COUNT];
+	int64_t direction_observations;     /* observations naming a direction */
+	double magnitude_scale, interval_scale, mutual;
+	enum gdl_mode mode;                 /* talking when that role wins */
+	double section_support[COMPILE_SECTION_COUNT];
+	/* The expression, with the behaviour of the choice. */
+	enum compile_behaviour_choice choice;
+	struct gdl_expression expression;
+};
+
+/* Derives a state's expression and parameter set by §7's rules. The state
+ * must have at least one live observation. */
+void compile_derive(const struct compile_state *state,
+		    enum compile_behaviour_choice choice,
+		    struct compile_derivation *derivation);
+
+/* Appends the shortest text of number that reads back as the same double
+ * ("0.83", "12", "0.1"). */
+void compile_append_number(struct strbuf *buf, double number);
+
+/* Appends a behaviour tuple as gdl_emit writes it ({ "distress", 0.83 }). */
+void compile_append_behaviour(struct strbuf *buf,
+			      const struct gdl_behaviour *behaviour);
+
+/* Appends the provenance comment (plain lines; gdl_emit adds "-- "). It
+ * holds nothing but the observations' figures, so the same observations
+ * give the same text. */
+void compile_append_provenance(struct strbuf *buf,
+			       const struct compile_state *state,
+			       const struct compile_derivation *derivation);
+
+/* The canonical GDL text of a compiled state: the provenance comment and
+ * the expression, by gdl_emit. */
+void compile_gdl_text(const struct compile_state *state,
+		      const struct compile_derivation *derivation,
+		      struct strbuf *buf);
+
+/* Appends the statistics JSON stored with a compiled expression: what it
+ * came from, each key's winner, and compiled_at (may be NULL: omitted). */
+void compile_append_statistics(struct strbuf *buf,
+			       const struct compile_state *state,
+			       const struct compile_derivation *derivation,
+			       const char *compiled_at);
+
+/* Fills params (the strings are new; free with db_behaviour_params_free)
+ * with the parameter set of a derivation. */
+void compile_behaviour_params(const struct compile_state *state,
+			      const struct compile_derivation *derivation,
+			      struct db_behaviour_params *params);
+
+/* ---- 3. compiling a database ---- */
+
+struct compile_options {
+	const char *out_dir;             /* NULL: no files */
+	long min_observations;           /* >= 1 */
+	const char *const *emotions;     /* canonical names to compile only; */
+	size_t emotion_count;            /* 0: every state with enough data */
+	enum compile_behaviour_choice behaviour;
+};
+
+/* One compiled state, and one state left out for want of observations. */
+struct compile_done {
+	char *emotion;
+	int64_t observations;
+	enum compile_rule rule;
+	double rule_support;
+	char *behaviour;                 /* the tuple's text */
+	char *path;                      /* the file written, or NULL */
+};
+struct compile_skipped {
+	char *emotion;
+	int64_t observations, deleted;
+};
+
+/* What a run did; free with compile_report_free. */
+struct compile_report {
+	size_t done_count;
+	struct compile_done *done;
+	size_t skipped_count;
+	struct compile_skipped *skipped;
+};
+void compile_report_free(struct compile_report *report);
+
+/*
+ * Compiles the live observations of db: for each state with at least
+ * min_observations of them (or each state of options->emotions, which must
+ * all have enough), stores the expression (source compiled) and parameter
+ * set, replacing earlier compiled ones (all of them when no emotions are
+ * named) in one transaction; authored expressions are never touched. With
+ * out_dir, writes out_dir/NAME.gdl for each. On any failure the database
+ * and the files are left as they were. OLHAR_INVALID: nothing to compile
+ * or a named state short of observations; OLHAR_IO: database or files.
+ */
+int compile_run(struct db *db, const struct compile_options *options,
+		struct compile_report *report, struct olhar_error *err);
+
+/* ---- coverage ---- */
+
+/* One affective state of the vocabulary, as coverage sees it. */
+struct coverage_state {
+	char *emotion;
+	bool seeded;
+	int64_t observations, deleted, scenes, films, annotators;
+	size_t film_style_count;
+	char **film_styles;
+	bool enough;                 /* observations >= min_observations */
+	/* Only when observations > 0: */
+	enum compile_rule rule;
+	char *behaviour;             /* the seed tuple's text */
+	double support;
+	/* Keys (DB_KEY_COUNT means the role) whose winner has support < 0.5,
+	 * and keys with no non-neutral observation. */
+	size_t disputed_count, uninformative_count;
+	int disputed[DB_KEY_COUNT + 1], uninformative[DB_KEY_COUNT + 1];
+	bool authored, compiled;     /* expressions present in the database */
+};
+
+/* Every state of the vocabulary, by name; free with coverage_report_free. */
+struct coverage_report {
+	long min_observations;
+	size_t count;
+	struct coverage_state *states;
+};
+void coverage_report_free(struct coverage_report *report);
+
+/* The name of a key index of coverage_state (the role for DB_KEY_COUNT). */
+const char *coverage_key_name(int key);
+
+/* Reads the database's observations, vocabulary and expressions. */
+int coverage_collect(struct db *db, long min_observations,
+		     struct coverage_report *report, struct olhar_error *err);
+
+/* Builds a report from a finished tally and the vocabulary given (names
+ * in order, seeded flags): the pure part of collect, which then marks the
+ * expressions present. */
+void coverage_build(const struct compile_tally *tally,
+		    const char *const *emotions, const bool *seeded,
+		    size_t emotion_count, long min_observations,
+		    struct coverage_report *report);
+
+/* Writers of the formats (coverage --format): appended to buf. */
+void coverage_write_table(const struct coverage_report *report,
+			  struct strbuf *buf);
+void coverage_write_csv(const struct coverage_report *report,
+			struct strbuf *buf);
+void coverage_write_json(const struct coverage_report *report,
+			 struct strbuf *buf);
+
+/*
+ * Checks that each of the canonical names has at least the report's
+ * min_observations live observations. Returns how many fall short and
+ * appends, for each, "NAME: why" to problems (joined by "; ").
+ */
+size_t coverage_require(const struct coverage_report *report,
+			const char *const *names, size_t count,
+			struct strbuf *problems);
+
+/* ---- agreement ---- */
+
+/*
+ * Krippendorff's alpha for nominal data, accumulated unit by unit. A unit
+ * is a list of the values its coders gave (missing ones left out); units
+ * with fewer than two values are not pairable and add nothing.
+ */
+struct agreement_accumulator {
+	size_t value_capacity;
+	int64_t *value_totals;     /* n_c: pairable values of each value */
+	double agreeing;           /* Σ_u Σ_c n_uc (n_uc − 1) / (m_u − 1) */
+	int64_t units, values, pairs;
+};
+void agreement_accumulator_init(struct agreement_accumulator *accumulator);
+void agreement_accumulator_free(struct agreement_accumulator *accumulator);
+/* Adds one unit: count values, each a non-negative value index. */
+void agreement_accumulator_add_unit(struct agreement_accumulator *accumulator,
+				    const int *values, size_t count);
+
+/* One figure: alpha (defined is false when there is no pairable value or
+ * no variation), with the units, pairable values and pairs behind it. */
+struct agreement_figure {
+	bool defined;
+	double alpha;
+	int64_t units, values, pairs;
+	double observed_disagreement, expected_disagreement;
+};
+void agreement_accumulator_figure(const struct agreement_accumulator *accumulator,
+				  struct agreement_figure *figure);
+
+/*
+ * Alpha of a reliability data matrix: values[coder * units + unit], -1 for
+ * a missing value. Krippendorff's own layout of his worked examples.
+ */
+void agreement_alpha_matrix(const int *values, size_t coders, size_t units,
+			    struct agreement_figure *figure);
+
+/* The figures of a database: one per key, then the role, then the emotion
+ * label, over the scenes that two or more annotators observed. */
+#define AGREEMENT_FIELD_COUNT (DB_KEY_COUNT + 2)
+struct agreement_report {
+	int64_t scenes;            /* scenes with two or more annotators */
+	int64_t annotators;        /* distinct annotators in those scenes */
+	struct agreement_figure fields[AGREEMENT_FIELD_COUNT];
+};
+
+/* Why a figure is undefined: "no pairable value" or "no variation" ("" when
+ * it is defined). */
+const char *agreement_undefined_reason(const struct agreement_figure *figure);
+
+/* The name of field i: a key's dotted name, "role" or "emotion". */
+const char *agreement_field_name(size_t field);
+
+/* Reads the live observations of db. Each annotator's latest observation
+ * (highest id) of a scene is the value it gave; observations without an
+ * annotator are left out. */
+int agreement_collect(struct db *db, struct agreement_report *report,
+		      struct olhar_error *err);
+
+/* The pure part of collect: observations in db_observation_each's order
+ * (film, start, character, id), pushed one by one; then finish. */
+struct agreement_builder;
+struct agreement_builder *agreement_builder_new(void);
+void agreement_builder_add(struct agreement_builder *builder,
+			   const struct db_observation *observation);
+void agreement_builder_finish(struct agreement_builder *builder,
+			      struct agreement_report *report);
+void agreement_builder_free(struct agreement_builder *builder);
+
+void agreement_write_table(const struct agreement_report *report,
+			   struct strbuf *buf);
+void agreement_write_csv(const struct agreement_report *report,
+			 struct strbuf *buf);
+void agreement_write_json(const struct agreement_report *report,
+			  struct strbuf *buf);
+
+#endif

@@ -1,0 +1,395 @@
+/*
+ * The tally: observations counted per affective state (compile.h, layer
+ * 1). Names (emotions, films, characters, annotators, styles) are interned
+ * to small integers once, so that the per-observation work is a few
+ * comparisons, nineteen counters and three insertions into sets of
+ * integer tuples (the distinct scenes, films and annotators of each state).
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "compile/compile.h"
+
+/* ---- interned names ---- */
+
+/* Names mapped to 0, 1, 2, ... in the order first seen. */
+struct intern_table {
+	char **names;          /* by id */
+	size_t count, names_capacity;
+	int32_t *slots;        /* open addressing: id + 1, 0 when empty */
+	size_t slot_capacity;  /* a power of two */
+	int32_t last;          /* the id looked up last, or -1 */
+};
+
+/* FNV-1a hash of a string. */
+static uint64_t hash_text(const char *text)
+{
+	uint64_t hash = 14695981039346656037u;
+	for (const unsigned char *p = (const unsigned char *)text; *p; p++) {
+		hash ^= *p;
+		hash *= 1099511628211u;
+	}
+	return hash;
+}
+
+/* Places id in the slot table (which has room). */
+static void intern_place(struct intern_table *table, int32_t id)
+{
+	size_t mask = table->slot_capacity - 1;
+	size_t slot = hash_text(table->names[id]) & mask;
+	while (table->slots[slot] != 0)
+		slot = (slot + 1) & mask;
+	table->slots[slot] = id + 1;
+}
+
+/* Doubles the slot table and places every name again. */
+static void intern_grow(struct intern_table *table)
+{
+	free(table->slots);
+	table->slot_capacity = table->slot_capacity ? table->slot_capacity * 2 : 64;
+	table->slots = xcalloc(table->slot_capacity, sizeof *table->slots);
+	for (size_t id = 0; id < table->count; id++)
+		intern_place(table, (int32_t)id);
+}
+
+/* Returns the id of name, adding it when new. The last name looked up is
+ * checked first: observations come sorted, so it usually matches. */
+static int32_t intern(struct intern_table *table, const char *name)
+{
+	if (table->last >= 0 && strcmp(table->names[table->last], name) == 0)
+		return table->last;
+	if (table->slot_capacity) {
+		size_t mask = table->slot_capacity - 1;
+		size_t slot = hash_text(name) & mask;
+		while (table->slots[slot] != 0) {
+			int32_t id = table->slots[slot] - 1;
+			if (strcmp(table->names[id], name) == 0)
+				return table->last = id;
+			slot = (slot + 1) & mask;
+		}
+	}
+	if (table->count == table->names_capacity) {
+		table->names_capacity = table->names_capacity ? table->names_capacity * 2 : 16;
+		table->names = xrealloc(table->names,
+					table->names_capacity * sizeof *table->names);
+	}
+	int32_t id = (int32_t)table->count;
+	table->names[table->count++] = xstrdup(name);
+	if (table->count * 2 > table->slot_capacity)
+		intern_grow(table);
+	else
+		intern_place(table, id);
+	return table->last = id;
+}
+
+/* Frees the names and slots of table. */
+static void intern_free(struct intern_table *table)
+{
+	for (size_t i = 0; i < table->count; i++)
+		free(table->names[i]);
+	free(table->names);
+	free(table->slots);
+	memset(table, 0, sizeof *table);
+	table->last = -1;
+}
+
+/* ---- sets of integer tuples ---- */
+
+#define TUPLE_WIDTH 5
+
+/* A set of TUPLE_WIDTH-integer tuples, open addressing. */
+struct tuple_set {
+	int64_t *keys;         /* capacity * TUPLE_WIDTH */
+	unsigned char *used;   /* capacity flags */
+	size_t count, capacity;
+};
+
+/* Mixes the tuple's integers into one hash (splitmix64 finaliser). */
+static uint64_t hash_tuple(const int64_t *key)
+{
+	uint64_t hash = 0x9E3779B97F4A7C15u;
+	for (int i = 0; i < TUPLE_WIDTH; i++) {
+		hash ^= (uint64_t)key[i] + 0x9E3779B97F4A7C15u + (hash << 6) + (hash >> 2);
+		hash ^= hash >> 30;
+		hash *= 0xBF58476D1CE4E5B9u;
+		hash ^= hash >> 27;
+		hash *= 0x94D049BB133111EBu;
+		hash ^= hash >> 31;
+	}
+	return hash;
+}
+
+/* Inserts key into a set with room; true when it was not there. */
+static bool tuple_set_place(struct tuple_set *set, const int64_t *key)
+{
+	size_t mask = set->capacity - 1;
+	size_t slot = hash_tuple(key) & mask;
+	while (set->used[slot]) {
+		if (memcmp(set->keys + slot * TUPLE_WIDTH, key,
+			   TUPLE_WIDTH * sizeof *key) == 0)
+			return false;
+		slot = (slot + 1) & mask;
+	}
+	set->used[slot] = 1;
+	memcpy(set->keys + slot * TUPLE_WIDTH, key, TUPLE_WIDTH * sizeof *key);
+	set->count++;
+	return true;
+}
+
+/* Doubles the set's capacity, keeping its tuples. */
+static void tuple_set_grow(struct tuple_set *set)
+{
+	struct tuple_set old = *set;
+	set->capacity = old.capacity ? old.capacity * 2 : 256;
+	set->keys = xmalloc(set->capacity * TUPLE_WIDTH * sizeof *set->keys);
+	set->used = xcalloc(set->capacity, 1);
+	set->count = 0;
+	for (size_t slot = 0; slot < old.capacity; slot++)
+		if (old.used[slot])
+			tuple_set_place(set, old.keys + slot * TUPLE_WIDTH);
+	free(old.keys);
+	free(old.used);
+}
+
+/* Inserts the tuple (a, b, c, d, e); true when it is new. */
+static bool tuple_set_insert(struct tuple_set *set, int64_t a, int64_t b,
+			     int64_t c, int64_t d, int64_t e)
+{
+	const int64_t key[TUPLE_WIDTH] = { a, b, c, d, e };
+	if ((set->count + 1) * 4 > set->capacity * 3)
+		tuple_set_grow(set);
+	return tuple_set_place(set, key);
+}
+
+static void tuple_set_free(struct tuple_set *set)
+{
+	free(set->keys);
+	free(set->used);
+	memset(set, 0, sizeof *set);
+}
+
+/* ---- the tally ---- */
+
+struct compile_tally {
+	struct intern_table emotions, films, characters, annotators, styles;
+	int32_t *film_style;          /* by film id: style id, or -1 */
+	size_t film_style_capacity;
+	struct compile_state *states; /* by emotion id until finish */
+	size_t state_capacity;
+	struct tuple_set scenes, state_films, state_annotators, state_styles;
+	struct compile_state **ordered; /* by name, after finish */
+	bool finished;
+};
+
+/* Sets an intern table to its empty state. */
+static void intern_init(struct intern_table *table)
+{
+	memset(table, 0, sizeof *table);
+	table->last = -1;
+}
+
+struct compile_tally *compile_tally_new(void)
+{
+	struct compile_tally *tally = xcalloc(1, sizeof *tally);
+	intern_init(&tally->emotions);
+	intern_init(&tally->films);
+	intern_init(&tally->characters);
+	intern_init(&tally->annotators);
+	intern_init(&tally->styles);
+	return tally;
+}
+
+void compile_tally_free(struct compile_tally *tally)
+{
+	if (tally == NULL)
+		return;
+	for (size_t i = 0; i < tally->emotions.count; i++)
+		free(tally->states[i].film_styles);
+	intern_free(&tally->emotions);
+	intern_free(&tally->films);
+	intern_free(&tally->characters);
+	intern_free(&tally->annotators);
+	intern_free(&tally->styles);
+	free(tally->film_style);
+	free(tally->states);
+	tuple_set_free(&tally->scenes);
+	tuple_set_free(&tally->state_films);
+	tuple_set_free(&tally->state_annotators);
+	tuple_set_free(&tally->state_styles);
+	free(tally->ordered);
+	free(tally);
+}
+
+/* Returns the id of film, making room for its style entry (-1: unknown). */
+static int32_t film_id(struct compile_tally *tally, const char *title)
+{
+	int32_t id = intern(&tally->films, title);
+	while ((size_t)id >= tally->film_style_capacity) {
+		size_t old = tally->film_style_capacity;
+		tally->film_style_capacity = old ? old * 2 : 16;
+		tally->film_style = xrealloc(tally->film_style,
+					     tally->film_style_capacity *
+						     sizeof *tally->film_style);
+		for (size_t i = old; i < tally->film_style_capacity; i++)
+			tally->film_style[i] = -1;
+	}
+	return id;
+}
+
+void compile_tally_add_film(struct compile_tally *tally, const char *title,
+			    const char *style)
+{
+	int32_t id = film_id(tally, title);
+	tally->film_style[id] = style ? intern(&tally->styles, style) : -1;
+}
+
+/* Returns the state of an emotion id, making room for a new one. */
+static struct compile_state *state_for(struct compile_tally *tally,
+				       int32_t emotion)
+{
+	if ((size_t)emotion >= tally->state_capacity) {
+		size_t old = tally->state_capacity;
+		tally->state_capacity = old ? old * 2 : 64;
+		tally->states = xrealloc(tally->states,
+					 tally->state_capacity * sizeof *tally->states);
+		memset(tally->states + old, 0,
+		       (tally->state_capacity - old) * sizeof *tally->states);
+	}
+	return &tally->states[emotion];
+}
+
+/* Counts the keys, role and intensity of a live observation. */
+static void count_values(struct compile_state *state,
+			 const struct db_observation *observation)
+{
+	for (int key = 0; key < DB_KEY_COUNT; key++) {
+		int value = observation->values[key];
+		if (value < 0 || value >= COMPILE_MAX_VALUES)
+			value = 0;
+		state->value_counts[key][value]++;
+		if (observation->has_intensity) {
+			state->intensity_sums[key][value] += observation->intensity;
+			state->intensity_counts[key][value]++;
+		}
+	}
+	int role = observation->role;
+	state->role_counts[role >= 0 && role < DB_ROLE_COUNT ? role : 0]++;
+}
+
+/* Counts the distinct scene, film, style and annotator of a live one. */
+static void count_distinct(struct compile_tally *tally, int32_t emotion,
+			   struct compile_state *state,
+			   const struct db_observation *observation)
+{
+	int32_t film = film_id(tally, observation->film);
+	int32_t character = intern(&tally->characters,
+				   observation->character ? observation->character : "");
+	if (tuple_set_insert(&tally->scenes, emotion, film, character,
+			     observation->start_ms, observation->end_ms))
+		state->scenes++;
+	if (tuple_set_insert(&tally->state_films, emotion, film, 0, 0, 0)) {
+		state->films++;
+		int32_t style = tally->film_style[film];
+		if (style >= 0)
+			tuple_set_insert(&tally->state_styles, emotion, style, 0, 0, 0);
+	}
+	const char *annotator = observation->annotator;
+	if (annotator && annotator[0]) {
+		int32_t id = intern(&tally->annotators, annotator);
+		if (tuple_set_insert(&tally->state_annotators, emotion, id, 0, 0, 0))
+			state->annotators++;
+	}
+}
+
+void compile_tally_add(struct compile_tally *tally,
+		       const struct db_observation *observation)
+{
+	int32_t emotion = intern(&tally->emotions, observation->emotion);
+	struct compile_state *state = state_for(tally, emotion);
+	if (observation->deleted) {
+		state->deleted++;
+		return;
+	}
+	state->observations++;
+	count_values(state, observation);
+	count_distinct(tally, emotion, state, observation);
+}
+
+/* Orders state pointers by emotion name. */
+static int compare_states(const void *a, const void *b)
+{
+	const struct compile_state *const *left = a;
+	const struct compile_state *const *right = b;
+	return strcmp((*left)->emotion, (*right)->emotion);
+}
+
+/* Orders style names. */
+static int compare_names(const void *a, const void *b)
+{
+	return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Gives each state the sorted names of its film styles. */
+static void collect_styles(struct compile_tally *tally)
+{
+	const struct tuple_set *set = &tally->state_styles;
+	for (size_t slot = 0; slot < set->capacity; slot++) {
+		if (!set->used[slot])
+			continue;
+		const int64_t *key = set->keys + slot * TUPLE_WIDTH;
+		struct compile_state *state = &tally->states[key[0]];
+		state->film_styles = xrealloc(state->film_styles,
+					      (state->film_style_count + 1) *
+						      sizeof *state->film_styles);
+		state->film_styles[state->film_style_count++] =
+			tally->styles.names[key[1]];
+	}
+	for (size_t i = 0; i < tally->emotions.count; i++)
+		if (tally->states[i].film_style_count > 1)
+			qsort(tally->states[i].film_styles,
+			      tally->states[i].film_style_count,
+			      sizeof *tally->states[i].film_styles, compare_names);
+}
+
+void compile_tally_finish(struct compile_tally *tally)
+{
+	if (tally->finished)
+		return;
+	tally->finished = true;
+	size_t count = tally->emotions.count;
+	tally->ordered = xcalloc(count + 1, sizeof *tally->ordered);
+	for (size_t i = 0; i < count; i++) {
+		tally->states[i].emotion = tally->emotions.names[i];
+		tally->ordered[i] = &tally->states[i];
+	}
+	collect_styles(tally);
+	qsort(tally->ordered, count, sizeof *tally->ordered, compare_states);
+}
+
+size_t compile_tally_state_count(const struct compile_tally *tally)
+{
+	return tally->emotions.count;
+}
+
+const struct compile_state *compile_tally_state(const struct compile_tally *tally,
+						size_t index)
+{
+	return index < tally->emotions.count ? tally->ordered[index] : NULL;
+}
+
+const struct compile_state *compile_tally_find(const struct compile_tally *tally,
+					       const char *emotion)
+{
+	size_t low = 0, high = tally->emotions.count;
+	while (low < high) {
+		size_t middle = low + (high - low) / 2;
+		int order = strcmp(tally->ordered[middle]->emotion, emotion);
+		if (order == 0)
+			return tally->ordered[middle];
+		if (order < 0)
+			low = middle + 1;
+		else
+			high = middle;
+	}
+	return NULL;
+}
