@@ -1,0 +1,343 @@
+/*
+ * generate: the gaze generator (DESIGN.md §8, docs/generate.md).
+ *
+ * Lee, Badler & Badler's statistical saccade model ("Eyes Alive", 2002, as
+ * the thesis gives it in §4.1.3), bent by the behaviours of DESIGN.md §6,
+ * with head-eye and lid-eye coupling, blinks, transitions between actions
+ * and the MPEG-4 face mapping of a face profile. It is a library: create a
+ * generator with a face profile and a seed, push actions (resolved
+ * expressions or behaviour tuples), pull one frame at a time. Memory does
+ * not grow with the length of the animation; saccades are reported through
+ * a callback as they happen.
+ *
+ * Time is kept in seconds. Storyboard lengths count frames at 25 fps (the
+ * thesis' rate, GENERATOR_STORYBOARD_FPS), whatever the output rate, so a
+ * run at 50 fps shows the same animation sampled twice as often. Random
+ * draws belong to events (saccades, blinks, syllables), each kind with its
+ * own seeded stream, never to frames.
+ *
+ * generate/ knows nothing of databases: whoever runs a storyboard resolves
+ * its affective-state names to expressions (struct generator_resolver).
+ */
+#ifndef OLHAR_GENERATE_H
+#define OLHAR_GENERATE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "base/base.h"
+#include "gdl/gdl.h"
+
+/* ---- random numbers: xoshiro256** seeded through splitmix64 ---- */
+
+/* One stream of pseudo-random numbers. */
+struct gaze_random {
+	uint64_t state[4];
+};
+
+/* Seeds a stream from a seed and a stream number (different streams of
+ * one seed are independent). */
+void gaze_random_seed(struct gaze_random *random, uint64_t seed,
+		      uint64_t stream);
+/* The next 64 random bits. */
+uint64_t gaze_random_next(struct gaze_random *random);
+/* A uniform double in [0, 1), 53 bits. */
+double gaze_random_uniform(struct gaze_random *random);
+/* A standard normal draw (Box-Muller, two uniforms per draw). */
+double gaze_random_normal(struct gaze_random *random);
+
+/* ---- Lee's saccade model (DESIGN.md §8) ---- */
+
+/* Whether a fixation is on the interlocutor (the primary position) or away
+ * from it. */
+enum gaze_target { GAZE_TARGET_MUTUAL, GAZE_TARGET_AWAY };
+
+/* The published figures the model is built from and checked against. */
+#define LEE_MAGNITUDE_CAP_TALKING 27.5   /* degrees */
+#define LEE_MAGNITUDE_CAP_LISTENING 22.5 /* degrees */
+#define LEE_MUTUAL_TALKING 0.41          /* p(next target is mutual) */
+#define LEE_MUTUAL_LISTENING 0.75
+#define LEE_DURATION_BASE_MS 25.0        /* D = 25 ms + 2.4 ms/deg * A */
+#define LEE_DURATION_SLOPE_MS 2.4
+#define LEE_MINIMUM_INTERVAL_S 0.05      /* no fixation is shorter */
+
+/*
+ * Lee's direction table (Table 4.3 with down-right 7.79 %), normalised to
+ * sum 1, in enum gdl_direction order: left, up-left, up, up-right, right,
+ * down-right, down, down-left.
+ */
+extern const double lee_direction_table[GDL_DIRECTION_COUNT];
+
+/* The direction's angle in degrees, counter-clockwise from the character's
+ * right: right 0, up-right 45, up 90, ..., down-right 315. */
+double lee_direction_angle(enum gdl_direction direction);
+
+/* The magnitude cap of a mode (27.5 talking, 22.5 listening). */
+double lee_magnitude_cap(enum gdl_mode mode);
+
+/* The probability that the next target is mutual in a mode. */
+double lee_mutual_probability(enum gdl_mode mode);
+
+/* Draws a saccade magnitude in degrees: P uniform in (0, 15],
+ * A = -6.9 ln(P / 15.7), clamped to the mode's cap. */
+double lee_magnitude(struct gaze_random *random, enum gdl_mode mode);
+
+/* The magnitude's cumulative distribution P(A <= a) in a mode, with the
+ * cap's atom (1 at and above the cap). */
+double lee_magnitude_cdf(double magnitude, enum gdl_mode mode);
+
+/* Draws a direction by weights (8 values >= 0, not all 0; need not sum
+ * to 1), in enum gdl_direction order. */
+enum gdl_direction lee_direction(struct gaze_random *random,
+				 const double weights[GDL_DIRECTION_COUNT]);
+
+/* Duration in ms of a saccade of rotation delta_deg: 25 + 2.4 * delta. */
+double lee_duration_ms(double delta_deg);
+
+/* The bell-shaped position profile: the fraction of the rotation done at
+ * fraction t in [0, 1] of the duration,
+ * s = [erf(sqrt(pi)(x-3)/2) + erf(3 sqrt(pi)/2)] / (2 erf(3 sqrt(pi)/2)),
+ * x = 6t. 0 at t <= 0, 1 at t >= 1. */
+double lee_profile(double t);
+
+/* Draws a fixation interval in seconds for a mode and target: the talking
+ * polynomials by rejection, the listening Normals; a draw under 50 ms is
+ * redrawn. */
+double lee_interval(struct gaze_random *random, enum gdl_mode mode,
+		    enum gaze_target target);
+
+/* The analytic mean in seconds of lee_interval's distribution (truncated
+ * at 50 ms), as DESIGN.md §8 publishes it: 3.358, 0.426, 7.917, 0.460. */
+double lee_interval_published_mean(enum gdl_mode mode,
+				   enum gaze_target target);
+
+/* ---- the face ---- */
+
+/* The FAPs olhar writes, ascending; the FAP file's mask has exactly these
+ * set (never 1 or 2). */
+#define GENERATOR_FAP_COUNT 24
+extern const int generator_fap_numbers[GENERATOR_FAP_COUNT];
+
+/* The degrees -> FAP angle units conversion of the eyes and head: one AU
+ * is 1e-5 rad; the result is rounded half away from zero. */
+long generator_degrees_to_au(double degrees);
+
+/* ---- the generator ---- */
+
+/* Storyboard lengths count frames at this rate. */
+#define GENERATOR_STORYBOARD_FPS 25
+/* The longest action: 24 hours at 25 fps. */
+#define GENERATOR_MAX_ACTION_FRAMES 2160000L
+/* Output rates accepted. */
+#define GENERATOR_MIN_FPS 1
+#define GENERATOR_MAX_FPS 1000
+/* The longest --blink-jitter, in seconds. */
+#define GENERATOR_MAX_BLINK_JITTER 10.0
+
+/*
+ * One saccade, reported as the generator starts it. Strings belong to the
+ * generator and are valid during the callback only. Positions are in
+ * degrees, x > 0 the character's right, y > 0 up.
+ */
+struct generator_event {
+	long long frame;            /* output frame the saccade starts in */
+	double time_s;              /* when it starts */
+	const char *action;         /* the action's name */
+	const char *behaviour;      /* the behaviour moving the eyes */
+	enum gaze_target target;
+	enum gdl_direction direction; /* away targets only */
+	double magnitude_deg;       /* the target's offset from primary */
+	double from_x_deg, from_y_deg, to_x_deg, to_y_deg;
+	double duration_ms;         /* by the law, on the actual rotation */
+	double fixation_s;          /* the interval that follows */
+};
+
+typedef void (*generator_event_callback)(const struct generator_event *event,
+					 void *data);
+
+/* How a generator samples and reports. Zero-initialise, then set. */
+struct generator_options {
+	int fps;                    /* output rate; 0 means 25 */
+	double blink_jitter;        /* seconds, each blink interval +-; >= 0 */
+	generator_event_callback on_event; /* may be NULL */
+	void *event_data;
+};
+
+/*
+ * One action to play. A state's action gives its expression (the face and,
+ * in expression->behaviour, the eye behaviour); a behaviour's action gives
+ * the behaviour and expression NULL (a neutral face). Lengths count frames
+ * at 25 fps. Everything is copied by generator_push.
+ */
+struct generator_action {
+	const char *name;                       /* as the storyboard wrote it */
+	const struct gdl_expression *expression; /* NULL: neutral face */
+	struct gdl_behaviour behaviour;         /* ignored with an expression */
+	long frames;
+};
+
+/* One output frame. The strings belong to the generator and stay valid
+ * until the next call on it. */
+struct generator_frame {
+	long long index;            /* 0, 1, 2, ... */
+	double time_s;              /* index / fps */
+	const char *action;
+	const char *behaviour;
+	double gaze_x_deg, gaze_y_deg; /* x > 0 right, y > 0 up; multiples
+	                                  of 1e-6 degree */
+	double head_pitch_deg, head_yaw_deg, head_roll_deg; /* FAP senses:
+	                               pitch > 0 down, yaw > 0 left, roll > 0
+	                               right */
+	double blink;               /* 0 open .. 1 closed */
+	int faps[GENERATOR_FAP_COUNT]; /* by generator_fap_numbers */
+};
+
+struct generator;
+
+/*
+ * Creates a generator with a face profile (copied; NULL: the default) and
+ * a seed. options may be NULL (25 fps, no jitter, no callback). Returns
+ * OLHAR_OK, or OLHAR_INVALID naming a bad option. Free with
+ * generator_free.
+ */
+int generator_create(const struct gdl_face *face, uint64_t seed,
+		     const struct generator_options *options,
+		     struct generator **generator, struct olhar_error *err);
+
+/*
+ * Appends an action to the animation (it plays after those pushed before).
+ * Fails with OLHAR_INVALID naming the action and the value when its length
+ * is not in 1..GENERATOR_MAX_ACTION_FRAMES or a behaviour parameter is out
+ * of its range. Actions may be pushed while frames are being pulled.
+ */
+int generator_push(struct generator *generator,
+		   const struct generator_action *action,
+		   struct olhar_error *err);
+
+/* The output frame count of everything pushed so far:
+ * round(frames * fps / 25). */
+long long generator_frame_count(const struct generator *generator);
+
+/*
+ * Computes the next frame into *frame and returns true; returns false when
+ * every pushed frame has been pulled (reporting, the first time, the
+ * saccades that start after the last frame but before the end).
+ */
+bool generator_next_frame(struct generator *generator,
+			  struct generator_frame *frame);
+
+void generator_free(struct generator *generator);
+
+/*
+ * Resolves a storyboard's affective-state names: fills *expression (the
+ * caller of resolve owns it afterwards; it holds no pointers) or fails with
+ * OLHAR_INVALID (unknown name, with a suggestion) or OLHAR_IO.
+ */
+struct generator_resolver {
+	int (*resolve)(void *data, const char *name, bool explicit_state,
+		       struct gdl_expression *expression,
+		       struct olhar_error *err);
+	void *data;
+};
+
+/* Pushes every action of a storyboard, resolving its states through
+ * resolver. Fails on an empty storyboard or the first action that does
+ * not resolve or push (the message names the action by number). */
+int generator_push_storyboard(struct generator *generator,
+			      const struct gdl_storyboard *storyboard,
+			      const struct generator_resolver *resolver,
+			      struct olhar_error *err);
+
+/* The storyboard's length in frames at 25 fps; fails (OLHAR_INVALID) when
+ * it exceeds limit frames. */
+int generator_storyboard_frames(const struct gdl_storyboard *storyboard,
+				long long limit, long long *frames,
+				struct olhar_error *err);
+
+/* ---- writers (DESIGN.md §8); each returns OLHAR_IO when the stream
+ * failed, naming `path` ---- */
+
+/*
+ * FAP 2.1: the header "2.1 NAME FPS NFRAMES" (NAME with whitespace made
+ * '_', "olhar" when empty), then per frame the 68-flag mask line and the
+ * frame number with the value of each masked FAP, LF line ends.
+ */
+void fap_write_header(FILE *stream, const char *name, int fps,
+		      long long frame_count);
+void fap_write_frame(FILE *stream, const struct generator_frame *frame);
+
+/* The trace CSV: header, then one row per frame (docs/generate.md). */
+void trace_write_header(FILE *stream);
+void trace_write_frame(FILE *stream, const struct generator_frame *frame);
+
+/* The events CSV: header, then one row per saccade. */
+void events_write_header(FILE *stream);
+void events_write_row(FILE *stream, const struct generator_event *event);
+
+/* Checks a written stream: flushes and returns OLHAR_IO naming path when
+ * a write failed. */
+int generator_stream_check(FILE *stream, const char *path,
+			   struct olhar_error *err);
+
+/* ---- model check: the engine's statistics against the published ones ---- */
+
+/* What model check gathers from the generator's own saccades. */
+struct model_check_sample {
+	long long directions[GDL_DIRECTION_COUNT]; /* away targets, both modes */
+	long long targets[2][2];   /* [mode][gaze_target] */
+	double interval_sum[2][2]; /* fixation_s sums, [mode][target] */
+	double shortest_interval;  /* seconds */
+	double *magnitudes[2];     /* away magnitudes per mode (owned) */
+	long long magnitude_count[2];
+	double duration_error_ms;  /* the largest |D - law(actual rotation)| */
+};
+
+/* One line of the report. */
+struct model_check_row {
+	char statistic[64];
+	double observed;
+	char published[32];        /* the figure or the bound compared with */
+	char test[32];
+	bool ok;
+};
+
+#define MODEL_CHECK_MAX_ROWS 32
+struct model_check_report {
+	size_t count;
+	struct model_check_row rows[MODEL_CHECK_MAX_ROWS];
+	bool ok;                   /* every row ok */
+	long long saccades[2];     /* per mode */
+};
+
+/*
+ * Draws `samples` saccades in each mode from generators playing
+ * {"default", mode} with seed, gathers them into *sample (free with
+ * model_check_sample_free). Fails (OLHAR_INVALID) when samples is out of
+ * 100..10,000,000.
+ */
+int model_check_draw(long long samples, uint64_t seed,
+		     struct model_check_sample *sample,
+		     struct olhar_error *err);
+void model_check_sample_free(struct model_check_sample *sample);
+
+/* Compares a sample with the published figures: the direction table
+ * (chi-square, 1 %), the magnitudes per mode (Kolmogorov-Smirnov against
+ * lee_magnitude_cdf, 1 %), the mutual share per mode (z, 1 %), the
+ * duration law (to 1e-6 ms), the interval means (within 2 %) and the
+ * 50 ms minimum. Sorts the magnitudes in place. */
+void model_check_evaluate(struct model_check_sample *sample,
+			  struct model_check_report *report);
+
+/* Statistics the check (and the tests) use. */
+double chi_square_statistic(const long long observed[], const double p[],
+			    int count);
+/* The chi-square critical value at 1 % for 1..10 degrees of freedom. */
+double chi_square_critical_1(int degrees);
+/* The Kolmogorov-Smirnov statistic of sorted values against cdf. */
+double ks_statistic(const double *sorted, long long count,
+		    double (*cdf)(double value, void *data), void *data);
+/* The KS critical value at 1 % for count values (1.628 / sqrt(n)). */
+double ks_critical_1(long long count);
+
+#endif

@@ -1,0 +1,896 @@
+/*
+ * generate/generator.c: the runner. It keeps the actions pushed but not yet
+ * played in a queue, and the state of the face as a few events in time:
+ * the eye's current saccade, the head's smoothed coupling, the last blink,
+ * the current syllable, the blend between two actions' faces. Pulling a
+ * frame at time t first plays every event up to t, in time order, then
+ * reads the face at t. Every event time is computed in seconds from the
+ * seeded streams, so the output rate only decides where the face is
+ * sampled; nothing is kept per frame.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "generate/internal.h"
+
+/* The head's coupling is critically damped with this time constant (s). */
+#define HEAD_TIME_CONSTANT_S 0.15
+/* How often the head re-reads a Perlin gaze (s). */
+#define PERLIN_HEAD_PERIOD_S 0.1
+/* Perlin lattice cells per second. */
+#define PERLIN_RATE 1.0
+/* Syllables of talking: 4-5 Hz, opening between half and all of the
+ * profile's jaw. */
+#define SYLLABLE_SHORTEST_S 0.2
+#define SYLLABLE_LONGEST_S 0.25
+#define SYLLABLE_SMALLEST 0.5
+
+/* FAP numbers the frame composition names. */
+enum {
+	FAP_JAW = 3,
+	FAP_UPPER_LID_LEFT = 19,
+	FAP_LOWER_LID_LEFT = 21,
+	FAP_EYE_YAW_LEFT = 23,
+	FAP_EYE_PITCH_LEFT = 25,
+	FAP_HEAD_PITCH = 48,
+	FAP_HEAD_YAW = 49,
+	FAP_HEAD_ROLL = 50,
+};
+
+const int generator_fap_numbers[GENERATOR_FAP_COUNT] = {
+	3,  6,  7,  12, 13, 19, 20, 21, 22, 23, 24, 25,
+	26, 29, 30, 31, 32, 33, 34, 35, 36, 48, 49, 50,
+};
+
+/* An action waiting in the queue, or playing at its head. */
+struct queued_action {
+	struct queued_action *next;
+	char *name;                     /* owned */
+	bool has_expression;
+	struct gdl_expression expression;
+	struct gdl_behaviour behaviour;
+	long long start_frame;          /* in storyboard frames */
+	long frames;
+	long number;                    /* 1-based, in push order */
+};
+
+/* The eye's current movement: from a point to another over a duration
+ * (0: still at `to`). */
+struct eye_motion {
+	double from_x, from_y, to_x, to_y;
+	double start, duration;
+};
+
+/* One head axis of the coupling, critically damped towards its target:
+ * value(t) = target + (e0 + (v0 + w e0) s) exp(-w s), s = t - since. */
+struct head_axis {
+	double target, error, velocity, since;
+};
+
+struct generator {
+	struct gdl_face face;
+	uint64_t seed;
+	int fps;
+	double blink_jitter;
+	generator_event_callback on_event;
+	void *event_data;
+
+	/* actions: first is playing (once started) */
+	struct queued_action *first, *last;
+	long pushed;                    /* actions pushed so far */
+	long long pushed_frames;        /* storyboard frames pushed */
+	long long next_index;           /* next output frame */
+	bool started, flushed;
+
+	/* the action playing */
+	double action_start, action_end;
+	struct gaze_plan plan;
+	double next_decision;           /* HUGE_VAL: none */
+	enum gaze_target gaze_target;   /* of the last target */
+	bool noise_on;
+	double noise_start;
+	uint64_t noise_seed;
+
+	struct gaze_random saccades, blinks, syllables;
+	struct eye_motion eye;
+	struct head_axis head_pitch, head_yaw;
+
+	/* blinks: the last one's start, the reference the next is counted
+	 * from, its jitter and when it comes */
+	double blink_start, blink_reference, blink_offset, next_blink;
+	double blink_base;
+
+	/* the syllable being said */
+	double syllable_start, syllable_length, syllable_amplitude;
+
+	/* the faces blended between actions */
+	struct face_values face_from, face_to;
+	double blend_start;
+};
+
+/* ---- small pieces ---- */
+
+long generator_degrees_to_au(double degrees)
+{
+	return lround(degrees * GAZE_PI / 180.0 * 1e5);
+}
+
+/* Rounds a position to the micro-degree, so that the trace's six decimals
+ * give back exactly the value the eye FAPs were computed from. */
+static double quantize_degrees(double degrees)
+{
+	double value = round(degrees * 1e6) / 1e6;
+	return value == 0.0 ? 0.0 : value; /* no "-0.000000" */
+}
+
+/* Where the eye is at time t along its motion. */
+static void eye_position(const struct eye_motion *eye, double t, double *x,
+			 double *y)
+{
+	if (eye->duration <= 0.0 || t >= eye->start + eye->duration) {
+		*x = eye->to_x;
+		*y = eye->to_y;
+		return;
+	}
+	double s = lee_profile((t - eye->start) / eye->duration);
+	*x = eye->from_x + (eye->to_x - eye->from_x) * s;
+	*y = eye->from_y + (eye->to_y - eye->from_y) * s;
+}
+
+/* The head axis' value at time t. */
+static double head_value(const struct head_axis *axis, double t)
+{
+	double w = 1.0 / HEAD_TIME_CONSTANT_S;
+	double s = t - axis->since;
+	if (axis->error == 0.0 && axis->velocity == 0.0)
+		return axis->target;
+	return axis->target +
+	       (axis->error + (axis->velocity + w * axis->error) * s) *
+		       exp(-w * s);
+}
+
+/* The head axis' velocity at time t. */
+static double head_velocity(const struct head_axis *axis, double t)
+{
+	double w = 1.0 / HEAD_TIME_CONSTANT_S;
+	double s = t - axis->since;
+	double c = axis->velocity + w * axis->error;
+	return (axis->velocity - w * c * s) * exp(-w * s);
+}
+
+/* Gives the head axis a new target at time t, keeping its position and
+ * velocity continuous. */
+static void head_retarget(struct head_axis *axis, double t, double target)
+{
+	double value = head_value(axis, t);
+	double velocity = head_velocity(axis, t);
+	axis->target = target;
+	axis->error = value - target;
+	axis->velocity = velocity;
+	axis->since = t;
+	/* Settled for good: keep the value exact. */
+	if (fabs(axis->error) < 1e-12 && fabs(axis->velocity) < 1e-12) {
+		axis->error = 0.0;
+		axis->velocity = 0.0;
+	}
+}
+
+/* A gradient of the Perlin lattice, in [-1, 1], from a hash of the seed,
+ * the axis and the cell: the same on every run, whatever the frames. */
+static double noise_gradient(uint64_t seed, int axis, long long cell)
+{
+	struct gaze_random random;
+	gaze_random_seed(&random, seed ^ ((uint64_t)axis << 62),
+			 (uint64_t)cell);
+	return 2.0 * gaze_random_uniform(&random) - 1.0;
+}
+
+/* One-dimensional Perlin gradient noise at u, in [-0.5, 0.5]; 0 at every
+ * whole u. */
+static double perlin_noise(uint64_t seed, int axis, double u)
+{
+	double cell = floor(u);
+	double f = u - cell;
+	double g0 = noise_gradient(seed, axis, (long long)cell);
+	double g1 = noise_gradient(seed, axis, (long long)cell + 1);
+	double fade = f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
+	return g0 * f * (1.0 - fade) + g1 * (f - 1.0) * fade;
+}
+
+/* The Perlin gaze at time t, within +-amplitude on each axis. */
+static void noise_position(const struct generator *g, double t, double *x,
+			   double *y)
+{
+	double u = (t - g->noise_start) * PERLIN_RATE;
+	*x = 2.0 * g->plan.perlin_amplitude * perlin_noise(g->noise_seed, 0, u);
+	*y = 2.0 * g->plan.perlin_amplitude * perlin_noise(g->noise_seed, 1, u);
+}
+
+/* Where the eyes look at time t (after every event up to t). */
+static void gaze_at(const struct generator *g, double t, double *x, double *y)
+{
+	if (g->noise_on && t >= g->noise_start)
+		noise_position(g, t, x, y);
+	else
+		eye_position(&g->eye, t, x, y);
+}
+
+/* The output frame a time falls in. */
+static long long frame_of_time(const struct generator *g, double t)
+{
+	long long frame = (long long)floor(t * g->fps + 1e-9);
+	long long count = generator_frame_count(g);
+	if (frame >= count && count > 0)
+		frame = count - 1;
+	return frame < 0 ? 0 : frame;
+}
+
+/* ---- saccades ---- */
+
+/* Points the head's coupling at what the gaze target (x, y) calls for. */
+static void couple_head(struct generator *g, double t, double x, double y)
+{
+	double intensity = plan_head_coupling(&g->plan, x, y);
+	double magnitude = sqrt(x * x + y * y);
+	double pitch = 0.0, yaw = 0.0;
+	if (intensity > 0.0 && magnitude > 0.0) {
+		/* Gaze right (x > 0) turns the head right: yaw < 0. Gaze up
+		 * raises it: pitch < 0. */
+		yaw = -intensity * x / magnitude;
+		pitch = -intensity * y / magnitude;
+	}
+	head_retarget(&g->head_pitch, t, pitch);
+	head_retarget(&g->head_yaw, t, yaw);
+}
+
+/* The point a choice sends the eye to, in degrees. */
+static void choice_point(const struct saccade_choice *choice, double *x,
+			 double *y)
+{
+	*x = 0.0;
+	*y = 0.0;
+	if (choice->target == GAZE_TARGET_AWAY) {
+		double angle = lee_direction_angle(choice->direction) * GAZE_PI /
+			       180.0;
+		*x = quantize_degrees(choice->magnitude * cos(angle));
+		*y = quantize_degrees(choice->magnitude * sin(angle));
+	}
+}
+
+/*
+ * Starts the saccade `choice` at time t: the eye moves from where it is,
+ * over the duration the law gives its actual rotation, and the head takes
+ * its new coupling target. Fills *event (all but fixation_s) for the
+ * report.
+ */
+static void start_saccade(struct generator *g, double t,
+			  const struct saccade_choice *choice,
+			  struct generator_event *event)
+{
+	double from_x, from_y, to_x, to_y;
+	gaze_at(g, t, &from_x, &from_y);
+	from_x = quantize_degrees(from_x);
+	from_y = quantize_degrees(from_y);
+	choice_point(choice, &to_x, &to_y);
+	double delta = sqrt((to_x - from_x) * (to_x - from_x) +
+			    (to_y - from_y) * (to_y - from_y));
+	double duration_ms = lee_duration_ms(delta);
+	g->noise_on = false;
+	g->eye = (struct eye_motion){ from_x, from_y, to_x,
+				      to_y, t,      duration_ms / 1000.0 };
+	g->gaze_target = choice->target;
+	couple_head(g, t, to_x, to_y);
+	*event = (struct generator_event){
+		.frame = frame_of_time(g, t),
+		.time_s = t,
+		.action = g->first->name,
+		.behaviour = gdl_behaviour_name(g->plan.active),
+		.target = choice->target,
+		.direction = choice->direction,
+		.magnitude_deg = choice->target == GAZE_TARGET_AWAY
+					 ? choice->magnitude
+					 : 0.0,
+		.from_x_deg = from_x,
+		.from_y_deg = from_y,
+		.to_x_deg = to_x,
+		.to_y_deg = to_y,
+		.duration_ms = duration_ms,
+	};
+}
+
+/* Reports a saccade with the fixation that follows it. */
+static void report_saccade(struct generator *g, struct generator_event *event,
+			   double fixation_s)
+{
+	event->fixation_s = fixation_s > 0.0 ? fixation_s : 0.0;
+	if (g->on_event)
+		g->on_event(event, g->event_data);
+}
+
+/* The time the eye arrives where its current motion ends. */
+static double arrival_time(const struct generator *g)
+{
+	return g->eye.start + g->eye.duration;
+}
+
+/* True when the eye already rests where choice would send it at t. */
+static bool already_there(const struct generator *g, double t,
+			  const struct saccade_choice *choice)
+{
+	if (g->noise_on || t < arrival_time(g))
+		return false;
+	double x, y;
+	choice_point(choice, &x, &y);
+	return g->eye.to_x == x && g->eye.to_y == y;
+}
+
+/* Plays a decision of Lee's engine at time t: the next target and the
+ * fixation after it, changed by the behaviour. */
+static void lee_decision(struct generator *g, double t)
+{
+	struct saccade_choice choice;
+	struct generator_event event;
+	g->plan.active = g->plan.kind;
+	plan_lee_choice(&g->plan, &g->saccades, &choice);
+	double fixation = plan_lee_interval(&g->plan, &g->saccades, choice.target);
+	start_saccade(g, t, &choice, &event);
+	report_saccade(g, &event, fixation);
+	g->next_decision = arrival_time(g) + fixation;
+}
+
+/* Plays the script's next step at time t, and says what comes after it:
+ * the next step, Lee's engine when the opening is over, Perlin noise from
+ * the eye's arrival, or stillness to the end of the action. */
+static void script_decision(struct generator *g, double t)
+{
+	struct gaze_plan *plan = &g->plan;
+	int step = plan->script_next++;
+	bool last = plan->script_next >= plan->script_count;
+	struct saccade_choice choice;
+	plan_script_choice(plan, step, &choice);
+	bool moves = !already_there(g, t, &choice);
+	struct generator_event event;
+	if (moves)
+		start_saccade(g, t, &choice, &event);
+	double next;
+	if (!last)
+		next = plan->script_start + plan->script_next * plan->script_step_s;
+	else if (plan->lee)
+		next = plan->script_start + plan->script_count * plan->script_step_s;
+	else if (plan->perlin)
+		next = fmax(t, arrival_time(g));
+	else
+		next = g->action_end;
+	if (moves)
+		report_saccade(g, &event, fmin(next, g->action_end) - arrival_time(g));
+	g->next_decision = next;
+	if (last && !plan->lee && plan->perlin) {
+		g->noise_on = true;
+		g->noise_start = next;
+	} else if (last && !plan->lee) {
+		g->next_decision = HUGE_VAL;
+	}
+}
+
+/* Plays one Perlin tick at t: the head re-reads the noise's gaze. */
+static void perlin_decision(struct generator *g, double t)
+{
+	double x, y;
+	noise_position(g, t, &x, &y);
+	couple_head(g, t, x, y);
+	g->next_decision = t + PERLIN_HEAD_PERIOD_S;
+}
+
+/* Plays the plan's decision due at t. */
+static void decide(struct generator *g, double t)
+{
+	struct gaze_plan *plan = &g->plan;
+	if (plan->script_next < plan->script_count)
+		script_decision(g, t);
+	else if (plan->lee)
+		lee_decision(g, t);
+	else if (plan->perlin && g->noise_on)
+		perlin_decision(g, t);
+	else
+		g->next_decision = HUGE_VAL;
+}
+
+/* ---- the face between events ---- */
+
+/* The expression part of the face at time t: the blend from the previous
+ * action's face to this one's over FACE_BLEND_S. */
+static void face_at(const struct generator *g, double t,
+		    struct face_values *values)
+{
+	double weight = (t - g->blend_start) / FACE_BLEND_S;
+	if (weight >= 1.0)
+		*values = g->face_to;
+	else if (weight <= 0.0)
+		*values = g->face_from;
+	else
+		face_values_blend(&g->face_from, &g->face_to, weight, values);
+}
+
+/* How far the jaw of a talking mouth is open at t, 0..1. */
+static double syllable_at(const struct generator *g, double t)
+{
+	double since = t - g->syllable_start;
+	if (since < 0.0 || since >= g->syllable_length)
+		return 0.0;
+	double wave = sin(GAZE_PI * since / g->syllable_length);
+	return g->syllable_amplitude * wave * wave;
+}
+
+/* How closed a blink leaves the lids at t, 0..1. */
+static double blink_at(const struct generator *g, double t)
+{
+	return face_blink_shape(t - g->blink_start);
+}
+
+/* ---- blinks and syllables ---- */
+
+/* The gap from one blink to the next under the current rate and jitter,
+ * never shorter than a blink. */
+static double blink_gap(const struct generator *g)
+{
+	return fmax(g->blink_base + g->blink_offset, FACE_BLINK_LENGTH_S);
+}
+
+/* Draws the jitter of the next blink interval, uniform in +-J. */
+static void draw_blink_offset(struct generator *g)
+{
+	g->blink_offset = 0.0;
+	if (g->blink_jitter > 0.0)
+		g->blink_offset = (2.0 * gaze_random_uniform(&g->blinks) - 1.0) *
+				  g->blink_jitter;
+}
+
+/* Plays the blink due now. */
+static void blink(struct generator *g)
+{
+	g->blink_start = g->next_blink;
+	g->blink_reference = g->next_blink;
+	draw_blink_offset(g);
+	g->next_blink = g->blink_reference + blink_gap(g);
+}
+
+/* Changes the blink rate at time t: the next blink comes the new gap
+ * after the last one, but not before t nor during a blink. */
+static void set_blink_rate(struct generator *g, double t, enum gdl_blink rate)
+{
+	double base = face_blink_interval(rate);
+	if (base == g->blink_base)
+		return;
+	g->blink_base = base;
+	double next = fmax(t, g->blink_reference + blink_gap(g));
+	g->next_blink = fmax(next, g->blink_start + FACE_BLINK_LENGTH_S);
+}
+
+/* Draws the syllable that starts at `start`. */
+static void next_syllable(struct generator *g, double start)
+{
+	g->syllable_start = start;
+	g->syllable_length =
+		SYLLABLE_SHORTEST_S + (SYLLABLE_LONGEST_S - SYLLABLE_SHORTEST_S) *
+					      gaze_random_uniform(&g->syllables);
+	g->syllable_amplitude =
+		SYLLABLE_SMALLEST +
+		(1.0 - SYLLABLE_SMALLEST) * gaze_random_uniform(&g->syllables);
+}
+
+/* ---- actions ---- */
+
+/* Stops Perlin noise where it is, so the next action starts from there. */
+static void freeze_gaze(struct generator *g, double t)
+{
+	if (!g->noise_on)
+		return;
+	double x, y;
+	noise_position(g, t, &x, &y);
+	x = quantize_degrees(x);
+	y = quantize_degrees(y);
+	g->eye = (struct eye_motion){ x, y, x, y, t, 0.0 };
+	g->noise_on = false;
+}
+
+/* Starts playing the action at the head of the queue. The face blends
+ * from where it is; the eyes carry on (a saccade in flight ends first). */
+static void start_action(struct generator *g)
+{
+	struct queued_action *action = g->first;
+	double t = (double)action->start_frame / GENERATOR_STORYBOARD_FPS;
+	g->action_start = t;
+	g->action_end = (double)(action->start_frame + action->frames) /
+			GENERATOR_STORYBOARD_FPS;
+	struct face_values now;
+	face_at(g, t, &now);
+	const struct gdl_expression *expression =
+		action->has_expression ? &action->expression : NULL;
+	face_values_of(&g->face, expression, &g->face_to);
+	g->face_from = g->started ? now : g->face_to;
+	g->blend_start = t;
+	g->started = true;
+
+	enum gdl_mode mode = expression && expression->mouth == GDL_MOUTH_TALKING
+				     ? GDL_MODE_TALKING
+				     : GDL_MODE_LISTENING;
+	freeze_gaze(g, t);
+	plan_prepare(&g->plan, &action->behaviour, mode);
+	if (g->plan.head == HEAD_RULE_NEVER) {
+		head_retarget(&g->head_pitch, t, 0.0);
+		head_retarget(&g->head_yaw, t, 0.0);
+	}
+	double opening = plan_opening_length(&g->plan);
+	if (opening > 0.0 && g->action_end - t >= opening - 1e-9 &&
+	    gaze_random_uniform(&g->saccades) < OPENING_PROBABILITY)
+		plan_open(&g->plan);
+	double ready = fmax(t, arrival_time(g));
+	g->plan.script_start = ready;
+	g->next_decision = HUGE_VAL;
+	if (g->plan.script_count > 0)
+		g->next_decision = ready;
+	else if (g->plan.lee)
+		g->next_decision = ready + plan_lee_interval(&g->plan, &g->saccades,
+							     g->gaze_target);
+	g->noise_seed = g->seed ^ ((uint64_t)action->number * 0x9E3779B97F4A7C15ULL);
+	set_blink_rate(g, t,
+		       expression && expression->has_blink ? expression->blink
+							   : GDL_BLINK_DEFAULT);
+}
+
+/* Drops the action that just ended and starts the next one. */
+static void switch_action(struct generator *g)
+{
+	struct queued_action *done = g->first;
+	g->first = done->next;
+	if (g->first == NULL)
+		g->last = NULL;
+	free(done->name);
+	free(done);
+	start_action(g);
+}
+
+/* What happens next in time. */
+enum next_event { NEXT_NONE, NEXT_START, NEXT_SWITCH, NEXT_DECISION,
+		  NEXT_BLINK, NEXT_SYLLABLE };
+
+/* Finds the earliest pending event and its time. */
+static enum next_event earliest_event(const struct generator *g, double *when)
+{
+	enum next_event what = NEXT_NONE;
+	*when = HUGE_VAL;
+	if (!g->started) {
+		if (g->first) {
+			*when = 0.0;
+			what = NEXT_START;
+		}
+	} else {
+		if (g->first->next && g->action_end < *when) {
+			*when = g->action_end;
+			what = NEXT_SWITCH;
+		}
+		if (g->next_decision < g->action_end && g->next_decision < *when) {
+			*when = g->next_decision;
+			what = NEXT_DECISION;
+		}
+	}
+	if (g->next_blink < *when) {
+		*when = g->next_blink;
+		what = NEXT_BLINK;
+	}
+	double syllable_end = g->syllable_start + g->syllable_length;
+	if (syllable_end < *when) {
+		*when = syllable_end;
+		what = NEXT_SYLLABLE;
+	}
+	return what;
+}
+
+/* Plays every event up to t (inclusive) or before t (exclusive), in time
+ * order. */
+static void advance(struct generator *g, double t, bool inclusive)
+{
+	for (;;) {
+		double when;
+		enum next_event what = earliest_event(g, &when);
+		if (what == NEXT_NONE || when > t || (!inclusive && when >= t))
+			return;
+		switch (what) {
+		case NEXT_START:
+			start_action(g);
+			break;
+		case NEXT_SWITCH:
+			switch_action(g);
+			break;
+		case NEXT_DECISION:
+			decide(g, when);
+			break;
+		case NEXT_BLINK:
+			blink(g);
+			break;
+		case NEXT_SYLLABLE:
+			next_syllable(g, when);
+			break;
+		case NEXT_NONE:
+			return;
+		}
+	}
+}
+
+/* ---- frames ---- */
+
+/* Clamps a value into FAP number's range under the generator's face. */
+static double clamp_fap(const struct generator *g, int number, double value)
+{
+	return face_clamp(&g->face, number, value);
+}
+
+/* Composes the frame at time t from the state after every event up to t. */
+static void compose(struct generator *g, long long index, double t,
+		    struct generator_frame *frame)
+{
+	const struct gdl_face *face = &g->face;
+	struct face_values base;
+	face_at(g, t, &base);
+	double x, y;
+	gaze_at(g, t, &x, &y);
+	x = quantize_degrees(x);
+	y = quantize_degrees(y);
+	double value[69];
+	for (int i = 0; i < 69; i++)
+		value[i] = clamp_fap(g, i, base.fap[i]);
+
+	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
+					  base.fap[FAP_HEAD_PITCH] +
+						  head_value(&g->head_pitch, t) *
+							  face->head_pitch);
+	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
+					base.fap[FAP_HEAD_YAW] +
+						head_value(&g->head_yaw, t) *
+							face->head_yaw);
+
+	double closing, raise, closed = blink_at(g, t);
+	face_lid_coupling(x, y, &closing, &raise);
+	for (int side = 0; side < 2; side++) {
+		int upper = FAP_UPPER_LID_LEFT + side;
+		int lower = FAP_LOWER_LID_LEFT + side;
+		double lid = clamp_fap(g, upper, base.fap[upper] +
+							 closing * face->upper_lid_lowered);
+		lid += (face->upper_lid_closed - lid) * closed;
+		value[upper] = clamp_fap(g, upper, lid);
+		value[lower] = clamp_fap(g, lower, base.fap[lower] +
+							   raise * face->lower_lid_raised);
+	}
+	value[FAP_JAW] = clamp_fap(g, FAP_JAW, base.talking * syllable_at(g, t) *
+						       face->jaw_talking);
+
+	frame->index = index;
+	frame->time_s = t;
+	frame->action = g->first->name;
+	frame->behaviour = gdl_behaviour_name(g->plan.active);
+	frame->gaze_x_deg = x;
+	frame->gaze_y_deg = y;
+	double to_degrees = 1e-5 * 180.0 / GAZE_PI;
+	frame->head_pitch_deg = value[FAP_HEAD_PITCH] * to_degrees;
+	frame->head_yaw_deg = value[FAP_HEAD_YAW] * to_degrees;
+	frame->head_roll_deg = value[FAP_HEAD_ROLL] * to_degrees;
+	frame->blink = closed;
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		int number = generator_fap_numbers[i];
+		if (number == FAP_EYE_YAW_LEFT || number == FAP_EYE_YAW_LEFT + 1)
+			frame->faps[i] = (int)generator_degrees_to_au(-x);
+		else if (number == FAP_EYE_PITCH_LEFT ||
+			 number == FAP_EYE_PITCH_LEFT + 1)
+			frame->faps[i] = (int)generator_degrees_to_au(-y);
+		else
+			frame->faps[i] = (int)lround(value[number]);
+	}
+}
+
+long long generator_frame_count(const struct generator *g)
+{
+	return (g->pushed_frames * g->fps + GENERATOR_STORYBOARD_FPS / 2) /
+	       GENERATOR_STORYBOARD_FPS;
+}
+
+bool generator_next_frame(struct generator *g, struct generator_frame *frame)
+{
+	if (g->next_index >= generator_frame_count(g)) {
+		if (!g->flushed && g->started) {
+			double end = (double)g->pushed_frames /
+				     GENERATOR_STORYBOARD_FPS;
+			advance(g, end, false);
+			g->flushed = true;
+		}
+		return false;
+	}
+	double t = (double)g->next_index / g->fps;
+	advance(g, t, true);
+	compose(g, g->next_index, t, frame);
+	g->next_index++;
+	return true;
+}
+
+/* ---- creating, pushing, freeing ---- */
+
+/* Checks that every value of the face profile is a finite number. */
+static int validate_face(const struct gdl_face *face, struct olhar_error *err)
+{
+	const double values[] = {
+		face->upper_lid_lowered, face->upper_lid_raised,
+		face->upper_lid_closed,  face->lower_lid_raised,
+		face->lower_lid_lowered, face->pupil_dilated,
+		face->pupil_narrowed,    face->brow_up_inner,
+		face->brow_up_medial,    face->brow_up_outer,
+		face->brow_down_inner,   face->brow_down_medial,
+		face->brow_down_outer,   face->head_pitch,
+		face->head_yaw,          face->head_roll,
+		face->jaw_talking,       face->mouth_corners_smile,
+		face->mouth_stretch_smile,
+	};
+	for (size_t i = 0; i < sizeof values / sizeof values[0]; i++)
+		if (!isfinite(values[i]) || fabs(values[i]) > 1e6)
+			return error_set(err, OLHAR_INVALID,
+					 "face profile '%s': value %g is not a "
+					 "FAP value (allowed: finite, within "
+					 "+-1000000)",
+					 face->name ? face->name : "?", values[i]);
+	return OLHAR_OK;
+}
+
+int generator_create(const struct gdl_face *face, uint64_t seed,
+		     const struct generator_options *options,
+		     struct generator **generator, struct olhar_error *err)
+{
+	*generator = NULL;
+	struct generator_options defaults = { 0 };
+	if (options == NULL)
+		options = &defaults;
+	int fps = options->fps == 0 ? GENERATOR_STORYBOARD_FPS : options->fps;
+	if (fps < GENERATOR_MIN_FPS || fps > GENERATOR_MAX_FPS)
+		return error_set(err, OLHAR_INVALID,
+				 "frame rate %d is out of %d..%d", fps,
+				 GENERATOR_MIN_FPS, GENERATOR_MAX_FPS);
+	if (!(options->blink_jitter >= 0.0 &&
+	      options->blink_jitter <= GENERATOR_MAX_BLINK_JITTER))
+		return error_set(err, OLHAR_INVALID,
+				 "blink jitter %g s is out of [0, %g]",
+				 options->blink_jitter, GENERATOR_MAX_BLINK_JITTER);
+	if (face && validate_face(face, err))
+		return err->status;
+	struct generator *g = xcalloc(1, sizeof *g);
+	if (face) {
+		g->face = *face;
+		g->face.name = xstrdup(face->name ? face->name : "face");
+	} else {
+		gdl_face_default(&g->face);
+	}
+	g->seed = seed;
+	g->fps = fps;
+	g->blink_jitter = options->blink_jitter;
+	g->on_event = options->on_event;
+	g->event_data = options->event_data;
+	gaze_random_seed(&g->saccades, seed, GAZE_STREAM_SACCADES);
+	gaze_random_seed(&g->blinks, seed, GAZE_STREAM_BLINKS);
+	gaze_random_seed(&g->syllables, seed, GAZE_STREAM_SYLLABLES);
+	g->gaze_target = GAZE_TARGET_MUTUAL;
+	g->next_decision = HUGE_VAL;
+	g->blink_start = -HUGE_VAL;
+	g->blink_reference = 0.0;
+	g->blink_base = face_blink_interval(GDL_BLINK_DEFAULT);
+	draw_blink_offset(g);
+	g->next_blink = blink_gap(g);
+	next_syllable(g, 0.0);
+	*generator = g;
+	return OLHAR_OK;
+}
+
+/* Fails unless every move of a part is well formed. */
+static int validate_moves(const struct gdl_moves *moves, const char *where,
+			  const char *part, struct olhar_error *err)
+{
+	if (moves->count > GDL_MAX_MOVES)
+		return error_set(err, OLHAR_INVALID,
+				 "%s: %s has %zu moves; at most %d are allowed",
+				 where, part, moves->count, GDL_MAX_MOVES);
+	for (size_t i = 0; i < moves->count; i++) {
+		const struct gdl_move *move = &moves->moves[i];
+		if ((unsigned)move->side > GDL_SIDE_BOTH ||
+		    (move->movement != 0 && move->movement != 1))
+			return error_set(err, OLHAR_INVALID,
+					 "%s: %s[%zu] has an unknown side or "
+					 "movement",
+					 where, part, i + 1);
+		if (!(move->intensity >= 0.0 && move->intensity <= 1.0))
+			return error_set(err, OLHAR_INVALID,
+					 "%s: %s[%zu]: intensity %g is out of "
+					 "[0, 1]",
+					 where, part, i + 1, move->intensity);
+	}
+	return OLHAR_OK;
+}
+
+/* Fails unless an expression's values are in their ranges. */
+static int validate_expression(const struct gdl_expression *expression,
+			       const char *where, struct olhar_error *err)
+{
+	if (validate_moves(&expression->brows_inner, where, "eyebrows.inner", err) ||
+	    validate_moves(&expression->brows_medial, where, "eyebrows.medial",
+			   err) ||
+	    validate_moves(&expression->brows_outer, where, "eyebrows.outer", err) ||
+	    validate_moves(&expression->lids_upper, where, "eyelids.upper", err) ||
+	    validate_moves(&expression->lids_lower, where, "eyelids.lower", err))
+		return err->status;
+	const double head[3] = { expression->head_pitch, expression->head_yaw,
+				 expression->head_roll };
+	static const char *const head_names[3] = { "pitch", "yaw", "roll" };
+	for (int i = 0; i < 3; i++)
+		if (!(head[i] >= -1.0 && head[i] <= 1.0))
+			return error_set(err, OLHAR_INVALID,
+					 "%s: head.%s %g is out of [-1, 1]", where,
+					 head_names[i], head[i]);
+	if ((unsigned)expression->blink > GDL_BLINK_QUICK ||
+	    (unsigned)expression->pupil > GDL_PUPIL_NARROWED ||
+	    (unsigned)expression->mouth > GDL_MOUTH_SMILE)
+		return error_set(err, OLHAR_INVALID,
+				 "%s: unknown blink, pupil or mouth value", where);
+	return OLHAR_OK;
+}
+
+int generator_push(struct generator *g, const struct generator_action *action,
+		   struct olhar_error *err)
+{
+	char where[160];
+	const char *name = action->name ? action->name : "";
+	snprintf(where, sizeof where, "action %ld ('%.100s')", g->pushed + 1,
+		 name);
+	if (action->frames < 1 || action->frames > GENERATOR_MAX_ACTION_FRAMES)
+		return error_set(err, OLHAR_INVALID,
+				 "%s: length %ld frames is out of 1..%ld (24 "
+				 "hours at %d fps)",
+				 where, action->frames, GENERATOR_MAX_ACTION_FRAMES,
+				 GENERATOR_STORYBOARD_FPS);
+	struct gdl_behaviour behaviour = action->behaviour;
+	if (action->expression) {
+		if (validate_expression(action->expression, where, err))
+			return err->status;
+		if (action->expression->has_behaviour)
+			behaviour = action->expression->behaviour;
+		else
+			gdl_behaviour_defaults(GDL_BEHAVIOUR_DEFAULT, &behaviour);
+	}
+	if (plan_validate(&behaviour, where, err))
+		return err->status;
+	struct queued_action *queued = xcalloc(1, sizeof *queued);
+	queued->name = xstrdup(name);
+	queued->has_expression = action->expression != NULL;
+	if (action->expression)
+		queued->expression = *action->expression;
+	queued->behaviour = behaviour;
+	queued->start_frame = g->pushed_frames;
+	queued->frames = action->frames;
+	queued->number = ++g->pushed;
+	if (g->last)
+		g->last->next = queued;
+	else
+		g->first = queued;
+	g->last = queued;
+	g->pushed_frames += action->frames;
+	g->flushed = false;
+	return OLHAR_OK;
+}
+
+void generator_free(struct generator *g)
+{
+	if (g == NULL)
+		return;
+	while (g->first) {
+		struct queued_action *next = g->first->next;
+		free(g->first->name);
+		free(g->first);
+		g->first = next;
+	}
+	free(g->face.name);
+	free(g);
+}

@@ -1,0 +1,184 @@
+/*
+ * generate/internal.h: what the files of generate/ share among themselves.
+ * Private to the module: other modules include generate/generate.h only.
+ *
+ *   random.c      the seeded random streams
+ *   lee.c         Lee's saccade model: magnitude, direction, duration,
+ *                 velocity profile, fixation intervals
+ *   plan.c        the behaviours: what each one does with the next saccade
+ *   face.c        the face profile's mapping of an expression to FAPs,
+ *                 lid coupling, blinks, the mouth
+ *   generator.c   the runner: actions, events in time order, frames
+ *   storyboard.c  pushing a whole storyboard through a resolver
+ *   writers.c     the FAP, trace and events files
+ *   model_check.c the statistics of `olhar model check`
+ */
+#ifndef OLHAR_GENERATE_INTERNAL_H
+#define OLHAR_GENERATE_INTERNAL_H
+
+#include "generate/generate.h"
+
+/* C11 with POSIX.1-2008 does not promise M_PI. */
+#define GAZE_PI 3.14159265358979323846
+
+/* Seconds of one storyboard frame. */
+#define STORYBOARD_FRAME_S (1.0 / GENERATOR_STORYBOARD_FPS)
+
+/* Random streams of one seed: one per kind of event. */
+enum gaze_stream {
+	GAZE_STREAM_SACCADES = 1,
+	GAZE_STREAM_BLINKS = 2,
+	GAZE_STREAM_SYLLABLES = 3,
+	GAZE_STREAM_NOISE = 4,
+};
+
+/* ---- plan.c: the behaviours ---- */
+
+/* When the head follows the eyes (DESIGN.md §8, Chopra-Khullar & Badler):
+ * past 25° horizontally or 10° vertically, always, or never. */
+enum head_rule { HEAD_RULE_LITERATURE, HEAD_RULE_ALWAYS, HEAD_RULE_NEVER };
+
+/* The multiplier m of the head's coupling A·m/27.5. */
+#define HEAD_MULTIPLIER 0.15
+#define HEAD_MULTIPLIER_DISTRESS 0.5
+/* The thresholds of the literature rule, in degrees. */
+#define HEAD_HORIZONTAL_THRESHOLD 25.0
+#define HEAD_VERTICAL_THRESHOLD 10.0
+
+/* The magnitude of the scripted looks (slideDown, turnEyes), degrees. */
+#define SCRIPT_MAGNITUDE 15.0
+/* slideDown: 300 frames at 25 fps in five equal parts; turnEyes: 40
+ * frames in four. */
+#define SLIDE_DOWN_STEPS 5
+#define SLIDE_DOWN_LENGTH_S 12.0
+#define TURN_EYES_STEPS 4
+#define TURN_EYES_LENGTH_S 1.6
+/* The probability that distress (irony) opens with slideDown (turnEyes). */
+#define OPENING_PROBABILITY 0.5
+
+/* Longest script: slideDown's five looks. */
+#define SCRIPT_MAX_STEPS 5
+
+/*
+ * What the action's behaviour does with the eyes. A plan may have a script
+ * (saccades at fixed times: lookTo, the cognitive looks, static, slideDown,
+ * turnEyes, and the openings of distress and irony), then Lee's engine with
+ * the behaviour's changes, or Perlin noise.
+ */
+struct gaze_plan {
+	enum gdl_behaviour_kind kind;     /* the action's behaviour */
+	enum gdl_behaviour_kind active;   /* the one moving the eyes now */
+	enum gdl_mode mode;               /* Lee's mode */
+	bool lee;                         /* Lee's engine once the script ends */
+	bool perlin;                      /* smooth noise once it ends */
+	double perlin_amplitude;          /* degrees */
+	double weights[GDL_DIRECTION_COUNT];
+	double mutual;                    /* p(next target mutual) */
+	double magnitude_factor;          /* A' = A * factor, capped */
+	double magnitude_cap;             /* degrees */
+	double interval_factor;           /* I' = I * factor, >= 50 ms */
+	enum head_rule head;
+	double head_multiplier;
+	/* the script */
+	enum gdl_behaviour_kind script_kind;
+	int script_count;                 /* 0: none */
+	int script_next;                  /* next step to play */
+	bool script_mutual;               /* static: back to primary */
+	enum gdl_direction script[SCRIPT_MAX_STEPS];
+	double script_magnitude;          /* degrees */
+	double script_step_s;             /* seconds between steps */
+	double script_start;              /* when step 0 plays */
+};
+
+/* Sets up plan for behaviour played in mode (the script, when there is
+ * one, still needs its start; an opening is added by plan_open). */
+void plan_prepare(struct gaze_plan *plan, const struct gdl_behaviour *behaviour,
+		  enum gdl_mode mode);
+
+/* The length of the opening distress or irony may play, 0 for others. */
+double plan_opening_length(const struct gaze_plan *plan);
+
+/* Makes plan open with slideDown (distress) or turnEyes (irony). */
+void plan_open(struct gaze_plan *plan);
+
+/* The next saccade Lee's engine chooses under the plan. */
+struct saccade_choice {
+	enum gaze_target target;
+	enum gdl_direction direction;     /* away only */
+	double magnitude;                 /* degrees from primary */
+};
+void plan_lee_choice(const struct gaze_plan *plan, struct gaze_random *random,
+		     struct saccade_choice *choice);
+
+/* The fixation after a saccade to target: Lee's draw changed by the
+ * behaviour and clamped to at least 50 ms. */
+double plan_lee_interval(const struct gaze_plan *plan,
+			 struct gaze_random *random, enum gaze_target target);
+
+/* The script's step `step` as a saccade choice. */
+void plan_script_choice(const struct gaze_plan *plan, int step,
+			struct saccade_choice *choice);
+
+/* The head's coupling intensity for a gaze target (x, y) in degrees, by
+ * the plan's rule: A·m/27.5 or 0. */
+double plan_head_coupling(const struct gaze_plan *plan, double x_deg,
+			  double y_deg);
+
+/* Checks a behaviour's parameters; OLHAR_INVALID naming `where`. */
+int plan_validate(const struct gdl_behaviour *behaviour, const char *where,
+		  struct olhar_error *err);
+
+/* ---- face.c ---- */
+
+/*
+ * The values of every FAP olhar writes that come from the expression (the
+ * "base" of the face: brows, lids, pupils, head, smile), indexed by FAP
+ * number, plus how much the mouth talks (0 or 1, blended in between).
+ * Eye FAPs, coupling, blinks and the jaw are added per frame.
+ */
+struct face_values {
+	double fap[69];
+	double talking;
+};
+
+/* The smallest and largest value a FAP may take under a face profile. */
+struct fap_range {
+	double low, high;
+};
+
+/* Fills values with an expression's base FAPs under face (NULL expression:
+ * the neutral face). */
+void face_values_of(const struct gdl_face *face,
+		    const struct gdl_expression *expression,
+		    struct face_values *values);
+
+/* values = from + (to - from) * weight, channel by channel. */
+void face_values_blend(const struct face_values *from,
+		       const struct face_values *to, double weight,
+		       struct face_values *values);
+
+/* The range of FAP number under face. */
+struct fap_range face_fap_range(const struct gdl_face *face, int number);
+
+/* Clamps value into the FAP's range. */
+double face_clamp(const struct gdl_face *face, int number, double value);
+
+/* The lid coupling of a gaze position (Eqs. 4.7 and 4.8): the intensity
+ * added to the upper lids' closing and to the lower lids' raise. */
+void face_lid_coupling(double x_deg, double y_deg, double *upper_closing,
+		       double *lower_raise);
+
+/* How closed a blink that started `since` seconds ago leaves the lids:
+ * 0, 1/3, 2/3, 1, 1, 2/3, 1/3, 0 at 40 ms steps, linear in between. */
+double face_blink_shape(double since);
+
+/* How long one blink lasts, in seconds (8 frames at 25 fps). */
+#define FACE_BLINK_LENGTH_S 0.32
+
+/* The base interval between blinks of a blink rate, in seconds. */
+double face_blink_interval(enum gdl_blink blink);
+
+/* The blend between two actions' faces, in seconds (6 frames at 25 fps). */
+#define FACE_BLEND_S 0.24
+
+#endif

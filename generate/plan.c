@@ -1,0 +1,331 @@
+/*
+ * generate/plan.c: the behaviours of DESIGN.md §6 as changes to Lee's
+ * engine (direction weights, magnitude and interval factors, the mutual
+ * probability, the head rule) or as scripts of saccades at fixed times.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "generate/internal.h"
+
+/* The direction each cognitive look (Table 2.1) turns to. */
+static enum gdl_direction cognitive_direction(enum gdl_behaviour_kind kind)
+{
+	switch (kind) {
+	case GDL_BEHAVIOUR_VISUAL_CONSTRUCT:
+		return GDL_DIRECTION_UP_RIGHT;
+	case GDL_BEHAVIOUR_VISUAL_RECALL:
+		return GDL_DIRECTION_UP_LEFT;
+	case GDL_BEHAVIOUR_AUDIO_CONSTRUCT:
+		return GDL_DIRECTION_RIGHT;
+	case GDL_BEHAVIOUR_AUDIO_RECALL:
+		return GDL_DIRECTION_LEFT;
+	case GDL_BEHAVIOUR_KINESTHETIC:
+		return GDL_DIRECTION_DOWN_RIGHT;
+	default:
+		return GDL_DIRECTION_DOWN_LEFT; /* internalDialogue */
+	}
+}
+
+/* Gives the three directions around `centre` (down or up) mass b and the
+ * other five (1 - b) / 5 each. */
+static void bias_weights(double weights[GDL_DIRECTION_COUNT],
+			 enum gdl_direction centre, double bias)
+{
+	for (int i = 0; i < GDL_DIRECTION_COUNT; i++)
+		weights[i] = (1.0 - bias) / 5.0;
+	int left = (centre + GDL_DIRECTION_COUNT - 1) % GDL_DIRECTION_COUNT;
+	int right = (centre + 1) % GDL_DIRECTION_COUNT;
+	weights[centre] = bias / 3.0;
+	weights[left] = bias / 3.0;
+	weights[right] = bias / 3.0;
+}
+
+/* Makes the plan's script slideDown's five looks. */
+static void script_slide_down(struct gaze_plan *plan)
+{
+	static const enum gdl_direction steps[SLIDE_DOWN_STEPS] = {
+		GDL_DIRECTION_DOWN, GDL_DIRECTION_DOWN_RIGHT, GDL_DIRECTION_DOWN,
+		GDL_DIRECTION_DOWN_LEFT, GDL_DIRECTION_DOWN,
+	};
+	plan->script_kind = GDL_BEHAVIOUR_SLIDE_DOWN;
+	plan->script_count = SLIDE_DOWN_STEPS;
+	memcpy(plan->script, steps, sizeof steps);
+	plan->script_magnitude = SCRIPT_MAGNITUDE;
+	plan->script_step_s = SLIDE_DOWN_LENGTH_S / SLIDE_DOWN_STEPS;
+}
+
+/* Makes the plan's script turnEyes' eye roll. */
+static void script_turn_eyes(struct gaze_plan *plan)
+{
+	static const enum gdl_direction steps[TURN_EYES_STEPS] = {
+		GDL_DIRECTION_UP_LEFT, GDL_DIRECTION_UP, GDL_DIRECTION_UP_RIGHT,
+		GDL_DIRECTION_RIGHT,
+	};
+	plan->script_kind = GDL_BEHAVIOUR_TURN_EYES;
+	plan->script_count = TURN_EYES_STEPS;
+	memcpy(plan->script, steps, sizeof steps);
+	plan->script_magnitude = SCRIPT_MAGNITUDE;
+	plan->script_step_s = TURN_EYES_LENGTH_S / TURN_EYES_STEPS;
+}
+
+/* Makes the plan's script one look (magnitude 0 and mutual: back to the
+ * primary position). */
+static void script_one_look(struct gaze_plan *plan, bool mutual,
+			    enum gdl_direction direction, double magnitude)
+{
+	plan->script_kind = plan->kind;
+	plan->script_count = 1;
+	plan->script_mutual = mutual;
+	plan->script[0] = direction;
+	plan->script_magnitude = magnitude;
+	plan->script_step_s = 0.0;
+}
+
+void plan_prepare(struct gaze_plan *plan, const struct gdl_behaviour *behaviour,
+		  enum gdl_mode mode)
+{
+	memset(plan, 0, sizeof *plan);
+	plan->kind = behaviour->kind;
+	plan->active = behaviour->kind;
+	if (behaviour->kind == GDL_BEHAVIOUR_DEFAULT)
+		mode = behaviour->mode;
+	plan->mode = mode;
+	memcpy(plan->weights, lee_direction_table, sizeof plan->weights);
+	plan->mutual = lee_mutual_probability(mode);
+	plan->magnitude_factor = 1.0;
+	plan->magnitude_cap = lee_magnitude_cap(mode);
+	plan->interval_factor = 1.0;
+	plan->head = HEAD_RULE_LITERATURE;
+	plan->head_multiplier = HEAD_MULTIPLIER;
+	switch (behaviour->kind) {
+	case GDL_BEHAVIOUR_DEFAULT:
+		plan->lee = true;
+		break;
+	case GDL_BEHAVIOUR_STATIC:
+		script_one_look(plan, true, GDL_DIRECTION_RIGHT, 0.0);
+		break;
+	case GDL_BEHAVIOUR_PERLIN:
+		script_one_look(plan, true, GDL_DIRECTION_RIGHT, 0.0);
+		plan->perlin = true;
+		plan->perlin_amplitude = behaviour->amplitude;
+		break;
+	case GDL_BEHAVIOUR_LOOK_TO:
+		script_one_look(plan, false, behaviour->direction,
+				behaviour->magnitude);
+		break;
+	case GDL_BEHAVIOUR_VISUAL_CONSTRUCT:
+	case GDL_BEHAVIOUR_VISUAL_RECALL:
+	case GDL_BEHAVIOUR_AUDIO_CONSTRUCT:
+	case GDL_BEHAVIOUR_AUDIO_RECALL:
+	case GDL_BEHAVIOUR_KINESTHETIC:
+	case GDL_BEHAVIOUR_INTERNAL_DIALOGUE:
+		script_one_look(plan, false, cognitive_direction(behaviour->kind),
+				behaviour->magnitude);
+		break;
+	case GDL_BEHAVIOUR_CONCENTRATION:
+		plan->lee = true;
+		plan->magnitude_factor = behaviour->range * 5.0 / plan->magnitude_cap;
+		plan->interval_factor = 1.0 + behaviour->interval_increase;
+		plan->head = HEAD_RULE_NEVER;
+		break;
+	case GDL_BEHAVIOUR_DISCOMFORT:
+		plan->lee = true;
+		plan->interval_factor = 1.0 - fmin(behaviour->frequency, 0.9995);
+		plan->magnitude_factor =
+			1.0 - fmin(behaviour->magnitude_reduction, 0.9995);
+		plan->head = HEAD_RULE_NEVER;
+		break;
+	case GDL_BEHAVIOUR_DISTRESS:
+		plan->lee = true;
+		bias_weights(plan->weights, GDL_DIRECTION_DOWN, behaviour->bias);
+		plan->head = HEAD_RULE_ALWAYS;
+		plan->head_multiplier = HEAD_MULTIPLIER_DISTRESS;
+		break;
+	case GDL_BEHAVIOUR_IRONY:
+		plan->lee = true;
+		bias_weights(plan->weights, GDL_DIRECTION_UP, behaviour->bias);
+		plan->head = HEAD_RULE_ALWAYS;
+		break;
+	case GDL_BEHAVIOUR_SLIDE_DOWN:
+		script_slide_down(plan);
+		break;
+	case GDL_BEHAVIOUR_TURN_EYES:
+		script_turn_eyes(plan);
+		break;
+	case GDL_BEHAVIOUR_OBSERVED:
+		plan->lee = true;
+		memcpy(plan->weights, behaviour->directions, sizeof plan->weights);
+		plan->mutual = behaviour->mutual;
+		plan->magnitude_factor = behaviour->magnitude_scale;
+		plan->interval_factor = behaviour->interval_scale;
+		break;
+	}
+}
+
+double plan_opening_length(const struct gaze_plan *plan)
+{
+	if (plan->kind == GDL_BEHAVIOUR_DISTRESS)
+		return SLIDE_DOWN_LENGTH_S;
+	if (plan->kind == GDL_BEHAVIOUR_IRONY)
+		return TURN_EYES_LENGTH_S;
+	return 0.0;
+}
+
+void plan_open(struct gaze_plan *plan)
+{
+	if (plan->kind == GDL_BEHAVIOUR_DISTRESS)
+		script_slide_down(plan);
+	else if (plan->kind == GDL_BEHAVIOUR_IRONY)
+		script_turn_eyes(plan);
+	plan->active = plan->script_kind;
+}
+
+void plan_lee_choice(const struct gaze_plan *plan, struct gaze_random *random,
+		     struct saccade_choice *choice)
+{
+	memset(choice, 0, sizeof *choice);
+	if (gaze_random_uniform(random) < plan->mutual) {
+		choice->target = GAZE_TARGET_MUTUAL;
+		return;
+	}
+	choice->target = GAZE_TARGET_AWAY;
+	double magnitude = lee_magnitude(random, plan->mode) *
+			   plan->magnitude_factor;
+	choice->magnitude = fmin(magnitude, plan->magnitude_cap);
+	choice->direction = lee_direction(random, plan->weights);
+}
+
+double plan_lee_interval(const struct gaze_plan *plan,
+			 struct gaze_random *random, enum gaze_target target)
+{
+	double interval = lee_interval(random, plan->mode, target) *
+			  plan->interval_factor;
+	return fmax(interval, LEE_MINIMUM_INTERVAL_S);
+}
+
+void plan_script_choice(const struct gaze_plan *plan, int step,
+			struct saccade_choice *choice)
+{
+	memset(choice, 0, sizeof *choice);
+	if (plan->script_mutual) {
+		choice->target = GAZE_TARGET_MUTUAL;
+		return;
+	}
+	choice->target = GAZE_TARGET_AWAY;
+	choice->direction = plan->script[step];
+	choice->magnitude = plan->script_magnitude;
+}
+
+double plan_head_coupling(const struct gaze_plan *plan, double x_deg,
+			  double y_deg)
+{
+	double magnitude = sqrt(x_deg * x_deg + y_deg * y_deg);
+	switch (plan->head) {
+	case HEAD_RULE_NEVER:
+		return 0.0;
+	case HEAD_RULE_ALWAYS:
+		return magnitude * plan->head_multiplier / 27.5;
+	case HEAD_RULE_LITERATURE:
+		break;
+	}
+	if (fabs(x_deg) > HEAD_HORIZONTAL_THRESHOLD ||
+	    fabs(y_deg) > HEAD_VERTICAL_THRESHOLD)
+		return magnitude * plan->head_multiplier / 27.5;
+	return 0.0;
+}
+
+/* Fails unless low <= value <= high (NaN fails too). */
+static int check_range(const char *where, const char *what, double value,
+		       double low, double high, struct olhar_error *err)
+{
+	if (value >= low && value <= high)
+		return OLHAR_OK;
+	return error_set(err, OLHAR_INVALID, "%s: %s %g is out of [%g, %g]",
+			 where, what, value, low, high);
+}
+
+/* Checks the observed behaviour's estimates. */
+static int validate_observed(const struct gdl_behaviour *behaviour,
+			     const char *where, struct olhar_error *err)
+{
+	double total = 0.0;
+	for (int i = 0; i < GDL_DIRECTION_COUNT; i++) {
+		if (check_range(where, "direction weight",
+				behaviour->directions[i], 0.0, 1.0, err))
+			return err->status;
+		total += behaviour->directions[i];
+	}
+	if (!(total > 0.0))
+		return error_set(err, OLHAR_INVALID,
+				 "%s: the direction weights are all 0; at least "
+				 "one must be positive",
+				 where);
+	if (check_range(where, "magnitude scale", behaviour->magnitude_scale,
+			0.0, 10.0, err) ||
+	    check_range(where, "mutual-gaze probability", behaviour->mutual,
+			0.0, 1.0, err))
+		return err->status;
+	if (!(behaviour->interval_scale > 0.0 && behaviour->interval_scale <= 100.0))
+		return error_set(err, OLHAR_INVALID,
+				 "%s: interval scale %g is out of (0, 100]",
+				 where, behaviour->interval_scale);
+	return OLHAR_OK;
+}
+
+int plan_validate(const struct gdl_behaviour *behaviour, const char *where,
+		  struct olhar_error *err)
+{
+	if ((unsigned)behaviour->kind >= GDL_BEHAVIOUR_KIND_COUNT)
+		return error_set(err, OLHAR_INVALID, "%s: unknown behaviour %d",
+				 where, (int)behaviour->kind);
+	switch (behaviour->kind) {
+	case GDL_BEHAVIOUR_DEFAULT:
+		if (behaviour->mode != GDL_MODE_TALKING &&
+		    behaviour->mode != GDL_MODE_LISTENING)
+			return error_set(err, OLHAR_INVALID,
+					 "%s: unknown mode %d; allowed are "
+					 "talking and listening",
+					 where, (int)behaviour->mode);
+		return OLHAR_OK;
+	case GDL_BEHAVIOUR_PERLIN:
+		return check_range(where, "amplitude", behaviour->amplitude, 0.0,
+				   27.5, err);
+	case GDL_BEHAVIOUR_LOOK_TO:
+		if ((unsigned)behaviour->direction >= GDL_DIRECTION_COUNT)
+			return error_set(err, OLHAR_INVALID,
+					 "%s: unknown direction %d", where,
+					 (int)behaviour->direction);
+		return check_range(where, "magnitude", behaviour->magnitude, 0.0,
+				   27.5, err);
+	case GDL_BEHAVIOUR_VISUAL_CONSTRUCT:
+	case GDL_BEHAVIOUR_VISUAL_RECALL:
+	case GDL_BEHAVIOUR_AUDIO_CONSTRUCT:
+	case GDL_BEHAVIOUR_AUDIO_RECALL:
+	case GDL_BEHAVIOUR_KINESTHETIC:
+	case GDL_BEHAVIOUR_INTERNAL_DIALOGUE:
+		return check_range(where, "magnitude", behaviour->magnitude, 0.0,
+				   27.5, err);
+	case GDL_BEHAVIOUR_CONCENTRATION:
+		if (check_range(where, "range", behaviour->range, 0.0, 1.0, err))
+			return err->status;
+		return check_range(where, "interval increase",
+				   behaviour->interval_increase, 0.0, 100.0, err);
+	case GDL_BEHAVIOUR_DISCOMFORT:
+		if (check_range(where, "frequency", behaviour->frequency, 0.0, 1.0,
+				err))
+			return err->status;
+		return check_range(where, "magnitude reduction",
+				   behaviour->magnitude_reduction, 0.0, 1.0, err);
+	case GDL_BEHAVIOUR_DISTRESS:
+	case GDL_BEHAVIOUR_IRONY:
+		return check_range(where, "bias", behaviour->bias, 0.0, 1.0, err);
+	case GDL_BEHAVIOUR_OBSERVED:
+		return validate_observed(behaviour, where, err);
+	case GDL_BEHAVIOUR_STATIC:
+	case GDL_BEHAVIOUR_SLIDE_DOWN:
+	case GDL_BEHAVIOUR_TURN_EYES:
+		break;
+	}
+	return OLHAR_OK;
+}

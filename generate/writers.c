@@ -1,0 +1,156 @@
+/*
+ * generate/writers.c: the files the generator's output goes to. The FAP
+ * file follows DESIGN.md §8 to the letter (what Xface and Greta both
+ * read); the trace and events files are CSV (RFC 4180) with the headers
+ * docs/generate.md documents. Integers are formatted by hand: the FAP file
+ * of a long animation is mostly integers, and printf would be most of the
+ * time spent writing it.
+ */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "generate/internal.h"
+
+/* The mask line: FAPs 1..68, set for exactly generator_fap_numbers. */
+static const char fap_mask_line[] =
+	"0 0 1 0 0 1 1 0 0 0 0 1 1 0 0 0 0 0 1 1 1 1 1 1 1 1 0 0 1 1 1 1 1 1 "
+	"1 1 0 0 0 0 0 0 0 0 0 0 0 1 1 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
+
+/* Writes value in decimal at p; returns the end. */
+static char *format_integer(char *p, long long value)
+{
+	unsigned long long magnitude = value < 0 ? 0ULL - (unsigned long long)value
+						 : (unsigned long long)value;
+	char digits[24];
+	int count = 0;
+	if (value < 0)
+		*p++ = '-';
+	do {
+		digits[count++] = (char)('0' + magnitude % 10);
+		magnitude /= 10;
+	} while (magnitude);
+	while (count)
+		*p++ = digits[--count];
+	return p;
+}
+
+void fap_write_header(FILE *stream, const char *name, int fps,
+		      long long frame_count)
+{
+	fputs("2.1 ", stream);
+	if (name == NULL || name[0] == '\0')
+		name = "olhar";
+	for (const unsigned char *p = (const unsigned char *)name; *p; p++)
+		fputc(*p <= ' ' || *p == 0x7F ? '_' : *p, stream);
+	fprintf(stream, " %d %lld\n", fps, frame_count);
+}
+
+void fap_write_frame(FILE *stream, const struct generator_frame *frame)
+{
+	char line[32 + GENERATOR_FAP_COUNT * 13];
+	char *p = format_integer(line, frame->index);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		*p++ = ' ';
+		p = format_integer(p, frame->faps[i]);
+	}
+	*p++ = '\n';
+	fwrite(fap_mask_line, 1, sizeof fap_mask_line - 1, stream);
+	fwrite(line, 1, (size_t)(p - line), stream);
+}
+
+/* Writes a CSV field, quoted when it holds a comma, quote or line end. */
+static void write_csv_field(FILE *stream, const char *text)
+{
+	if (strpbrk(text, ",\"\r\n") == NULL) {
+		fputs(text, stream);
+		return;
+	}
+	fputc('"', stream);
+	for (const char *p = text; *p; p++) {
+		if (*p == '"')
+			fputc('"', stream);
+		fputc(*p, stream);
+	}
+	fputc('"', stream);
+}
+
+/* Writes ",value" with six decimals, never "-0.000000". */
+static void write_decimal(FILE *stream, double value, int decimals)
+{
+	double unit = decimals == 3 ? 5e-4 : 5e-7;
+	if (fabs(value) < unit)
+		value = 0.0;
+	fprintf(stream, ",%.*f", decimals, value);
+}
+
+void trace_write_header(FILE *stream)
+{
+	fputs("frame,time_s,action,behaviour,gaze_x_deg,gaze_y_deg,head_pitch,"
+	      "head_yaw,head_roll,blink",
+	      stream);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		fprintf(stream, ",fap%d", generator_fap_numbers[i]);
+	fputc('\n', stream);
+}
+
+void trace_write_frame(FILE *stream, const struct generator_frame *frame)
+{
+	fprintf(stream, "%lld", frame->index);
+	write_decimal(stream, frame->time_s, 6);
+	fputc(',', stream);
+	write_csv_field(stream, frame->action);
+	fputc(',', stream);
+	write_csv_field(stream, frame->behaviour);
+	write_decimal(stream, frame->gaze_x_deg, 6);
+	write_decimal(stream, frame->gaze_y_deg, 6);
+	write_decimal(stream, frame->head_pitch_deg, 6);
+	write_decimal(stream, frame->head_yaw_deg, 6);
+	write_decimal(stream, frame->head_roll_deg, 6);
+	write_decimal(stream, frame->blink, 6);
+	char line[GENERATOR_FAP_COUNT * 13 + 2];
+	char *p = line;
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		*p++ = ',';
+		p = format_integer(p, frame->faps[i]);
+	}
+	*p++ = '\n';
+	fwrite(line, 1, (size_t)(p - line), stream);
+}
+
+void events_write_header(FILE *stream)
+{
+	fputs("frame,time_s,action,behaviour,target,direction,magnitude_deg,"
+	      "from_x_deg,from_y_deg,to_x_deg,to_y_deg,duration_ms,fixation_s\n",
+	      stream);
+}
+
+void events_write_row(FILE *stream, const struct generator_event *event)
+{
+	fprintf(stream, "%lld", event->frame);
+	write_decimal(stream, event->time_s, 6);
+	fputc(',', stream);
+	write_csv_field(stream, event->action);
+	fputc(',', stream);
+	write_csv_field(stream, event->behaviour);
+	bool away = event->target == GAZE_TARGET_AWAY;
+	fprintf(stream, ",%s,%s", away ? "away" : "mutual",
+		away ? gdl_direction_name(event->direction) : "none");
+	write_decimal(stream, event->magnitude_deg, 6);
+	write_decimal(stream, event->from_x_deg, 6);
+	write_decimal(stream, event->from_y_deg, 6);
+	write_decimal(stream, event->to_x_deg, 6);
+	write_decimal(stream, event->to_y_deg, 6);
+	write_decimal(stream, event->duration_ms, 3);
+	write_decimal(stream, event->fixation_s, 6);
+	fputc('\n', stream);
+}
+
+int generator_stream_check(FILE *stream, const char *path,
+			   struct olhar_error *err)
+{
+	if (fflush(stream) != 0 || ferror(stream))
+		return error_set(err, OLHAR_IO, "%s: write failed: %s", path,
+				 strerror(errno ? errno : EIO));
+	return OLHAR_OK;
+}
