@@ -33,6 +33,8 @@ extern const struct cmd_entry cmd_gdl_export_entry;
 extern const struct cmd_entry cmd_compile_entry;
 extern const struct cmd_entry cmd_coverage_entry;
 extern const struct cmd_entry cmd_agreement_entry;
+extern const struct cmd_entry cmd_generate_entry;
+extern const struct cmd_entry cmd_model_check_entry;
 extern const struct cmd_entry cmd_plot_entry;
 extern const struct cmd_entry cmd_preview_entry;
 
@@ -66,6 +68,8 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_compile_entry,
 	&cmd_coverage_entry,
 	&cmd_agreement_entry,
+	&cmd_generate_entry,
+	&cmd_model_check_entry,
 	&cmd_plot_entry,
 	&cmd_preview_entry,
 	NULL,
