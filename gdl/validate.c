@@ -77,7 +77,7 @@ static void append_quoted_names(struct strbuf *buf, const char *const *names,
 static void report_type(struct gdl_report *report, const char *path,
 			const char *expected, const struct gdl_value *value)
 {
-	if (value->type == GDL_VALUE_REFUSED) {
+	if (value->type == GDL_VALUE_REFUSED && strcmp(value->string, "nil") != 0) {
 		gdl_report_path(report, path,
 				"%s is not allowed in GDL, which holds only "
 				"tables, strings, numbers and booleans; "
