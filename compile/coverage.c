@@ -243,7 +243,7 @@ static void append_key_section(struct strbuf *buf,
 void coverage_write_table(const struct coverage_report *report,
 			  struct strbuf *buf)
 {
-	strbuf_printf(buf, "%-16s %6s %7s %6s %5s %10s  %-13s %7s  %-8s %-8s %-6s\n",
+	strbuf_printf(buf, "%-16s %6s %7s %6s %5s %10s  %-13s %7s  %-8s %-8s %s\n",
 		      "state", "obs", "deleted", "scenes", "films", "annotators",
 		      "behaviour", "support", "authored", "compiled", "enough");
 	size_t rows = 0;
@@ -254,7 +254,7 @@ void coverage_write_table(const struct coverage_report *report,
 		char support[16] = "-";
 		if (state->observations > 0)
 			snprintf(support, sizeof support, "%.2f", state->support);
-		strbuf_printf(buf, "%-16s %6lld %7lld %6lld %5lld %10lld  %-13s %7s  %-8s %-8s %-6s\n",
+		strbuf_printf(buf, "%-16s %6lld %7lld %6lld %5lld %10lld  %-13s %7s  %-8s %-8s %s\n",
 			      state->emotion, (long long)state->observations,
 			      (long long)state->deleted, (long long)state->scenes,
 			      (long long)state->films, (long long)state->annotators,
