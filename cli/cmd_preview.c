@@ -1,0 +1,211 @@
+/*
+ * olhar preview: an animation as one self-contained HTML page with a 2D
+ * face that plays it (DESIGN.md §9, docs/view.md). This file also holds
+ * what preview and plot (cli/cmd_plot.c) share: their options, reading
+ * the input (a FAP file, a trace, or a storyboard run through the
+ * generator in memory) and writing the picture atomically.
+ */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cli.h"
+#include "view/view.h"
+
+/* What a picture command makes. */
+enum picture_kind { PICTURE_PLOT, PICTURE_PREVIEW };
+
+/* Declared in cli/cmd_plot.c, which runs the same steps for plot. */
+int picture_command_run(struct cli_context *context, enum picture_kind kind,
+			struct olhar_error *err);
+
+/* Defined in cli/cmd_generate.c: loads a storyboard, resolves its names
+ * and returns a generator with every action pushed. */
+int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
+			 const char *face_path, const char *database_path,
+			 int fps, uint64_t seed, double blink_jitter,
+			 generator_event_callback on_event, void *event_data,
+			 struct generator **generator, char **name,
+			 struct olhar_error *err);
+
+/* The options both commands take; the storyboard ones are generate's. */
+struct picture_options {
+	const char *output;
+	const char *gdl_dir;
+	const char *face;
+	long fps;
+	long seed;
+	double blink_jitter;
+	const char *storyboard_option; /* the first storyboard option given */
+};
+
+/* Reads one storyboard option's value into options. */
+static int read_storyboard_option(int option, struct picture_options *options,
+				  struct olhar_error *err)
+{
+	switch (option) {
+	case 'g':
+		options->gdl_dir = optarg;
+		options->storyboard_option = "--gdl-dir";
+		return OLHAR_OK;
+	case 'F':
+		options->face = optarg;
+		options->storyboard_option = "--face";
+		return OLHAR_OK;
+	case 'f':
+		options->storyboard_option = "--fps";
+		return cli_parse_long("--fps", optarg, GENERATOR_MIN_FPS,
+				      GENERATOR_MAX_FPS, &options->fps, err);
+	case 's':
+		options->storyboard_option = "--seed";
+		return cli_parse_long("--seed", optarg, 0, INT64_MAX, &options->seed,
+				      err);
+	default:
+		options->storyboard_option = "--blink-jitter";
+		if (cli_parse_double("--blink-jitter", optarg, &options->blink_jitter,
+				     err))
+			return err->status;
+		if (!(options->blink_jitter >= 0.0 &&
+		      options->blink_jitter <= GENERATOR_MAX_BLINK_JITTER))
+			return error_set(err, OLHAR_USAGE,
+					 "option '--blink-jitter': %s seconds is out "
+					 "of [0, %g]",
+					 optarg, GENERATOR_MAX_BLINK_JITTER);
+		return OLHAR_OK;
+	}
+}
+
+/* Reads the options and the one operand. Returns -1 after --help, else
+ * a status (a usage error when -o is missing). */
+static int read_options(struct cli_context *context,
+			struct picture_options *options, struct olhar_error *err)
+{
+	static const struct option table[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "gdl-dir", required_argument, NULL, 'g' },
+		{ "fps", required_argument, NULL, 'f' },
+		{ "seed", required_argument, NULL, 's' },
+		{ "face", required_argument, NULL, 'F' },
+		{ "blink-jitter", required_argument, NULL, 'j' },
+		{ 0, 0, 0, 0 },
+	};
+	*options = (struct picture_options){ .fps = 25, .seed = 1 };
+	int got, option;
+	while ((got = cli_next_option(context, table, &option, err)) == 1) {
+		if (option == 'o')
+			options->output = optarg;
+		else if (read_storyboard_option(option, options, err))
+			return err->status;
+	}
+	if (got < 0)
+		return err->status == OLHAR_OK ? -1 : (int)err->status;
+	if (cli_require_operands(context, 1, 1, err))
+		return err->status;
+	if (options->output == NULL || options->output[0] == '\0')
+		return error_set(err, OLHAR_USAGE,
+				 "missing -o FILE: where to write the picture "
+				 "(usage: olhar %s)", context->entry->usage);
+	return OLHAR_OK;
+}
+
+/* True when path ends with suffix. */
+static bool ends_with(const char *path, const char *suffix)
+{
+	size_t length = strlen(path), count = strlen(suffix);
+	return length >= count && strcmp(path + length - count, suffix) == 0;
+}
+
+/* True when the input is animation frames (a FAP file or a trace) rather
+ * than a storyboard to play. */
+static bool input_is_frames(const char *input)
+{
+	return strcmp(input, "-") == 0 || ends_with(input, ".fap") ||
+	       ends_with(input, ".csv");
+}
+
+/* Plays the storyboard through the generator in memory. */
+static int play_storyboard(const char *path, const struct picture_options *options,
+			   const char *database_path,
+			   struct view_timeline *timeline, struct olhar_error *err)
+{
+	struct generator *generator = NULL;
+	char *name = NULL;
+	if (cli_generate_prepare(path, options->gdl_dir, options->face,
+				 database_path, (int)options->fps,
+				 (uint64_t)options->seed, options->blink_jitter,
+				 NULL, NULL, &generator, &name, err))
+		return err->status;
+	int status = view_timeline_from_generator(generator, name,
+						  (int)options->fps, timeline, err);
+	generator_free(generator);
+	free(name);
+	return status;
+}
+
+/* Fills the timeline from the input: frames read, or a storyboard played. */
+static int read_input(const char *input, const struct picture_options *options,
+		      const char *database_path, struct view_timeline *timeline,
+		      struct olhar_error *err)
+{
+	if (!input_is_frames(input))
+		return play_storyboard(input, options, database_path, timeline, err);
+	if (options->storyboard_option)
+		return error_set(err, OLHAR_USAGE,
+				 "%s applies to a storyboard; '%s' already holds "
+				 "its frames", options->storyboard_option, input);
+	return view_read_file(input, timeline, err);
+}
+
+int picture_command_run(struct cli_context *context, enum picture_kind kind,
+			struct olhar_error *err)
+{
+	struct picture_options options;
+	int status = read_options(context, &options, err);
+	if (status != OLHAR_OK)
+		return status < 0 ? OLHAR_OK : status;
+	const char *input = cli_operands(context)[0];
+	struct view_timeline timeline;
+	if (read_input(input, &options, context->database_path, &timeline, err))
+		return err->status;
+	struct strbuf picture = {0};
+	if (kind == PICTURE_PLOT)
+		view_plot_svg(&timeline, &picture);
+	else
+		view_preview_html(&timeline, &picture);
+	view_timeline_free(&timeline);
+	status = view_write_file(options.output, picture.data, picture.length, err);
+	strbuf_free(&picture);
+	return status;
+}
+
+static int preview_exec(struct cli_context *context, struct olhar_error *err)
+{
+	return picture_command_run(context, PICTURE_PREVIEW, err);
+}
+
+const struct cmd_entry cmd_preview_entry = {
+	NULL, "preview",
+	"preview STORYBOARD|FILE.fap|TRACE.csv -o FILE.html [--gdl-dir DIR] "
+	"[--fps N] [--seed N] [--face FILE] [--blink-jitter J]",
+	"write an HTML page with a face that plays the animation",
+	"Writes one self-contained HTML file (no network, no external script or\n"
+	"font) with a 2D face whose eyes, pupils, lids, brows, mouth and head\n"
+	"follow the FAP frames at the animation's frame rate: play/pause, a\n"
+	"frame slider, the frame, time and action shown; space plays and\n"
+	"pauses, the arrows step a frame (Shift: a second), Home and End jump.\n"
+	"\n"
+	"  STORYBOARD       a storyboard file, played through the generator in\n"
+	"                   memory exactly as 'olhar generate' plays it, with\n"
+	"                   its options --gdl-dir, --fps, --seed, --face and\n"
+	"                   --blink-jitter (see 'olhar generate --help')\n"
+	"  FILE.fap         a FAP file (DESIGN.md §8), read strictly; '-' reads\n"
+	"                   a FAP file or a trace from standard input\n"
+	"  TRACE.csv        a trace (generate --trace): the frames with the\n"
+	"                   storyboard's actions\n"
+	"  -o, --output F   the page to write ('-': standard output); it is\n"
+	"                   written only when everything succeeded\n"
+	"\n"
+	"docs/view.md describes the page and its script API.\n",
+	preview_exec,
+};

@@ -1,0 +1,29 @@
+/*
+ * A timeline from the generator in memory: what `olhar preview` and
+ * `olhar plot` show for a storyboard, without a FAP file in between.
+ */
+#include "view/view.h"
+
+int view_timeline_from_generator(struct generator *generator,
+				 const char *name, int fps,
+				 struct view_timeline *timeline,
+				 struct olhar_error *err)
+{
+	view_timeline_init(timeline, name, fps);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		view_timeline_use_fap(timeline, generator_fap_numbers[i]);
+	struct generator_frame frame;
+	int32_t values[VIEW_FAP_COUNT + 1] = { 0 };
+	while (generator_next_frame(generator, &frame)) {
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			values[generator_fap_numbers[i]] = frame.faps[i];
+		view_timeline_add_frame(timeline, values, frame.action,
+					frame.behaviour);
+	}
+	if (timeline->frame_count == 0) {
+		view_timeline_free(timeline);
+		return error_set(err, OLHAR_INVALID,
+				 "%s: the storyboard gives no frame", name);
+	}
+	return OLHAR_OK;
+}

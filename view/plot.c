@@ -1,0 +1,574 @@
+/*
+ * olhar plot: an SVG picture of an animation over time. From top to
+ * bottom: the storyboard's actions as labelled bands, the gaze (x and y in
+ * degrees) with saccades ticked and blinks shaded, the head (pitch, yaw,
+ * roll in degrees), the time axis and a legend. An animation longer than
+ * the plot is wide is drawn per pixel column, each column showing the
+ * lowest and highest value of the frames it covers, so a 30-minute plot
+ * is as readable (and about as small) as a 30-second one.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "view/view.h"
+
+/* The picture's geometry, in SVG user units (pixels). */
+#define PLOT_WIDTH 1200
+#define PLOT_HEIGHT 600
+#define PLOT_LEFT 72.0
+#define PLOT_RIGHT 1170.0
+#define BANDS_TOP 52.0
+#define BANDS_HEIGHT 26.0
+#define GAZE_TOP 104.0
+#define GAZE_HEIGHT 220.0
+#define HEAD_TOP 364.0
+#define HEAD_HEIGHT 140.0
+#define AXIS_TOP (HEAD_TOP + HEAD_HEIGHT)
+#define LEGEND_TOP 560.0
+#define SACCADE_TICK 9.0
+/* Average width of one character of the 12 px labels. */
+#define CHARACTER_WIDTH 6.8
+/* Action boundaries are drawn across the panels up to this many bands. */
+#define MAX_BOUNDARY_LINES 400
+
+/* The curves the plot draws. */
+enum plot_signal {
+	SIGNAL_GAZE_X,
+	SIGNAL_GAZE_Y,
+	SIGNAL_HEAD_PITCH,
+	SIGNAL_HEAD_YAW,
+	SIGNAL_HEAD_ROLL,
+	SIGNAL_COUNT,
+};
+
+static const char *const signal_colours[SIGNAL_COUNT] = {
+	"#1f5fa8", "#e07b00", "#2a9d3a", "#c62828", "#7b4fb0",
+};
+
+static const char *const signal_labels[SIGNAL_COUNT] = {
+	"gaze x (+ character's right)", "gaze y (+ up)", "head pitch (+ down)",
+	"head yaw (+ character's left)", "head roll (+ character's right)",
+};
+
+/* Fills of the action bands, one per distinct action name in turn. */
+static const char *const band_colours[] = {
+	"#cfe3f7", "#fde2c4", "#d6efd0", "#f6d0d0", "#e4d8f2",
+	"#f9efb8", "#d3eeee", "#f2d6e8", "#e3e3e3", "#e8dccb",
+};
+#define BAND_COLOUR_COUNT (sizeof band_colours / sizeof band_colours[0])
+
+/* A value range drawn on one panel's vertical axis. */
+struct axis {
+	double top;      /* pixels */
+	double height;
+	double limit;    /* the axis runs from -limit to +limit */
+	double step;     /* between ticks */
+};
+
+/* One signal's value (degrees) in frame. */
+static double signal_value(const struct view_timeline *timeline,
+			   enum plot_signal signal, long frame)
+{
+	double x, y, pitch, yaw, roll;
+	if (signal == SIGNAL_GAZE_X || signal == SIGNAL_GAZE_Y) {
+		view_gaze_degrees(timeline, frame, &x, &y);
+		return signal == SIGNAL_GAZE_X ? x : y;
+	}
+	view_head_degrees(timeline, frame, &pitch, &yaw, &roll);
+	if (signal == SIGNAL_HEAD_PITCH)
+		return pitch;
+	return signal == SIGNAL_HEAD_YAW ? yaw : roll;
+}
+
+/* Appends text with the five XML specials escaped and the characters XML
+ * forbids (C0 controls but tab and LF) replaced by '?'. */
+static void append_xml_text(struct strbuf *svg, const char *text)
+{
+	for (const char *c = text; *c; c++) {
+		switch (*c) {
+		case '&': strbuf_append(svg, "&amp;"); break;
+		case '<': strbuf_append(svg, "&lt;"); break;
+		case '>': strbuf_append(svg, "&gt;"); break;
+		case '"': strbuf_append(svg, "&quot;"); break;
+		case '\'': strbuf_append(svg, "&#39;"); break;
+		default:
+			if ((unsigned char)*c < 0x20 && *c != '\t' && *c != '\n')
+				strbuf_append_char(svg, '?');
+			else
+				strbuf_append_char(svg, *c);
+		}
+	}
+}
+
+/* The animation's length in seconds (the end of its last frame). */
+static double duration_seconds(const struct view_timeline *timeline)
+{
+	return (double)timeline->frame_count / timeline->fps;
+}
+
+/* The x coordinate of the start of frame (frame_count is the end). */
+static double frame_x(const struct view_timeline *timeline, double frame)
+{
+	return PLOT_LEFT + (PLOT_RIGHT - PLOT_LEFT) * frame /
+				   (double)timeline->frame_count;
+}
+
+/* The y coordinate of value on axis, clamped into the panel. */
+static double value_y(const struct axis *axis, double value)
+{
+	if (value > axis->limit)
+		value = axis->limit;
+	if (value < -axis->limit)
+		value = -axis->limit;
+	return axis->top + axis->height / 2.0 -
+	       value / axis->limit * (axis->height / 2.0);
+}
+
+/* Picks a symmetric axis holding every value of the signals, with at most
+ * five ticks on each side of zero and at least minimum degrees. */
+static void fit_axis(const struct view_timeline *timeline,
+		     enum plot_signal first, enum plot_signal last,
+		     double minimum, struct axis *axis)
+{
+	static const double steps[] = { 1, 2, 5, 10, 15, 20, 30, 45, 60, 90 };
+	double largest = minimum;
+	for (long frame = 0; frame < timeline->frame_count; frame++)
+		for (int signal = (int)first; signal <= (int)last; signal++) {
+			double value = fabs(signal_value(timeline, signal, frame));
+			if (value > largest)
+				largest = value;
+		}
+	axis->step = steps[sizeof steps / sizeof steps[0] - 1];
+	for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+		if (largest / steps[i] <= 5.0) {
+			axis->step = steps[i];
+			break;
+		}
+	axis->limit = ceil(largest / axis->step - 1e-9) * axis->step;
+	if (axis->limit < axis->step)
+		axis->limit = axis->step;
+}
+
+/* Writes a time in seconds as a tick label: "12.5 s" under a minute,
+ * "m:ss" under an hour, else "h:mm:ss". */
+static void format_time(double seconds, double duration, char *text,
+			size_t size)
+{
+	if (duration < 60.0) {
+		snprintf(text, size, "%g s", floor(seconds * 1000.0 + 0.5) / 1000.0);
+		return;
+	}
+	long whole = (long)floor(seconds + 0.5);
+	if (duration < 3600.0)
+		snprintf(text, size, "%ld:%02ld", whole / 60, whole % 60);
+	else
+		snprintf(text, size, "%ld:%02ld:%02ld", whole / 3600,
+			 whole / 60 % 60, whole % 60);
+}
+
+/* The spacing of time ticks: the smallest round step giving at most 12. */
+static double time_step(double duration)
+{
+	static const double steps[] = { 0.04, 0.1, 0.2, 0.5, 1, 2, 5, 10, 15,
+					30, 60, 120, 300, 600, 900, 1800,
+					3600, 7200, 14400, 28800, 86400 };
+	for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+		if (duration / steps[i] <= 12.0)
+			return steps[i];
+	return 86400.0 * ceil(duration / 86400.0 / 12.0);
+}
+
+/* Draws the vertical time grid over both panels and the labels below. */
+static void draw_time_axis(const struct view_timeline *timeline,
+			   struct strbuf *svg)
+{
+	double duration = duration_seconds(timeline);
+	double step = time_step(duration);
+	strbuf_append(svg, "<g class=\"time-axis\">\n");
+	for (long tick = 0;; tick++) {
+		double seconds = tick * step;
+		if (seconds > duration + 1e-9)
+			break;
+		double x = frame_x(timeline, seconds * timeline->fps);
+		char label[32];
+		format_time(seconds, duration, label, sizeof label);
+		strbuf_printf(svg,
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+			      "stroke=\"#e6e6e6\"/>\n"
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+			      "stroke=\"#e6e6e6\"/>\n"
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+			      "stroke=\"#555\"/>\n"
+			      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s"
+			      "</text>\n",
+			      x, GAZE_TOP, x, GAZE_TOP + GAZE_HEIGHT, x, HEAD_TOP, x,
+			      AXIS_TOP, x, AXIS_TOP, x, AXIS_TOP + 5, x,
+			      AXIS_TOP + 18, label);
+	}
+	strbuf_printf(svg,
+		      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+		      "stroke=\"#555\"/>\n"
+		      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">time (%s)"
+		      "</text>\n</g>\n",
+		      PLOT_LEFT, AXIS_TOP, PLOT_RIGHT, AXIS_TOP,
+		      (PLOT_LEFT + PLOT_RIGHT) / 2.0, AXIS_TOP + 36,
+		      duration < 60.0 ? "s" : duration < 3600.0 ? "min:s" : "h:min:s");
+}
+
+/* Draws a panel's frame, zero line, degree ticks and axis title. */
+static void draw_value_axis(const struct axis *axis, const char *title,
+			    struct strbuf *svg)
+{
+	strbuf_printf(svg,
+		      "<g class=\"value-axis\">\n<rect x=\"%.1f\" y=\"%.1f\" "
+		      "width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+		      "stroke=\"#999\"/>\n",
+		      PLOT_LEFT, axis->top, PLOT_RIGHT - PLOT_LEFT, axis->height);
+	for (double value = -axis->limit; value <= axis->limit + 1e-9;
+	     value += axis->step) {
+		double y = value_y(axis, value);
+		strbuf_printf(svg,
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+			      "stroke=\"%s\"/>\n"
+			      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g°"
+			      "</text>\n",
+			      PLOT_LEFT - 4, y,
+			      fabs(value) < 1e-9 ? PLOT_RIGHT : PLOT_LEFT, y,
+			      fabs(value) < 1e-9 ? "#bbb" : "#555", PLOT_LEFT - 7,
+			      y + 4, fabs(value) < 1e-9 ? 0.0 : value);
+	}
+	strbuf_printf(svg,
+		      "<text x=\"16\" y=\"%.1f\" text-anchor=\"middle\" "
+		      "transform=\"rotate(-90 16 %.1f)\">%s</text>\n</g>\n",
+		      axis->top + axis->height / 2.0,
+		      axis->top + axis->height / 2.0, title);
+}
+
+/* Appends one point of a polyline. */
+static void append_point(struct strbuf *svg, double x, double y)
+{
+	strbuf_printf(svg, "%.1f,%.1f ", x, y);
+}
+
+/*
+ * Draws one signal as a polyline: every frame when there are few enough,
+ * else per pixel column the lowest and highest values of its frames, in
+ * the order they occur, so peaks survive.
+ */
+static void draw_signal(const struct view_timeline *timeline,
+			enum plot_signal signal, const struct axis *axis,
+			struct strbuf *svg)
+{
+	long columns = (long)(PLOT_RIGHT - PLOT_LEFT);
+	strbuf_printf(svg,
+		      "<polyline class=\"signal-%d\" fill=\"none\" stroke=\"%s\" "
+		      "stroke-width=\"1.3\" stroke-linejoin=\"round\" points=\"",
+		      (int)signal, signal_colours[signal]);
+	if (timeline->frame_count <= 2 * columns) {
+		for (long frame = 0; frame < timeline->frame_count; frame++)
+			append_point(svg, frame_x(timeline, frame),
+				     value_y(axis, signal_value(timeline, signal,
+								frame)));
+		if (timeline->frame_count == 1)
+			append_point(svg, PLOT_RIGHT,
+				     value_y(axis, signal_value(timeline, signal, 0)));
+	} else {
+		for (long column = 0; column < columns; column++) {
+			long first = column * timeline->frame_count / columns;
+			long end = (column + 1) * timeline->frame_count / columns;
+			long low = first, high = first;
+			double lowest = signal_value(timeline, signal, first);
+			double highest = lowest;
+			for (long frame = first + 1; frame < end; frame++) {
+				double value = signal_value(timeline, signal, frame);
+				if (value < lowest) {
+					low = frame;
+					lowest = value;
+				}
+				if (value > highest) {
+					high = frame;
+					highest = value;
+				}
+			}
+			double x = PLOT_LEFT + column + 0.5;
+			append_point(svg, x,
+				     value_y(axis, low < high ? lowest : highest));
+			if (low != high)
+				append_point(svg, x,
+					     value_y(axis, low < high ? highest
+								      : lowest));
+		}
+	}
+	if (svg->length && svg->data[svg->length - 1] == ' ')
+		svg->data[--svg->length] = '\0';
+	strbuf_append(svg, "\"/>\n");
+}
+
+/*
+ * Shades the blinks (runs of frames with both upper lids closed) across
+ * the gaze panel, merging runs closer than a pixel; returns their count.
+ */
+static long draw_blinks(const struct view_timeline *timeline,
+			struct strbuf *svg)
+{
+	long count = 0;
+	double open_start = -1.0, open_end = -1.0;
+	strbuf_append(svg, "<g class=\"blinks\" fill=\"#000\" fill-opacity=\"0.13\">\n");
+	for (long frame = 0; frame < timeline->frame_count; frame++) {
+		if (!view_frame_lids_closed(timeline, frame))
+			continue;
+		long end = frame;
+		while (end + 1 < timeline->frame_count &&
+		       view_frame_lids_closed(timeline, end + 1))
+			end++;
+		count++;
+		double x0 = frame_x(timeline, frame);
+		double x1 = frame_x(timeline, end + 1);
+		if (x1 - x0 < 1.5)
+			x1 = x0 + 1.5;
+		if (open_start >= 0 && x0 <= open_end + 1.0) {
+			open_end = x1;
+		} else {
+			if (open_start >= 0)
+				strbuf_printf(svg,
+					      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+					      "height=\"%.1f\"/>\n",
+					      open_start, GAZE_TOP,
+					      open_end - open_start, GAZE_HEIGHT);
+			open_start = x0;
+			open_end = x1;
+		}
+		frame = end;
+	}
+	if (open_start >= 0)
+		strbuf_printf(svg,
+			      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+			      "height=\"%.1f\"/>\n",
+			      open_start, GAZE_TOP, open_end - open_start,
+			      GAZE_HEIGHT);
+	strbuf_append(svg, "</g>\n");
+	return count;
+}
+
+/* Ticks the start of each saccade along the top of the gaze panel, one
+ * tick per pixel column at most; returns the number of saccades. */
+static long draw_saccades(const struct view_timeline *timeline,
+			  struct strbuf *svg)
+{
+	long count = 0;
+	long last_column = -1;
+	strbuf_append(svg, "<g class=\"saccades\" stroke=\"#d81b60\" "
+			   "stroke-width=\"1.2\">\n");
+	for (long frame = 1; frame < timeline->frame_count; frame++) {
+		if (!view_frame_in_saccade(timeline, frame) ||
+		    view_frame_in_saccade(timeline, frame - 1))
+			continue;
+		count++;
+		/* The saccade starts between frame - 1 and frame. */
+		double x = frame_x(timeline, frame - 0.5);
+		long column = (long)floor(x);
+		if (column == last_column)
+			continue;
+		last_column = column;
+		strbuf_printf(svg,
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n",
+			      x, GAZE_TOP, x, GAZE_TOP + SACCADE_TICK);
+	}
+	strbuf_append(svg, "</g>\n");
+	return count;
+}
+
+/*
+ * Gives each band the colour of its action: the actions take the palette's
+ * colours in the order they first appear. Returns a new array of
+ * band_count palette indices the caller frees.
+ */
+static size_t *band_colour_indices(const struct view_timeline *timeline)
+{
+	size_t *indices = xcalloc(timeline->band_count + 1, sizeof *indices);
+	const char **distinct = xcalloc(timeline->band_count + 1,
+					sizeof *distinct);
+	size_t distinct_count = 0;
+	for (size_t band = 0; band < timeline->band_count; band++) {
+		const char *action = timeline->bands[band].action;
+		size_t index = 0;
+		while (index < distinct_count &&
+		       strcmp(distinct[index], action) != 0)
+			index++;
+		if (index == distinct_count)
+			distinct[distinct_count++] = action;
+		indices[band] = index % BAND_COLOUR_COUNT;
+	}
+	free(distinct);
+	return indices;
+}
+
+/* Writes a band's label: its action, cut with "…" to fit width, or
+ * nothing when not even three characters fit. */
+static void draw_band_label(const struct view_band *band, double x,
+			    double width, struct strbuf *svg)
+{
+	size_t fits = (size_t)((width - 6.0) / CHARACTER_WIDTH);
+	size_t length = strlen(band->action);
+	if (fits < 3 || length == 0)
+		return;
+	char *label = xstrdup(band->action);
+	if (length > fits) {
+		/* Cut on a UTF-8 character boundary, then add the ellipsis. */
+		size_t cut = fits - 1;
+		while (cut > 0 && ((unsigned char)label[cut] & 0xC0) == 0x80)
+			cut--;
+		label[cut] = '\0';
+	}
+	strbuf_printf(svg, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">",
+		      x + width / 2.0, BANDS_TOP + BANDS_HEIGHT / 2.0 + 4.0);
+	append_xml_text(svg, label);
+	if (length > fits)
+		strbuf_append(svg, "…");
+	strbuf_append(svg, "</text>\n");
+	free(label);
+}
+
+/* Draws the action bands, each with its details on hover, and thin lines
+ * at their boundaries across the panels. */
+static void draw_bands(const struct view_timeline *timeline, struct strbuf *svg)
+{
+	strbuf_printf(svg,
+		      "<g class=\"actions\">\n<text x=\"%.1f\" y=\"%.1f\" "
+		      "text-anchor=\"end\">actions</text>\n",
+		      PLOT_LEFT - 7, BANDS_TOP + BANDS_HEIGHT / 2.0 + 4.0);
+	if (timeline->band_count == 0)
+		strbuf_printf(svg,
+			      "<text x=\"%.1f\" y=\"%.1f\" fill=\"#777\">not in a "
+			      "FAP file: plot the trace (generate --trace) to see "
+			      "them</text>\n",
+			      PLOT_LEFT + 6, BANDS_TOP + BANDS_HEIGHT / 2.0 + 4.0);
+	size_t *colours = band_colour_indices(timeline);
+	for (size_t i = 0; i < timeline->band_count; i++) {
+		const struct view_band *band = &timeline->bands[i];
+		double x0 = frame_x(timeline, band->first_frame);
+		double x1 = frame_x(timeline, band->first_frame + band->frame_count);
+		strbuf_printf(svg,
+			      "<g><title>%ld: ", (long)i + 1);
+		append_xml_text(svg, band->action);
+		if (band->behaviour[0]) {
+			strbuf_append(svg, " (");
+			append_xml_text(svg, band->behaviour);
+			strbuf_append(svg, ")");
+		}
+		strbuf_printf(svg,
+			      ", frames %ld to %ld, %.3f s to %.3f s</title>\n"
+			      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.2f\" "
+			      "height=\"%.1f\" fill=\"%s\" stroke=\"#fff\" "
+			      "stroke-width=\"0.5\"/>\n",
+			      band->first_frame,
+			      band->first_frame + band->frame_count - 1,
+			      (double)band->first_frame / timeline->fps,
+			      (double)(band->first_frame + band->frame_count) /
+				      timeline->fps,
+			      x0, BANDS_TOP, x1 - x0, BANDS_HEIGHT,
+			      band_colours[colours[i]]);
+		draw_band_label(band, x0, x1 - x0, svg);
+		strbuf_append(svg, "</g>\n");
+		if (i > 0 && timeline->band_count <= MAX_BOUNDARY_LINES)
+			strbuf_printf(svg,
+				      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" "
+				      "y2=\"%.1f\" stroke=\"#888\" "
+				      "stroke-dasharray=\"3 3\"/>\n",
+				      x0, BANDS_TOP, x0, AXIS_TOP);
+	}
+	free(colours);
+	strbuf_append(svg, "</g>\n");
+}
+
+/* Draws the legend: one swatch per curve, the saccade tick and the blink
+ * shade. */
+static void draw_legend(struct strbuf *svg)
+{
+	double x = PLOT_LEFT;
+	strbuf_append(svg, "<g class=\"legend\">\n");
+	for (int signal = 0; signal < SIGNAL_COUNT; signal++) {
+		strbuf_printf(svg,
+			      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+			      "stroke=\"%s\" stroke-width=\"2.5\"/>\n"
+			      "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+			      x, LEGEND_TOP, x + 18, LEGEND_TOP,
+			      signal_colours[signal], x + 23, LEGEND_TOP + 4,
+			      signal_labels[signal]);
+		x += 36 + CHARACTER_WIDTH * strlen(signal_labels[signal]);
+		if (signal == SIGNAL_GAZE_Y) {
+			strbuf_printf(svg,
+				      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" "
+				      "y2=\"%.1f\" stroke=\"#d81b60\" "
+				      "stroke-width=\"1.2\"/>\n"
+				      "<text x=\"%.1f\" y=\"%.1f\">saccade</text>\n"
+				      "<rect x=\"%.1f\" y=\"%.1f\" width=\"12\" "
+				      "height=\"12\" fill=\"#000\" "
+				      "fill-opacity=\"0.13\"/>\n"
+				      "<text x=\"%.1f\" y=\"%.1f\">blink</text>\n",
+				      x + 4, LEGEND_TOP - 6, x + 4, LEGEND_TOP + 6,
+				      x + 11, LEGEND_TOP + 4, x + 72, LEGEND_TOP - 6,
+				      x + 89, LEGEND_TOP + 4);
+			/* The head's curves go on a second row. */
+			x = PLOT_LEFT;
+			strbuf_printf(svg, "<g transform=\"translate(0 20)\">\n");
+		}
+	}
+	strbuf_append(svg, "</g>\n</g>\n");
+}
+
+/* Writes the title: the animation's name, length, rate and counts. */
+static void draw_title(const struct view_timeline *timeline, long saccades,
+		       long blinks, struct strbuf *svg)
+{
+	char length[32];
+	double duration = duration_seconds(timeline);
+	format_time(duration, duration < 60.0 ? 0.0 : duration, length,
+		    sizeof length);
+	strbuf_printf(svg, "<text x=\"%.1f\" y=\"26\" font-size=\"16\" "
+			   "font-weight=\"bold\">",
+		      PLOT_LEFT);
+	append_xml_text(svg, timeline->name);
+	strbuf_printf(svg,
+		      "</text>\n<text x=\"%.1f\" y=\"42\" fill=\"#444\">%s, %ld "
+		      "frame%s at %d fps; %ld saccade%s, %ld blink%s, %zu "
+		      "action%s</text>\n",
+		      PLOT_LEFT, length, timeline->frame_count,
+		      timeline->frame_count == 1 ? "" : "s", timeline->fps,
+		      saccades, saccades == 1 ? "" : "s", blinks,
+		      blinks == 1 ? "" : "s", timeline->band_count,
+		      timeline->band_count == 1 ? "" : "s");
+}
+
+void view_plot_svg(const struct view_timeline *timeline, struct strbuf *svg)
+{
+	struct axis gaze = { GAZE_TOP, GAZE_HEIGHT, 0, 0 };
+	struct axis head = { HEAD_TOP, HEAD_HEIGHT, 0, 0 };
+	fit_axis(timeline, SIGNAL_GAZE_X, SIGNAL_GAZE_Y, 5.0, &gaze);
+	fit_axis(timeline, SIGNAL_HEAD_PITCH, SIGNAL_HEAD_ROLL, 2.0, &head);
+	strbuf_printf(svg,
+		      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+		      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
+		      "height=\"%d\" viewBox=\"0 0 %d %d\" "
+		      "font-family=\"sans-serif\" font-size=\"12\">\n"
+		      "<rect width=\"%d\" height=\"%d\" fill=\"#fff\"/>\n",
+		      PLOT_WIDTH, PLOT_HEIGHT, PLOT_WIDTH, PLOT_HEIGHT, PLOT_WIDTH,
+		      PLOT_HEIGHT);
+	struct strbuf body = {0};
+	draw_time_axis(timeline, &body);
+	draw_value_axis(&gaze, "gaze (°)", &body);
+	draw_value_axis(&head, "head (°)", &body);
+	long blinks = draw_blinks(timeline, &body);
+	long saccades = draw_saccades(timeline, &body);
+	draw_bands(timeline, &body);
+	for (int signal = SIGNAL_GAZE_X; signal <= SIGNAL_GAZE_Y; signal++)
+		draw_signal(timeline, signal, &gaze, &body);
+	for (int signal = SIGNAL_HEAD_PITCH; signal <= SIGNAL_HEAD_ROLL; signal++)
+		draw_signal(timeline, signal, &head, &body);
+	draw_legend(&body);
+	draw_title(timeline, saccades, blinks, svg);
+	strbuf_append(svg, body.data ? body.data : "");
+	strbuf_free(&body);
+	strbuf_append(svg, "</svg>\n");
+}

@@ -1,0 +1,156 @@
+/*
+ * The timeline: an animation's frames as FAP channels plus the actions
+ * that play them, and the few quantities the plot and the face derive
+ * from them (gaze and head in degrees, closed lids, saccades).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "view/view.h"
+
+/* Degrees in one AU (1e-5 rad); 180 / pi = 57.29577951308232. */
+static const double DEGREES_PER_AU = 1e-5 * 57.29577951308232;
+
+void view_timeline_init(struct view_timeline *timeline, const char *name,
+			int fps)
+{
+	memset(timeline, 0, sizeof *timeline);
+	timeline->name = xstrdup(name ? name : "");
+	timeline->fps = fps;
+}
+
+void view_timeline_free(struct view_timeline *timeline)
+{
+	free(timeline->name);
+	for (int fap = 0; fap <= VIEW_FAP_COUNT; fap++)
+		free(timeline->faps[fap]);
+	for (size_t i = 0; i < timeline->band_count; i++) {
+		free(timeline->bands[i].action);
+		free(timeline->bands[i].behaviour);
+	}
+	free(timeline->bands);
+	memset(timeline, 0, sizeof *timeline);
+}
+
+void view_timeline_use_fap(struct view_timeline *timeline, int fap)
+{
+	if (fap < 1 || fap > VIEW_FAP_COUNT || timeline->faps[fap])
+		return;
+	long capacity = timeline->frame_capacity > 0 ? timeline->frame_capacity
+						      : 1;
+	timeline->faps[fap] = xcalloc((size_t)capacity, sizeof(int32_t));
+}
+
+/* Makes room for one more frame in every declared channel. */
+static void grow_frames(struct view_timeline *timeline)
+{
+	if (timeline->frame_count < timeline->frame_capacity)
+		return;
+	long capacity = timeline->frame_capacity ? timeline->frame_capacity * 2
+						 : 256;
+	for (int fap = 1; fap <= VIEW_FAP_COUNT; fap++) {
+		if (timeline->faps[fap] == NULL)
+			continue;
+		timeline->faps[fap] = xrealloc(timeline->faps[fap],
+					       (size_t)capacity * sizeof(int32_t));
+		memset(timeline->faps[fap] + timeline->frame_capacity, 0,
+		       (size_t)(capacity - timeline->frame_capacity) *
+			       sizeof(int32_t));
+	}
+	timeline->frame_capacity = capacity;
+}
+
+/* Extends the last band by one frame, or opens a new band when action
+ * (and behaviour) differ from the last band's. */
+static void note_action(struct view_timeline *timeline, const char *action,
+			const char *behaviour)
+{
+	const char *kind = behaviour ? behaviour : "";
+	if (timeline->band_count > 0) {
+		struct view_band *last = &timeline->bands[timeline->band_count - 1];
+		if (strcmp(last->action, action) == 0 &&
+		    strcmp(last->behaviour, kind) == 0 &&
+		    last->first_frame + last->frame_count == timeline->frame_count) {
+			last->frame_count++;
+			return;
+		}
+	}
+	if (timeline->band_count == timeline->band_capacity) {
+		timeline->band_capacity = timeline->band_capacity
+						  ? timeline->band_capacity * 2
+						  : 16;
+		timeline->bands = xrealloc(timeline->bands,
+					   timeline->band_capacity *
+						   sizeof *timeline->bands);
+	}
+	struct view_band *band = &timeline->bands[timeline->band_count++];
+	band->first_frame = timeline->frame_count;
+	band->frame_count = 1;
+	band->action = xstrdup(action);
+	band->behaviour = xstrdup(kind);
+}
+
+void view_timeline_add_frame(struct view_timeline *timeline,
+			     const int32_t *values, const char *action,
+			     const char *behaviour)
+{
+	grow_frames(timeline);
+	for (int fap = 1; fap <= VIEW_FAP_COUNT; fap++)
+		if (timeline->faps[fap])
+			timeline->faps[fap][timeline->frame_count] = values[fap];
+	if (action)
+		note_action(timeline, action, behaviour);
+	timeline->frame_count++;
+}
+
+int32_t view_fap_value(const struct view_timeline *timeline, int fap,
+		       long frame)
+{
+	if (fap < 1 || fap > VIEW_FAP_COUNT || timeline->faps[fap] == NULL ||
+	    frame < 0 || frame >= timeline->frame_count)
+		return 0;
+	return timeline->faps[fap][frame];
+}
+
+void view_gaze_degrees(const struct view_timeline *timeline, long frame,
+		       double *x, double *y)
+{
+	double yaw = ((double)view_fap_value(timeline, VIEW_FAP_YAW_LEFT_EYE, frame) +
+		      view_fap_value(timeline, VIEW_FAP_YAW_RIGHT_EYE, frame)) / 2.0;
+	double pitch =
+		((double)view_fap_value(timeline, VIEW_FAP_PITCH_LEFT_EYE, frame) +
+		 view_fap_value(timeline, VIEW_FAP_PITCH_RIGHT_EYE, frame)) / 2.0;
+	/* FAP yaw > 0 looks to the character's left, pitch > 0 down. */
+	*x = -yaw * DEGREES_PER_AU;
+	*y = -pitch * DEGREES_PER_AU;
+}
+
+void view_head_degrees(const struct view_timeline *timeline, long frame,
+		       double *pitch, double *yaw, double *roll)
+{
+	*pitch = view_fap_value(timeline, VIEW_FAP_HEAD_PITCH, frame) *
+		 DEGREES_PER_AU;
+	*yaw = view_fap_value(timeline, VIEW_FAP_HEAD_YAW, frame) * DEGREES_PER_AU;
+	*roll = view_fap_value(timeline, VIEW_FAP_HEAD_ROLL, frame) *
+		DEGREES_PER_AU;
+}
+
+bool view_frame_lids_closed(const struct view_timeline *timeline, long frame)
+{
+	return view_fap_value(timeline, VIEW_FAP_CLOSE_LEFT_UPPER_LID, frame) >=
+		       VIEW_LID_CLOSED &&
+	       view_fap_value(timeline, VIEW_FAP_CLOSE_RIGHT_UPPER_LID, frame) >=
+		       VIEW_LID_CLOSED;
+}
+
+bool view_frame_in_saccade(const struct view_timeline *timeline, long frame)
+{
+	if (frame <= 0 || frame >= timeline->frame_count || timeline->fps <= 0)
+		return false;
+	double x0, y0, x1, y1;
+	view_gaze_degrees(timeline, frame - 1, &x0, &y0);
+	view_gaze_degrees(timeline, frame, &x1, &y1);
+	double step = hypot(x1 - x0, y1 - y0);
+	return step * timeline->fps >= VIEW_SACCADE_SPEED;
+}

@@ -1,0 +1,232 @@
+/*
+ * view: pictures of an animation (DESIGN.md §9, docs/view.md).
+ *
+ * A view_timeline holds an animation's frames as FAP channels, with the
+ * storyboard's actions when they are known. It is filled from a FAP file
+ * (view_fap_parse), from a trace CSV (view_trace_parse), or frame by frame
+ * (view_timeline_add_frame), or from a generator in memory
+ * (view_timeline_from_generator). From it, view
+ * draws an SVG plot of the gaze over time (view_plot_svg) and writes a
+ * self-contained HTML page with a 2D face that plays the frames
+ * (view_preview_html). view_heatmap_html draws any table of support
+ * figures as an HTML heat map (the coverage report uses it).
+ *
+ * Units are MPEG-4's: eye and head angles in AU (1e-5 rad); yaw > 0 is the
+ * character's left, pitch > 0 is down, head roll > 0 the character's right.
+ * Gaze in degrees follows the trace: x > 0 the character's right, y > 0 up.
+ */
+#ifndef OLHAR_VIEW_H
+#define OLHAR_VIEW_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "base/base.h"
+#include "generate/generate.h"
+
+/* FAPs are numbered 1..VIEW_FAP_COUNT. */
+#define VIEW_FAP_COUNT 68
+
+/* The FAPs the face and the plot read (DESIGN.md §8's face mapping). */
+enum view_fap {
+	VIEW_FAP_OPEN_JAW = 3,
+	VIEW_FAP_STRETCH_LEFT_CORNER = 6,
+	VIEW_FAP_STRETCH_RIGHT_CORNER = 7,
+	VIEW_FAP_RAISE_LEFT_CORNER = 12,
+	VIEW_FAP_RAISE_RIGHT_CORNER = 13,
+	VIEW_FAP_CLOSE_LEFT_UPPER_LID = 19,
+	VIEW_FAP_CLOSE_RIGHT_UPPER_LID = 20,
+	VIEW_FAP_CLOSE_LEFT_LOWER_LID = 21,
+	VIEW_FAP_CLOSE_RIGHT_LOWER_LID = 22,
+	VIEW_FAP_YAW_LEFT_EYE = 23,
+	VIEW_FAP_YAW_RIGHT_EYE = 24,
+	VIEW_FAP_PITCH_LEFT_EYE = 25,
+	VIEW_FAP_PITCH_RIGHT_EYE = 26,
+	VIEW_FAP_DILATE_LEFT_PUPIL = 29,
+	VIEW_FAP_DILATE_RIGHT_PUPIL = 30,
+	VIEW_FAP_RAISE_LEFT_INNER_BROW = 31,
+	VIEW_FAP_RAISE_RIGHT_INNER_BROW = 32,
+	VIEW_FAP_RAISE_LEFT_MEDIAL_BROW = 33,
+	VIEW_FAP_RAISE_RIGHT_MEDIAL_BROW = 34,
+	VIEW_FAP_RAISE_LEFT_OUTER_BROW = 35,
+	VIEW_FAP_RAISE_RIGHT_OUTER_BROW = 36,
+	VIEW_FAP_HEAD_PITCH = 48,
+	VIEW_FAP_HEAD_YAW = 49,
+	VIEW_FAP_HEAD_ROLL = 50,
+};
+
+/* An upper lid at or beyond this value (IRISD; 1024 is shut) counts as
+ * closed: a frame where both are is part of a blink. */
+#define VIEW_LID_CLOSED 973
+
+/* A frame-to-frame gaze speed at or above this (degrees per second) is a
+ * saccade; smooth movements (perlin, the head) stay well below it. */
+#define VIEW_SACCADE_SPEED 30.0
+
+/* One run of frames played by one storyboard action. */
+struct view_band {
+	long first_frame;
+	long frame_count;
+	char *action;      /* owned; the action's name as the trace gives it */
+	char *behaviour;   /* owned; the eye behaviour, "" when not known */
+};
+
+/*
+ * An animation's frames. faps[n] (n in 1..VIEW_FAP_COUNT) holds the values
+ * of FAP n for every frame, or is NULL when the animation does not give
+ * that FAP (it is then 0). Bands cover the frames in order when the
+ * actions are known (from a trace or the generator) and are empty for a
+ * bare FAP file. Every pointer is owned; view_timeline_free frees them.
+ */
+struct view_timeline {
+	char *name;
+	int fps;
+	long frame_count;
+	long frame_capacity;
+	int32_t *faps[VIEW_FAP_COUNT + 1];
+	struct view_band *bands;
+	size_t band_count;
+	size_t band_capacity;
+};
+
+/* Starts an empty timeline called name (copied) at fps frames per second. */
+void view_timeline_init(struct view_timeline *timeline, const char *name,
+			int fps);
+
+/* Frees everything the timeline owns and leaves it empty. */
+void view_timeline_free(struct view_timeline *timeline);
+
+/* Declares that the animation gives FAP fap (1..VIEW_FAP_COUNT); frames
+ * added before have 0 for it. Declaring it twice changes nothing. */
+void view_timeline_use_fap(struct view_timeline *timeline, int fap);
+
+/*
+ * Appends one frame. values[n] is FAP n's value (only the declared FAPs
+ * are read; values has VIEW_FAP_COUNT + 1 entries, [0] unused). action
+ * and behaviour name what plays in this frame (NULL when not known):
+ * a frame whose action differs from the previous frame's opens a band.
+ */
+void view_timeline_add_frame(struct view_timeline *timeline,
+			     const int32_t *values, const char *action,
+			     const char *behaviour);
+
+/*
+ * Pulls every frame of a generator (its actions already pushed) into a new
+ * timeline called name at fps, the generator's output rate, with the
+ * actions as bands. Returns OLHAR_OK, or OLHAR_INVALID when the generator
+ * gives no frame.
+ */
+int view_timeline_from_generator(struct generator *generator,
+				 const char *name, int fps,
+				 struct view_timeline *timeline,
+				 struct olhar_error *err);
+
+/* FAP fap's value in frame (0 when the animation does not give it). */
+int32_t view_fap_value(const struct view_timeline *timeline, int fap,
+		       long frame);
+
+/* The gaze of frame in degrees (the mean of both eyes): x > 0 is the
+ * character's right, y > 0 up, as the trace writes them. */
+void view_gaze_degrees(const struct view_timeline *timeline, long frame,
+		       double *x, double *y);
+
+/* The head of frame in degrees, with FAP signs: pitch > 0 down, yaw > 0
+ * the character's left, roll > 0 the character's right. */
+void view_head_degrees(const struct view_timeline *timeline, long frame,
+		       double *pitch, double *yaw, double *roll);
+
+/* True when both upper lids of frame are closed (VIEW_LID_CLOSED). */
+bool view_frame_lids_closed(const struct view_timeline *timeline, long frame);
+
+/* True when a saccade is under way between frame - 1 and frame (the gaze
+ * moves at VIEW_SACCADE_SPEED or faster); false for frame 0. */
+bool view_frame_in_saccade(const struct view_timeline *timeline, long frame);
+
+/*
+ * Parses the text of a FAP file (DESIGN.md §8, strictly: header
+ * `2.1 NAME FPS NFRAMES`, per frame a mask line of 68 flags and a value
+ * line, the same mask on every frame, FAPs 1 and 2 never masked, frames
+ * 0..N-1, integers, LF, single spaces, no blank lines, one final newline)
+ * into a new timeline. file_name is used in messages ("FILE:LINE: ...").
+ * Returns OLHAR_OK, or OLHAR_INVALID with err naming the first problem.
+ */
+int view_fap_parse(const char *file_name, const char *text, size_t length,
+		   struct view_timeline *timeline, struct olhar_error *err);
+
+/*
+ * Parses a trace CSV as `olhar generate --trace` writes it (header
+ * frame,time_s,action,behaviour,gaze_x_deg,gaze_y_deg,head_pitch,head_yaw,
+ * head_roll,blink,fapN...; one row per frame) into a new timeline with the
+ * actions as bands. The frame rate comes from the time_s column; name is
+ * the file's base name without ".csv". Returns OLHAR_OK or OLHAR_INVALID
+ * with err naming "FILE:LINE: column: problem".
+ */
+int view_trace_parse(const char *file_name, const char *text, size_t length,
+		     struct view_timeline *timeline, struct olhar_error *err);
+
+/* Reads the file at path ("-" is stdin) and parses it as a FAP file or a
+ * trace: a trace when path ends in ".csv" (or stdin starts "frame,"),
+ * else a FAP file. A missing or
+ * unreadable file is OLHAR_IO; an empty or malformed one OLHAR_INVALID. */
+int view_read_file(const char *path, struct view_timeline *timeline,
+		   struct olhar_error *err);
+
+/*
+ * Appends to svg a standalone SVG picture of the timeline: gaze x and y in
+ * degrees over time with saccades and blinks marked, head pitch, yaw and
+ * roll, and the actions as labelled bands, with axes and units. Long
+ * animations are drawn per pixel column (the range each column covers),
+ * so the picture stays readable and its size bounded. The timeline must
+ * have at least one frame.
+ */
+void view_plot_svg(const struct view_timeline *timeline, struct strbuf *svg);
+
+/*
+ * Appends to html one self-contained HTML page (no network, no external
+ * script or font) with a 2D face that plays the timeline at its frame
+ * rate, with play/pause, a frame slider, the frame, time and action shown,
+ * and the keyboard (space, arrows). Only the FAPs that move are stored,
+ * as base64 of little-endian Int16 arrays. The page's script API
+ * (window.olharPreview) is documented in docs/view.md.
+ */
+void view_preview_html(const struct view_timeline *timeline,
+		       struct strbuf *html);
+
+/* One cell of a heat map: a share in [0, 1] (negative: no value) and the
+ * text shown on hover. */
+struct view_heat_cell {
+	double share;
+	const char *detail;
+};
+
+/*
+ * A table of shares to draw as a heat map: row_count rows (row_names),
+ * column_count columns (column_names), cells row by row
+ * (cells[row * column_count + column]), and a list of notes shown below
+ * it (e.g. the states with no data). Nothing here is owned by view.
+ */
+struct view_heatmap {
+	const char *title;
+	const char *subtitle;
+	size_t row_count;
+	const char *const *row_names;
+	const char *const *row_details;   /* per row, may be NULL */
+	size_t column_count;
+	const char *const *column_names;
+	const struct view_heat_cell *cells;
+	const char *notes_title;
+	size_t note_count;
+	const char *const *notes;
+};
+
+/* Appends to html a self-contained HTML page drawing heatmap as a table
+ * coloured by share, with each cell's detail on hover. */
+void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html);
+
+/* Writes text to path ("-" is stdout) atomically: on any failure path is
+ * left as it was. OLHAR_IO with err naming path on failure. */
+int view_write_file(const char *path, const char *text, size_t length,
+		    struct olhar_error *err);
+
+#endif
