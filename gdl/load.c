@@ -4,10 +4,15 @@
  * assigned, validates the one it is, and reads the text for keys given
  * twice. Every problem found goes into the caller's gdl_problems.
  */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "gdl/internal.h"
 
@@ -308,18 +313,70 @@ int gdl_load(const char *name, const char *text, size_t length,
 	return OLHAR_INVALID;
 }
 
+/*
+ * Reads the file at path into a new NUL-terminated buffer (caller frees),
+ * in one read when it can: GDL files are small and many. "-" is standard
+ * input. OLHAR_INVALID (with *too_large) past GDL_FILE_LIMIT; OLHAR_IO
+ * naming the path when it cannot be read.
+ */
+static int read_gdl_file(const char *path, char **content, size_t *length,
+			 bool *too_large, struct olhar_error *err)
+{
+	*too_large = false;
+	if (strcmp(path, "-") == 0)
+		return file_read_all(path, GDL_FILE_LIMIT, content, length, err);
+	int descriptor = open(path, O_RDONLY);
+	struct stat info;
+	if (descriptor < 0 || fstat(descriptor, &info) != 0 ||
+	    !S_ISREG(info.st_mode)) {
+		if (descriptor >= 0)
+			close(descriptor);
+		/* Not a plain file (or not there): the general reader says
+		 * why, or reads it (a pipe). */
+		return file_read_all(path, GDL_FILE_LIMIT, content, length, err);
+	}
+	if ((uintmax_t)info.st_size > GDL_FILE_LIMIT) {
+		close(descriptor);
+		*too_large = true;
+		return OLHAR_INVALID;
+	}
+	size_t size = (size_t)info.st_size;
+	char *buffer = xmalloc(size + 1);
+	size_t got = 0;
+	while (got < size) {
+		ssize_t count = read(descriptor, buffer + got, size - got);
+		if (count < 0 && errno == EINTR)
+			continue;
+		if (count <= 0)
+			break;
+		got += (size_t)count;
+	}
+	int saved = errno;
+	close(descriptor);
+	if (got < size) {
+		free(buffer);
+		return error_set(err, OLHAR_IO, "%s: read failed: %s", path,
+				 strerror(saved));
+	}
+	buffer[size] = '\0';
+	*content = buffer;
+	*length = size;
+	return OLHAR_OK;
+}
+
 int gdl_load_file(const char *path, unsigned expected,
 		  struct gdl_document *document, struct gdl_problems *problems,
 		  struct olhar_error *err)
 {
 	char *text = NULL;
 	size_t length = 0;
+	bool too_large = false;
 	memset(document, 0, sizeof *document);
 	if (problems) {
 		problems->count = 0;
 		problems->messages = NULL;
 	}
-	int status = file_read_all(path, GDL_FILE_LIMIT, &text, &length, err);
+	int status = read_gdl_file(path, &text, &length, &too_large, err);
 	if (status == OLHAR_INVALID) {
 		/* Larger than the limit: refused before any of it runs. */
 		error_set(err, OLHAR_INVALID,

@@ -18,20 +18,37 @@
 
 /* ---- paths and messages ---- */
 
+/* Returns parent, separator and part joined (a new string the caller
+ * frees). Paths are built for every value checked, so this avoids printf. */
+static char *path_join3(const char *parent, const char *separator,
+			const char *part, const char *closing)
+{
+	size_t lengths[4] = { strlen(parent), strlen(separator), strlen(part),
+			      strlen(closing) };
+	char *path = xmalloc(lengths[0] + lengths[1] + lengths[2] + lengths[3] + 1);
+	char *end = path;
+	memcpy(end, parent, lengths[0]);
+	end += lengths[0];
+	memcpy(end, separator, lengths[1]);
+	end += lengths[1];
+	memcpy(end, part, lengths[2]);
+	end += lengths[2];
+	memcpy(end, closing, lengths[3] + 1);
+	return path;
+}
+
 /* Returns "parent.key" (a new string the caller frees). */
 static char *path_key(const char *parent, const char *key)
 {
-	struct strbuf buf = {0};
-	strbuf_printf(&buf, "%s.%s", parent, key);
-	return strbuf_take(&buf);
+	return path_join3(parent, ".", key, "");
 }
 
 /* Returns "parent[index]" (a new string the caller frees). */
 static char *path_index(const char *parent, size_t index)
 {
-	struct strbuf buf = {0};
-	strbuf_printf(&buf, "%s[%zu]", parent, index);
-	return strbuf_take(&buf);
+	char number[24];
+	snprintf(number, sizeof number, "%zu", index);
+	return path_join3(parent, "[", number, "]");
 }
 
 /*
@@ -150,6 +167,11 @@ static bool read_number(struct gdl_report *report, const char *path,
 		strbuf_free(&expected);
 		return false;
 	}
+	if (isfinite(value->number) && value->number >= minimum &&
+	    value->number <= maximum) {
+		*number = value->number;
+		return true;
+	}
 	char written[40];
 	gdl_format_number(value->number, false, written);
 	if (!isfinite(value->number)) {
@@ -157,7 +179,7 @@ static bool read_number(struct gdl_report *report, const char *path,
 				what, written);
 		return false;
 	}
-	if (value->number < minimum || value->number > maximum) {
+	{
 		char low[40], high[40];
 		gdl_format_number(minimum, false, low);
 		gdl_format_number(maximum, false, high);
@@ -166,8 +188,6 @@ static bool read_number(struct gdl_report *report, const char *path,
 				unit);
 		return false;
 	}
-	*number = value->number;
-	return true;
 }
 
 /* Reads a non-empty string; *text points into the value. */

@@ -373,6 +373,7 @@ static void test_values_beyond_the_limit(void **state)
 		       "h.gdl: the file's values are more than 65536");
 }
 
+#if !defined(__SANITIZE_ADDRESS__)
 /* Writes text to a scratch file and runs `olhar gdl check` on it with its
  * address space limited to 64 MiB; returns the exit status. */
 static int check_within_64_mib(const char *dir, const char *text)
@@ -384,6 +385,7 @@ static int check_within_64_mib(const char *dir, const char *text)
 	free(path);
 	return status;
 }
+#endif
 
 static void test_cli_stays_within_64_mib(void **state)
 {
