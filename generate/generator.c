@@ -446,13 +446,20 @@ static void draw_blink_offset(struct generator *g)
 				  g->blink_jitter;
 }
 
+/* Rounds a blink time to the microsecond, so that blinks every 3.4 s
+ * fall exactly on frames of 25 fps however many have gone by. */
+static double blink_time(double seconds)
+{
+	return round(seconds * 1e6) / 1e6;
+}
+
 /* Plays the blink due now. */
 static void blink(struct generator *g)
 {
 	g->blink_start = g->next_blink;
 	g->blink_reference = g->next_blink;
 	draw_blink_offset(g);
-	g->next_blink = g->blink_reference + blink_gap(g);
+	g->next_blink = blink_time(g->blink_reference + blink_gap(g));
 }
 
 /* Changes the blink rate at time t: the next blink comes the new gap
@@ -463,7 +470,7 @@ static void set_blink_rate(struct generator *g, double t, enum gdl_blink rate)
 	if (base == g->blink_base)
 		return;
 	g->blink_base = base;
-	double next = fmax(t, g->blink_reference + blink_gap(g));
+	double next = fmax(t, blink_time(g->blink_reference + blink_gap(g)));
 	g->next_blink = fmax(next, g->blink_start + FACE_BLINK_LENGTH_S);
 }
 
@@ -780,7 +787,7 @@ int generator_create(const struct gdl_face *face, uint64_t seed,
 	g->blink_reference = 0.0;
 	g->blink_base = face_blink_interval(GDL_BLINK_DEFAULT);
 	draw_blink_offset(g);
-	g->next_blink = blink_gap(g);
+	g->next_blink = blink_time(blink_gap(g));
 	next_syllable(g, 0.0);
 	*generator = g;
 	return OLHAR_OK;
