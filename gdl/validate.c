@@ -424,9 +424,10 @@ struct behaviour_spec {
 };
 
 #define OFFSET(field) offsetof(struct gdl_behaviour, field)
-static const struct param_spec look_magnitude = {
-	"magnitude", PARAM_NUMBER, 0, 27.5, "degrees", true, OFFSET(magnitude)
-};
+/* The optional magnitude of the six cognitive looks (written out as an
+ * initializer: C does not take a const variable there). */
+#define LOOK_MAGNITUDE \
+	{ "magnitude", PARAM_NUMBER, 0, 27.5, "degrees", true, OFFSET(magnitude) }
 
 /* Indexed by enum gdl_behaviour_kind. */
 static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
@@ -440,12 +441,12 @@ static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
 	  { { "direction", PARAM_DIRECTION, 0, 0, "", false, 0 },
 	    { "magnitude", PARAM_NUMBER, 0, 27.5, "degrees", false,
 	      OFFSET(magnitude) } } },
-	{ "{ \"visualConstruct\" [, magnitude] }", 1, { look_magnitude } },
-	{ "{ \"visualRecall\" [, magnitude] }", 1, { look_magnitude } },
-	{ "{ \"audioConstruct\" [, magnitude] }", 1, { look_magnitude } },
-	{ "{ \"audioRecall\" [, magnitude] }", 1, { look_magnitude } },
-	{ "{ \"kinesthetic\" [, magnitude] }", 1, { look_magnitude } },
-	{ "{ \"internalDialogue\" [, magnitude] }", 1, { look_magnitude } },
+	{ "{ \"visualConstruct\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
+	{ "{ \"visualRecall\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
+	{ "{ \"audioConstruct\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
+	{ "{ \"audioRecall\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
+	{ "{ \"kinesthetic\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
+	{ "{ \"internalDialogue\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
 	{ "{ \"concentration\", r [, q] }", 2,
 	  { { "r", PARAM_NUMBER, 0, 1, "", false, OFFSET(range) },
 	    { "q", PARAM_NUMBER, 0, 10, "", true,
@@ -463,6 +464,7 @@ static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
 	{ "{ \"observed\", directions = { 8 weights }, magnitude = s, "
 	  "interval = s, mutual = p }", 0, { { 0 } } },
 };
+#undef LOOK_MAGNITUDE
 #undef OFFSET
 
 /* Names of the lookTo directions, for messages and suggestions. */
