@@ -795,6 +795,18 @@ static void test_plot_of_thirty_minutes_stays_readable_and_small(void **state)
 		size_t points = polyline_points(svg.data, signal);
 		assert_true(points >= 1098 && points <= 2 * 1098);
 	}
+	/* The blinks are a rug of ticks along the gaze panel's bottom, not a
+	 * shade over it, at most one per pixel column. */
+	const char *blinks = strstr(svg.data, "<g class=\"blinks\"");
+	const char *blinks_end = strstr(blinks, "</g>");
+	size_t ticks = 0;
+	for (const char *at = strstr(blinks, "<rect"); at && at < blinks_end;
+	     at = strstr(at + 1, "<rect")) {
+		const char *rug = strstr(at, "y=\"315.0\" width=\"1.0\" height=\"9.0\"/>");
+		assert_true(rug != NULL && rug < strstr(at, "/>"));
+		ticks++;
+	}
+	assert_true(ticks >= 250 && ticks <= 1098);
 	/* Peaks survive: the ±15° gaze still reaches the axis' 15°. */
 	assert_non_null(strstr(svg.data, ">15°</text>"));
 	assert_true(svg.length < 700 * 1024);

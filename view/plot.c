@@ -27,8 +27,11 @@
 #define AXIS_TOP (HEAD_TOP + HEAD_HEIGHT)
 #define LEGEND_TOP 560.0
 #define SACCADE_TICK 9.0
+#define BLINK_TICK 9.0
 /* Average width of one character of the 12 px labels. */
 #define CHARACTER_WIDTH 6.8
+/* ... and of the legend's, which are mostly narrow letters. */
+#define LEGEND_CHARACTER_WIDTH 6.0
 /* Action boundaries are drawn across the panels up to this many bands. */
 #define MAX_BOUNDARY_LINES 400
 
@@ -305,16 +308,31 @@ static void draw_signal(const struct view_timeline *timeline,
 	strbuf_append(svg, "\"/>\n");
 }
 
+/* Appends one blink mark: a shade across the gaze panel, or a tick of
+ * the rug along its bottom. */
+static void append_blink(struct strbuf *svg, double x0, double x1, bool shade)
+{
+	double top = shade ? GAZE_TOP : GAZE_TOP + GAZE_HEIGHT - BLINK_TICK;
+	strbuf_printf(svg,
+		      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"/>\n",
+		      x0, top, x1 - x0, shade ? GAZE_HEIGHT : BLINK_TICK);
+}
+
 /*
- * Shades the blinks (runs of frames with both upper lids closed) across
- * the gaze panel, merging runs closer than a pixel; returns their count.
+ * Marks the blinks (runs of frames with both upper lids closed); returns
+ * their count. When every frame has its own pixels each blink shades the
+ * gaze panel; a longer animation would drown in shade, so its blinks are
+ * a rug of ticks along the panel's bottom, one per pixel column at most.
  */
 static long draw_blinks(const struct view_timeline *timeline,
 			struct strbuf *svg)
 {
+	long columns = (long)(PLOT_RIGHT - PLOT_LEFT);
+	bool shade = timeline->frame_count <= 2 * columns;
 	long count = 0;
 	double open_start = -1.0, open_end = -1.0;
-	strbuf_append(svg, "<g class=\"blinks\" fill=\"#000\" fill-opacity=\"0.13\">\n");
+	strbuf_printf(svg, "<g class=\"blinks\" fill=\"%s\" fill-opacity=\"%s\">\n",
+		      shade ? "#000" : "#555", shade ? "0.13" : "0.8");
 	for (long frame = 0; frame < timeline->frame_count; frame++) {
 		if (!view_frame_lids_closed(timeline, frame))
 			continue;
@@ -325,28 +343,20 @@ static long draw_blinks(const struct view_timeline *timeline,
 		count++;
 		double x0 = frame_x(timeline, frame);
 		double x1 = frame_x(timeline, end + 1);
-		if (x1 - x0 < 1.5)
-			x1 = x0 + 1.5;
-		if (open_start >= 0 && x0 <= open_end + 1.0) {
+		if (x1 - x0 < 1.0)
+			x1 = x0 + 1.0;
+		if (open_start >= 0 && x0 <= open_end) {
 			open_end = x1;
 		} else {
 			if (open_start >= 0)
-				strbuf_printf(svg,
-					      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
-					      "height=\"%.1f\"/>\n",
-					      open_start, GAZE_TOP,
-					      open_end - open_start, GAZE_HEIGHT);
+				append_blink(svg, open_start, open_end, shade);
 			open_start = x0;
 			open_end = x1;
 		}
 		frame = end;
 	}
 	if (open_start >= 0)
-		strbuf_printf(svg,
-			      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
-			      "height=\"%.1f\"/>\n",
-			      open_start, GAZE_TOP, open_end - open_start,
-			      GAZE_HEIGHT);
+		append_blink(svg, open_start, open_end, shade);
 	strbuf_append(svg, "</g>\n");
 	return count;
 }
@@ -496,7 +506,7 @@ static void draw_legend(struct strbuf *svg)
 			      x, LEGEND_TOP, x + 18, LEGEND_TOP,
 			      signal_colours[signal], x + 23, LEGEND_TOP + 4,
 			      signal_labels[signal]);
-		x += 36 + CHARACTER_WIDTH * strlen(signal_labels[signal]);
+		x += 41 + LEGEND_CHARACTER_WIDTH * strlen(signal_labels[signal]);
 		if (signal == SIGNAL_GAZE_Y) {
 			strbuf_printf(svg,
 				      "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" "
