@@ -1,0 +1,864 @@
+/*
+ * olhar film, emotion and annotate end to end, as a user runs them: output,
+ * exit codes and exact messages of every command and its error paths, and
+ * the database's contents checked through olhar and through sqlite3.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/base.h"
+#include "tests/harness.h"
+
+/* A scratch folder with an initialised database and its films. */
+struct fixture {
+	char *dir;
+	char *db;
+};
+
+/* Runs olhar --db fixture->db with the NULL-terminated arguments. */
+static int olhar(struct run_result *result, const struct fixture *fixture,
+		 const char *input, ...)
+{
+	const char *argv[64] = { "--db", fixture->db };
+	size_t count = 2;
+	va_list args;
+	va_start(args, input);
+	const char *arg;
+	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
+		argv[count++] = arg;
+	va_end(args);
+	argv[count] = NULL;
+	return run_olhar_argv(result, input, argv);
+}
+
+/* Runs a command that must succeed; returns its stdout (caller frees). */
+static char *olhar_ok(const struct fixture *fixture, ...)
+{
+	const char *argv[64] = { "--db", fixture->db };
+	size_t count = 2;
+	va_list args;
+	va_start(args, fixture);
+	const char *arg;
+	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
+		argv[count++] = arg;
+	va_end(args);
+	argv[count] = NULL;
+	struct run_result result;
+	if (run_olhar_argv(&result, NULL, argv) != 0)
+		fail_msg("olhar %s %s failed (%d): %s", argv[2],
+			 count > 3 ? argv[3] : "", result.status, result.err);
+	free(result.err);
+	return result.out;
+}
+
+/* Checks a run's status and its exact stderr. */
+static void expect_failure(struct run_result *result, int status,
+			   const char *stderr_text)
+{
+	if (result->status != status)
+		fail_msg("status %d, not %d; stderr: %s", result->status, status,
+			 result->err);
+	assert_string_equal(result->err, stderr_text);
+	assert_string_equal(result->out, "");
+	run_result_free(result);
+}
+
+/* The output of a sqlite3 query on the fixture's database (caller frees). */
+static char *sql(const struct fixture *fixture, const char *query)
+{
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"%s\"", fixture->db, query), 0);
+	return out;
+}
+
+static void expect_sql(const struct fixture *fixture, const char *query,
+		       const char *expected)
+{
+	char *out = sql(fixture, query);
+	assert_string_equal(out, expected);
+	free(out);
+}
+
+static int setup(void **state)
+{
+	struct fixture *fixture = xcalloc(1, sizeof *fixture);
+	fixture->dir = scratch_dir();
+	fixture->db = path_join(fixture->dir, "olhar.db");
+	free(olhar_ok(fixture, "db", "init", NULL));
+	char *id = olhar_ok(fixture, "film", "add", "The Incredibles", "--year",
+			    "2004", "--studio", "Pixar", "--style",
+			    "cartoon-human", NULL);
+	assert_string_equal(id, "1\n");
+	free(id);
+	id = olhar_ok(fixture, "film", "add", "Ice Age", "--year", "2002",
+		      "--studio", "Blue Sky", "--style", "cartoon-nonhuman",
+		      "--fps", "25", NULL);
+	assert_string_equal(id, "2\n");
+	free(id);
+	*state = fixture;
+	return 0;
+}
+
+static int teardown(void **state)
+{
+	struct fixture *fixture = *state;
+	scratch_remove(fixture->dir);
+	free(fixture->dir);
+	free(fixture->db);
+	free(fixture);
+	return 0;
+}
+
+/* Adds the anger scene of The Incredibles; returns the printed id. */
+static char *add_anger(const struct fixture *fixture)
+{
+	return olhar_ok(fixture, "annotate", "add", "--film", "The Incredibles",
+			"--start", "00:29:23", "--end", "00:29:25", "--emotion",
+			"Raiva", "--annotator", "ana", "--role", "listening",
+			"brows.inner=down", "eyes.magnitude=none", NULL);
+}
+
+/* ---- help ---- */
+
+static void test_every_command_has_help(void **state)
+{
+	struct fixture *fixture = *state;
+	static const char *const commands[][2] = {
+		{ "film", "add" },	       { "film", "list" },
+		{ "emotion", "list" },     { "emotion", "add" },
+		{ "emotion", "alias" },    { "annotate", "add" },
+		{ "annotate", "edit" },    { "annotate", "rm" },
+		{ "annotate", "restore" }, { "annotate", "history" },
+		{ "annotate", "show" },    { "annotate", "list" },
+		{ "annotate", "import" },  { "annotate", "export" },
+		{ "annotate", "form" },
+	};
+	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+		struct run_result result;
+		assert_int_equal(olhar(&result, fixture, NULL, commands[i][0],
+				       commands[i][1], "--help", NULL), 0);
+		char usage[64];
+		snprintf(usage, sizeof usage, "usage: olhar %s %s", commands[i][0],
+			 commands[i][1]);
+		assert_int_equal(strncmp(result.out, usage, strlen(usage)), 0);
+		assert_string_equal(result.err, "");
+		run_result_free(&result);
+	}
+	struct run_result result;
+	assert_int_equal(olhar(&result, fixture, NULL, "help", "annotate", NULL), 0);
+	assert_non_null(strstr(result.out, "  olhar annotate form [--film F] "
+					   "[--annotator A]\n"));
+	run_result_free(&result);
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "imprt", NULL), 2);
+	assert_string_equal(result.err, "olhar: unknown command 'annotate imprt'; "
+					"did you mean 'import'? (see 'olhar help')\n");
+	run_result_free(&result);
+}
+
+/* ---- films ---- */
+
+static void test_films(void **state)
+{
+	struct fixture *fixture = *state;
+	char *out = olhar_ok(fixture, "film", "list", NULL);
+	assert_string_equal(out,
+			    "ID  TITLE            YEAR  STUDIO    STYLE             FPS\n"
+			    "2   Ice Age          2002  Blue Sky  cartoon-nonhuman  25\n"
+			    "1   The Incredibles  2004  Pixar     cartoon-human     24\n");
+	free(out);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "film", "add", "Ice Age", NULL);
+	expect_failure(&result, 1, "olhar: film 'Ice Age' already exists (id 2); "
+				   "see 'olhar film list'\n");
+	olhar(&result, fixture, NULL, "film", "add", "Up", "--style", "cartoon-humam",
+	      NULL);
+	expect_failure(&result, 1, "olhar: --style: unknown film style "
+				   "'cartoon-humam'; did you mean 'cartoon-human'? "
+				   "(allowed: cartoon-human realistic-human "
+				   "cartoon-nonhuman other)\n");
+	olhar(&result, fixture, NULL, "film", "add", "Up", "--year", "soon", NULL);
+	expect_failure(&result, 2, "olhar: --year: 'soon' is not a whole number\n");
+	olhar(&result, fixture, NULL, "film", "add", "Up", "--fps", "0", NULL);
+	expect_failure(&result, 1, "olhar: --fps: 0 is out of range; allowed: more "
+				   "than 0 and at most 1000\n");
+	olhar(&result, fixture, NULL, "film", "add", NULL);
+	expect_failure(&result, 2, "olhar: missing argument (usage: olhar film add "
+				   "TITLE [--year Y] [--studio S] [--style S] "
+				   "[--fps F])\n");
+	olhar(&result, fixture, NULL, "film", "add", "  ", NULL);
+	expect_failure(&result, 1, "olhar: TITLE: a film needs a title in UTF-8 "
+				   "text\n");
+	out = olhar_ok(fixture, "film", "add", " Up ", NULL);
+	assert_string_equal(out, "3\n");
+	free(out);
+	expect_sql(fixture, "SELECT title, style, fps FROM film WHERE id = 3",
+		   "Up|other|24.0\n");
+}
+
+/* ---- emotions ---- */
+
+static void test_emotions(void **state)
+{
+	struct fixture *fixture = *state;
+	char *out = olhar_ok(fixture, "emotion", "list", NULL);
+	assert_int_equal(strncmp(out, "NAME ", 5), 0);
+	assert_non_null(strstr(out, "\nshame            attribution             "
+				    "negative  Vergonha\n"));
+	assert_non_null(strstr(out, "\nfears-confirmed  confirmation            "
+				    "negative  Medos-confirmados\n"));
+	free(out);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "emotion", "add", "boredom", "--group",
+	      "observed", NULL);
+	expect_failure(&result, 2, "olhar: missing --valence V (usage: olhar "
+				   "emotion add NAME --group G --valence V)\n");
+	olhar(&result, fixture, NULL, "emotion", "add", "boredom", "--group",
+	      "observed", "--valence", "negativ", NULL);
+	expect_failure(&result, 1, "olhar: --valence: unknown valence 'negativ'; "
+				   "did you mean 'negative'? (allowed: positive "
+				   "negative neutral)\n");
+	free(olhar_ok(fixture, "emotion", "add", "boredom", "--group", "observed",
+		      "--valence", "negative", NULL));
+	free(olhar_ok(fixture, "emotion", "alias", "Tédio", "boredom", NULL));
+	olhar(&result, fixture, NULL, "emotion", "alias", "Tedio", "boredom", NULL);
+	expect_failure(&result, 1, "olhar: 'Tedio' already names the emotion "
+				   "'boredom'\n");
+	olhar(&result, fixture, NULL, "emotion", "alias", "Enfado", "boredum", NULL);
+	expect_failure(&result, 1, "olhar: unknown emotion 'boredum'; did you mean "
+				   "'boredom'? (see 'olhar emotion list')\n");
+	out = olhar_ok(fixture, "emotion", "list", NULL);
+	assert_non_null(strstr(out, "\nboredom          observed                "
+				    "negative  Tédio\n"));
+	free(out);
+	/* The new alias works in observations, without its accent too. */
+	out = olhar_ok(fixture, "annotate", "add", "--film", "ice age", "--start",
+		       "0:10", "--end", "0:12", "--emotion", "TEDIO", NULL);
+	assert_string_equal(out, "1\n");
+	free(out);
+	expect_sql(fixture, "SELECT e.name FROM observation o JOIN emotion e ON "
+			    "e.id = o.emotion_id",
+		   "boredom\n");
+}
+
+/* ---- annotate add ---- */
+
+static void test_add_prints_the_id_and_stores_the_values(void **state)
+{
+	struct fixture *fixture = *state;
+	char *id = add_anger(fixture);
+	assert_string_equal(id, "1\n");
+	free(id);
+	expect_sql(fixture,
+		   "SELECT f.title, c.name, s.start_ms, s.end_ms, a.name, e.name, "
+		   "o.role, o.intensity IS NULL, o.brows_inner_l, o.brows_inner_r, "
+		   "o.brows_medial_l, o.eyes_magnitude, o.notes FROM observation o "
+		   "JOIN scene s ON s.id = o.scene_id JOIN film f ON f.id = "
+		   "s.film_id JOIN character c ON c.id = s.character_id JOIN "
+		   "annotator a ON a.id = o.annotator_id JOIN emotion e ON e.id = "
+		   "o.emotion_id",
+		   "The Incredibles||1763000|1765000|ana|anger|listening|1|down|"
+		   "down|center|none|\n");
+	id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+		      "00:13:05:12", "--end", "00:13:06", "--emotion", "arrogancia",
+		      "--character", "Manny", "--intensity", "0.5",
+		      "eyes.direction=up-left", "--notes", "ironic", NULL);
+	assert_string_equal(id, "2\n");
+	free(id);
+	/* Frame 12 at Ice Age's 25 fps is 480 ms. */
+	expect_sql(fixture, "SELECT s.start_ms, o.intensity, o.eyes_direction, "
+			    "o.notes FROM observation o JOIN scene s ON s.id = "
+			    "o.scene_id WHERE o.id = 2",
+		   "785480|0.5|up-left|ironic\n");
+}
+
+static void test_portuguese_names_and_accents(void **state)
+{
+	struct fixture *fixture = *state;
+	static const char *const names[][2] = {
+		{ "Vergonha", "shame" },
+		{ "Medos-confirmados", "fears-confirmed" },
+		{ "arrogancia", "arrogance" },
+		{ "Arrogância", "arrogance" },
+		{ "GOSTAR DE", "liking" },
+	};
+	for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+		char start[16];
+		snprintf(start, sizeof start, "0:%02zu", i);
+		char *id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+				    "--start", start, "--end", "1:00", "--emotion",
+				    names[i][0], NULL);
+		id[strcspn(id, "\n")] = '\0';
+		char *show = olhar_ok(fixture, "annotate", "show", id, NULL);
+		char line[64];
+		snprintf(line, sizeof line, "\nemotion: %s\n", names[i][1]);
+		if (strstr(show, line) == NULL)
+			fail_msg("%s: %s", names[i][0], show);
+		free(show);
+		free(id);
+	}
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	      "--start", "0:10", "--end", "0:12", "--emotion", "shamme", NULL);
+	expect_failure(&result, 1, "olhar: emotion: unknown emotion 'shamme'; did "
+				   "you mean 'shame'? (see 'olhar emotion list')\n");
+	expect_sql(fixture, "SELECT count(*) FROM observation", "5\n");
+}
+
+static void test_add_refuses_bad_input(void **state)
+{
+	struct fixture *fixture = *state;
+	static const char *const timecodes[][3] = {
+		{ "00:04:", "00:05:00",
+		  "olhar: start: timecode '00:04:' is incomplete: the seconds are "
+		  "missing (allowed: HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or "
+		  "HH:MM:SS:FF)\n" },
+		{ "1:2:3:4:5", "00:05:00",
+		  "olhar: start: timecode '1:2:3:4:5' has 5 fields (allowed: "
+		  "HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or HH:MM:SS:FF)\n" },
+		{ "-00:00:01", "00:05:00",
+		  "olhar: start: timecode '-00:00:01' is negative (allowed: "
+		  "HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or HH:MM:SS:FF)\n" },
+		{ "00:05:00", "00:04:00",
+		  "olhar: end: 00:04:00.000 is before the start 00:05:00.000 "
+		  "(allowed: an end at or after the start)\n" },
+		{ "00:05:00:24", "00:06:00",
+		  "olhar: start: timecode '00:05:00:24': frame 24 is out of range "
+		  "at 24 fps (allowed: 0 to 23)\n" },
+	};
+	for (size_t i = 0; i < sizeof timecodes / sizeof timecodes[0]; i++) {
+		struct run_result result;
+		olhar(&result, fixture, NULL, "annotate", "add", "--film",
+		      "The Incredibles", "--start", timecodes[i][0], "--end",
+		      timecodes[i][1], "--emotion", "anger", NULL);
+		expect_failure(&result, 1, timecodes[i][2]);
+	}
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Ag",
+	      "--start", "1:00", "--end", "1:01", "--emotion", "anger", NULL);
+	expect_failure(&result, 1, "olhar: film: unknown film 'Ice Ag'; did you "
+				   "mean 'Ice Age'? (add it with 'olhar film add', "
+				   "or see 'olhar film list')\n");
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	      "--start", "1:00", "--end", "1:01", "--emotion", "anger",
+	      "eyes.direction=upleft", NULL);
+	expect_failure(&result, 1, "olhar: eyes.direction: unknown value 'upleft'; "
+				   "did you mean 'up-left'? (allowed: default, "
+				   "left, up-left, up, up-right, right, down-right, "
+				   "down, down-left)\n");
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	      "--start", "1:00", "--end", "1:01", "--emotion", "anger",
+	      "eyes.directoin=up", NULL);
+	expect_failure(&result, 1, "olhar: unknown key 'eyes.directoin' in "
+				   "'eyes.directoin=up'; did you mean "
+				   "'eyes.direction'?\n");
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	      "--start", "1:00", "--emotion", "anger", NULL);
+	expect_failure(&result, 2, "olhar: missing --end (usage: olhar annotate "
+				   "add --film F --start TC --end TC --emotion E "
+				   "[--character C] [--annotator A] [--role R] "
+				   "[--intensity X] [KEY=VALUE ...] [--notes TEXT] "
+				   "[--create-film])\n");
+	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	      "--start", "1:00", "--end", "0:30", "--emotion", "shamme", "--role",
+	      "talkin", "--intensity", "2", NULL);
+	expect_failure(&result, 1,
+		       "olhar: emotion: unknown emotion 'shamme'; did you mean "
+		       "'shame'? (see 'olhar emotion list')\n"
+		       "olhar: role: unknown role 'talkin'; did you mean "
+		       "'talking'? (allowed: unknown, talking, listening, "
+		       "silent)\n"
+		       "olhar: intensity: 2 is out of [0, 1]\n"
+		       "olhar: end: 00:00:30.000 is before the start "
+		       "00:01:00.000 (allowed: an end at or after the start)\n"
+		       "olhar: 4 problems; nothing was saved\n");
+	olhar(&result, fixture, NULL, "annotate", "add", "--flim", "Ice Age", NULL);
+	assert_int_equal(result.status, 2);
+	assert_int_equal(strncmp(result.err, "olhar: unknown option '--flim'; did "
+					     "you mean '--film'?",
+				 53), 0);
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT count(*) FROM observation", "0\n");
+	expect_sql(fixture, "SELECT count(*) FROM scene", "0\n");
+}
+
+static void test_create_film(void **state)
+{
+	struct fixture *fixture = *state;
+	char *id = olhar_ok(fixture, "annotate", "add", "--film",
+			    "Ice Age: The Meltdown", "--start", "01:17:27", "--end",
+			    "01:27:34", "--emotion", "Vergonha", "--create-film",
+			    NULL);
+	assert_string_equal(id, "1\n");
+	free(id);
+	expect_sql(fixture, "SELECT title, fps, style FROM film WHERE id = 3",
+		   "Ice Age: The Meltdown|24.0|other\n");
+}
+
+static void test_sql_looking_text_is_stored_verbatim(void **state)
+{
+	struct fixture *fixture = *state;
+	const char *notes = "'); DROP TABLE observation;--";
+	char *id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+			    "--start", "1:00", "--end", "1:01", "--emotion", "anger",
+			    "--character", "Robert'); DROP TABLE film;--",
+			    "--notes", notes, NULL);
+	free(id);
+	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	assert_non_null(strstr(show, "\nnotes: '); DROP TABLE observation;--\n"));
+	assert_non_null(strstr(show, "\ncharacter: Robert'); DROP TABLE film;--\n"));
+	free(show);
+	expect_sql(fixture, "SELECT notes FROM observation",
+		   "'); DROP TABLE observation;--\n");
+	expect_sql(fixture, "SELECT count(*) FROM film", "2\n");
+	char *list = olhar_ok(fixture, "annotate", "list", "--format", "csv", NULL);
+	assert_non_null(strstr(list, ",'); DROP TABLE observation;--\n"));
+	free(list);
+	char *check = olhar_ok(fixture, "db", "check", NULL);
+	free(check);
+}
+
+/* ---- show, list ---- */
+
+static void test_show(void **state)
+{
+	struct fixture *fixture = *state;
+	free(add_anger(fixture));
+	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	char *uuid = sql(fixture, "SELECT uuid FROM observation");
+	uuid[strlen(uuid) - 1] = '\0';
+	char *times = sql(fixture, "SELECT created_at FROM observation");
+	times[strlen(times) - 1] = '\0';
+	struct strbuf expected = {0};
+	strbuf_printf(&expected,
+		      "id: 1\nuuid: %s\nfilm: The Incredibles\n"
+		      "character: (not given)\n"
+		      "start: 00:29:23.000 (frame 42312 at 24 fps)\n"
+		      "end: 00:29:25.000 (frame 42360 at 24 fps)\n"
+		      "annotator: ana\nemotion: anger\nrole: listening\n"
+		      "intensity: (not given)\n"
+		      "brows.inner.l: down\nbrows.inner.r: down\n"
+		      "brows.medial.l: center\nbrows.medial.r: center\n"
+		      "brows.outer.l: center\nbrows.outer.r: center\n"
+		      "lids.upper.l: default\nlids.upper.r: default\n"
+		      "lids.lower.l: default\nlids.lower.r: default\n"
+		      "blink.rate: default\neyes.moisture: default\n"
+		      "eyes.pupil: default\neyes.magnitude: none\n"
+		      "eyes.direction: default\neyes.frequency: default\n"
+		      "head.pitch: default\nhead.yaw: default\nhead.roll: default\n"
+		      "notes: (not given)\ncreated: %s\nupdated: %s\ndeleted: no\n",
+		      uuid, times, times);
+	assert_string_equal(show, expected.data);
+	strbuf_free(&expected);
+	free(uuid);
+	free(times);
+	free(show);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "show", "99", NULL);
+	expect_failure(&result, 1, "olhar: no observation with id 99 (see 'olhar "
+				   "annotate list')\n");
+	olhar(&result, fixture, NULL, "annotate", "show", "first", NULL);
+	expect_failure(&result, 2, "olhar: ID: 'first' is not a whole number\n");
+	olhar(&result, fixture, NULL, "annotate", "show", NULL);
+	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotate "
+				   "show ID)\n");
+}
+
+static void test_list_filters_and_formats(void **state)
+{
+	struct fixture *fixture = *state;
+	free(add_anger(fixture));
+	free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+		      "00:13:05", "--end", "00:13:06", "--emotion", "Arrogância",
+		      "--character", "Manny", "--annotator", "rui",
+		      "eyes.direction=up", "head.pitch=down", "--intensity", "0.25",
+		      NULL));
+	free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+		      "00:01:35", "--end", "00:01:40", "--emotion", "Surpresa",
+		      "--character", "Scrat", "lids.upper=raised", NULL));
+	char *out = olhar_ok(fixture, "annotate", "list", NULL);
+	assert_string_equal(
+		out,
+		"ID  FILM             START         END           CHARACTER  "
+		"ANNOTATOR  EMOTION    OBSERVED\n"
+		"3   Ice Age          00:01:35.000  00:01:40.000  Scrat      -      "
+		"    surprise   lids.upper.l=raised lids.upper.r=raised\n"
+		"2   Ice Age          00:13:05.000  00:13:06.000  Manny      rui    "
+		"    arrogance  intensity=0.25 eyes.direction=up head.pitch=down\n"
+		"1   The Incredibles  00:29:23.000  00:29:25.000  -          ana    "
+		"    anger      role=listening brows.inner.l=down brows.inner.r=down "
+		"eyes.magnitude=none\n");
+	free(out);
+	out = olhar_ok(fixture, "annotate", "list", "--film", "ice age",
+		       "--emotion", "Surpresa", "--format", "csv", NULL);
+	assert_int_equal(strncmp(out, "id,uuid,film,", 13), 0);
+	assert_non_null(strstr(out, "\n3,"));
+	assert_null(strstr(out, "\n2,"));
+	free(out);
+	out = olhar_ok(fixture, "annotate", "list", "--annotator", "rui",
+		       "--format", "json", NULL);
+	assert_int_equal(strncmp(out, "[\n{\"id\":2,", 10), 0);
+	assert_non_null(strstr(out, "\"intensity\":0.25,"));
+	assert_null(strstr(out, "\"id\":1,"));
+	free(out);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "list", "--film", "Ice Ag", NULL);
+	expect_failure(&result, 1, "olhar: --film: unknown film 'Ice Ag'; did you "
+				   "mean 'Ice Age'? (add it with 'olhar film add', "
+				   "or see 'olhar film list')\n");
+	olhar(&result, fixture, NULL, "annotate", "list", "--emotion", "shamme",
+	      NULL);
+	expect_failure(&result, 1, "olhar: --emotion: unknown emotion 'shamme'; did "
+				   "you mean 'shame'? (see 'olhar emotion list')\n");
+	olhar(&result, fixture, NULL, "annotate", "list", "--format", "xml", NULL);
+	expect_failure(&result, 2, "olhar: --format: unknown format 'xml'; allowed: "
+				   "table, csv, json\n");
+}
+
+/* ---- edit, rm, restore, history ---- */
+
+static void test_edit_keeps_history(void **state)
+{
+	struct fixture *fixture = *state;
+	free(add_anger(fixture));
+	struct run_result result;
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "edit", "1",
+			       "emotion=Vergonha", "eyes.direction=down",
+			       "brows.inner.l=", "notes=looked away", NULL),
+			 0);
+	assert_string_equal(result.out, "");
+	assert_string_equal(result.err, "olhar: observation 1 changed (see 'olhar "
+					"annotate history 1')\n");
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT e.name, o.eyes_direction, o.brows_inner_l, "
+			    "o.brows_inner_r, o.notes FROM observation o JOIN "
+			    "emotion e ON e.id = o.emotion_id",
+		   "shame|down|center|down|looked away\n");
+	expect_sql(fixture, "SELECT change, e.name, h.eyes_direction FROM "
+			    "observation_history h JOIN emotion e ON e.id = "
+			    "h.emotion_id",
+		   "update|anger|default\n");
+	/* The same values again change nothing and add no history. */
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "edit", "1",
+			       "emotion=shame", NULL), 0);
+	assert_string_equal(result.err, "olhar: observation 1 unchanged\n");
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT count(*) FROM observation_history", "1\n");
+	/* A scene change: another film and times. */
+	free(olhar_ok(fixture, "annotate", "edit", "1", "film=Ice Age",
+		      "start=00:13:05:05", "end=00:13:07", NULL));
+	expect_sql(fixture, "SELECT f.title, s.start_ms, s.end_ms FROM observation "
+			    "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
+			    "f.id = s.film_id",
+		   "Ice Age|785200|787000\n");
+	olhar(&result, fixture, NULL, "annotate", "edit", "1", "end=00:13:00",
+	      NULL);
+	expect_failure(&result, 1, "olhar: end: 00:13:00.000 is before the start "
+				   "00:13:05.200 (allowed: an end at or after the "
+				   "start)\n");
+	olhar(&result, fixture, NULL, "annotate", "edit", "1", "emotoin=anger",
+	      NULL);
+	expect_failure(&result, 1, "olhar: unknown key 'emotoin' in "
+				   "'emotoin=anger'; did you mean 'emotion'?\n");
+	olhar(&result, fixture, NULL, "annotate", "edit", "7", "emotion=anger",
+	      NULL);
+	expect_failure(&result, 1, "olhar: no observation with id 7 (see 'olhar "
+				   "annotate list')\n");
+	olhar(&result, fixture, NULL, "annotate", "edit", "1", NULL);
+	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotate "
+				   "edit ID KEY=VALUE ...)\n");
+	char *history = olhar_ok(fixture, "annotate", "history", "1", NULL);
+	assert_non_null(strstr(history, " created\n  film: The Incredibles\n"
+					"  start: 00:29:23.000\n"
+					"  end: 00:29:25.000\n  annotator: ana\n"
+					"  emotion: anger\n  role: listening\n"
+					"  brows.inner.l: down\n"
+					"  brows.inner.r: down\n"
+					"  eyes.magnitude: none\n"));
+	assert_non_null(strstr(history, " update\n  emotion: anger -> shame\n"
+					"  brows.inner.l: down -> center\n"
+					"  eyes.direction: default -> down\n"
+					"  notes: (empty) -> looked away\n"));
+	assert_non_null(strstr(history, " update\n  film: The Incredibles -> Ice "
+					"Age\n  start: 00:29:23.000 -> "
+					"00:13:05.200\n  end: 00:29:25.000 -> "
+					"00:13:07.000\n"));
+	assert_non_null(strstr(history, "\nnow: live\n"));
+	free(history);
+}
+
+static void test_rm_and_restore(void **state)
+{
+	struct fixture *fixture = *state;
+	free(add_anger(fixture));
+	struct run_result result;
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL),
+			 0);
+	assert_string_equal(result.err, "olhar: observation 1 deleted (bring it "
+					"back with 'olhar annotate restore 1')\n");
+	run_result_free(&result);
+	char *list = olhar_ok(fixture, "annotate", "list", NULL);
+	assert_null(strstr(list, "\n1 "));
+	free(list);
+	list = olhar_ok(fixture, "annotate", "list", "--include-deleted", NULL);
+	assert_non_null(strstr(list, "\n1 (deleted)  The Incredibles"));
+	free(list);
+	char *export = olhar_ok(fixture, "annotate", "export", NULL);
+	assert_null(strstr(export, "\n1,"));
+	free(export);
+	olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL);
+	expect_failure(&result, 1, "olhar: observation 1 is already deleted\n");
+	olhar(&result, fixture, NULL, "annotate", "edit", "1", "emotion=fear", NULL);
+	expect_failure(&result, 1, "olhar: observation 1 is deleted; restore it "
+				   "first with 'olhar annotate restore 1'\n");
+	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	assert_non_null(strstr(show, "\ndeleted: yes\n"));
+	free(show);
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "restore", "1",
+			       NULL), 0);
+	assert_string_equal(result.err, "olhar: observation 1 restored\n");
+	run_result_free(&result);
+	olhar(&result, fixture, NULL, "annotate", "restore", "1", NULL);
+	expect_failure(&result, 1, "olhar: observation 1 is not deleted; nothing to "
+				   "restore\n");
+	list = olhar_ok(fixture, "annotate", "list", NULL);
+	assert_non_null(strstr(list, "\n1   The Incredibles"));
+	free(list);
+	expect_sql(fixture, "SELECT change, deleted FROM observation_history ORDER "
+			    "BY id",
+		   "delete|0\nrestore|1\n");
+	char *history = olhar_ok(fixture, "annotate", "history", "1", NULL);
+	assert_non_null(strstr(history, " delete\n"));
+	assert_non_null(strstr(history, " restore\nnow: live\n"));
+	free(history);
+	free(olhar_ok(fixture, "db", "check", NULL));
+}
+
+/* ---- import and export ---- */
+
+static void test_import_reports_every_bad_row(void **state)
+{
+	struct fixture *fixture = *state;
+	char *file = path_join(fixture->dir, "in.csv");
+	file_write(file, "film,start,end,emotion,notes\r\n"
+			 "Ice Age,00:01:35,00:01:40,Surpresa,\"a, b\"\r\n"
+			 "Ice Age,00:04:,00:04:10,Aborrecimento,\"two\r\nlines\"\r\n"
+			 "Ice Age,00:05:00,00:05:10,shamme,\r\n");
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "import", file, NULL);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected,
+		      "%s:3: start: timecode '00:04:' is incomplete: the seconds are "
+		      "missing (allowed: HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or "
+		      "HH:MM:SS:FF)\n"
+		      "%s:5: emotion: unknown emotion 'shamme'; did you mean "
+		      "'shame'? (see 'olhar emotion list')\n"
+		      "olhar: %s: 2 of 3 rows are invalid; nothing was imported "
+		      "(fix them, or import the others with --skip-invalid)\n",
+		      file, file, file);
+	expect_failure(&result, 1, expected.data);
+	expect_sql(fixture, "SELECT count(*) FROM observation", "0\n");
+	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "import", file,
+			       "--skip-invalid", NULL), 0);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "imported 1 observation from %s; skipped 2 "
+		      "invalid rows\n", file);
+	assert_string_equal(result.out, expected.data);
+	assert_non_null(strstr(result.err, ":5: emotion: unknown emotion"));
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT notes FROM observation", "a, b\n");
+	strbuf_free(&expected);
+	olhar(&result, fixture, NULL, "annotate", "import", "missing.csv", NULL);
+	expect_failure(&result, 3, "olhar: missing.csv: cannot open: No such file "
+				   "or directory\n");
+	olhar(&result, fixture, NULL, "annotate", "import", file, "--format", "jsno",
+	      NULL);
+	expect_failure(&result, 2, "olhar: --format: unknown format 'jsno'; did you "
+				   "mean 'json'? (allowed: csv, json)\n");
+	free(file);
+}
+
+static void test_import_from_stdin_and_json(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result result;
+	assert_int_equal(olhar(&result, fixture,
+			       "film,start,end,emotion\nIce Age,1:00,1:05,Raiva\n",
+			       "annotate", "import", "-", NULL), 0);
+	assert_string_equal(result.out, "imported 1 observation from -\n");
+	run_result_free(&result);
+	assert_int_equal(olhar(&result, fixture,
+			       "[{\"film\": \"Ice Age\", \"start\": \"2:00\", "
+			       "\"end\": \"2:05\", \"emotion\": \"Medo\"}]",
+			       "annotate", "import", "-", "--format", "json", NULL),
+			 0);
+	run_result_free(&result);
+	olhar(&result, fixture, "[\n{\"film\": \"Ice Age\", \"emotoin\": \"x\"}\n]",
+	      "annotate", "import", "-", "--format", "json", NULL);
+	expect_failure(&result, 1,
+		       "stdin:2: unknown column 'emotoin'; did you mean 'emotion'?\n"
+		       "olhar: stdin: 1 of 1 rows are invalid; nothing was "
+		       "imported (fix them, or import the others with "
+		       "--skip-invalid)\n");
+	expect_sql(fixture, "SELECT group_concat(name) FROM (SELECT e.name FROM "
+			    "observation o JOIN emotion e ON e.id = o.emotion_id "
+			    "ORDER BY o.id)",
+		   "anger,fear\n");
+}
+
+/* Removes the id column ("N," at the start of each row) of a CSV export
+ * without line breaks in its fields. */
+static char *without_ids(const char *csv)
+{
+	struct strbuf out = {0};
+	for (const char *line = csv; *line;) {
+		const char *end = strchr(line, '\n');
+		const char *comma = strchr(line, ',');
+		strbuf_append_bytes(&out, comma + 1, (size_t)(end - comma));
+		line = end + 1;
+	}
+	return strbuf_take(&out);
+}
+
+static void test_export_import_export_round_trip(void **state)
+{
+	struct fixture *fixture = *state;
+	char *example = source_path("examples/observations.csv");
+	free(olhar_ok(fixture, "film", "add", "Ice Age: The Meltdown", NULL));
+	char *out = olhar_ok(fixture, "annotate", "import", example, NULL);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "imported 8 observations from %s\n", example);
+	assert_string_equal(out, expected.data);
+	strbuf_free(&expected);
+	free(out);
+	free(example);
+	free(olhar_ok(fixture, "annotate", "edit", "3", "notes=edited, \"quoted\"",
+		      NULL));
+	static const char *const formats[] = { "csv", "json" };
+	for (int f = 0; f < 2; f++) {
+		char *file = path_join(fixture->dir, f ? "all.json" : "all.csv");
+		out = olhar_ok(fixture, "annotate", "export", "-o", file, NULL);
+		assert_string_equal(out, "");
+		free(out);
+		char *first = file_read(file);
+		char *stdout_copy = olhar_ok(fixture, "annotate", "export",
+					     "--format", formats[f], NULL);
+		assert_string_equal(stdout_copy, first);
+		free(stdout_copy);
+		struct fixture copy = { fixture->dir, NULL };
+		copy.db = path_join(fixture->dir, f ? "copy-json.db" : "copy-csv.db");
+		free(olhar_ok(&copy, "db", "init", NULL));
+		free(olhar_ok(&copy, "film", "add", "The Incredibles", NULL));
+		free(olhar_ok(&copy, "film", "add", "Ice Age", "--fps", "25", NULL));
+		free(olhar_ok(&copy, "film", "add", "Ice Age: The Meltdown", NULL));
+		free(olhar_ok(&copy, "annotate", "import", file, NULL));
+		char *second = olhar_ok(&copy, "annotate", "export", "--format",
+					formats[f], NULL);
+		assert_string_equal(second, first);
+		free(second);
+		/* The uuids are kept: importing again is refused. */
+		struct run_result result;
+		olhar(&result, &copy, NULL, "annotate", "import", file, NULL);
+		assert_int_equal(result.status, 1);
+		assert_non_null(strstr(result.err, ": uuid: an observation with uuid "));
+		run_result_free(&result);
+		free(copy.db);
+		free(first);
+		free(file);
+	}
+	/* A deleted observation is left out; the others renumber. */
+	free(olhar_ok(fixture, "annotate", "rm", "2", NULL));
+	char *before = olhar_ok(fixture, "annotate", "export", NULL);
+	struct fixture copy = { fixture->dir, path_join(fixture->dir, "copy.db") };
+	free(olhar_ok(&copy, "db", "init", NULL));
+	free(olhar_ok(&copy, "film", "add", "The Incredibles", NULL));
+	free(olhar_ok(&copy, "film", "add", "Ice Age", "--fps", "25", NULL));
+	free(olhar_ok(&copy, "film", "add", "Ice Age: The Meltdown", NULL));
+	struct run_result result;
+	assert_int_equal(olhar(&result, &copy, before, "annotate", "import", "-",
+			       NULL), 0);
+	assert_string_equal(result.out, "imported 7 observations from -\n");
+	run_result_free(&result);
+	char *after = olhar_ok(&copy, "annotate", "export", NULL);
+	assert_null(strstr(before, "\n2,"));
+	assert_non_null(strstr(before, "\n8,"));
+	assert_non_null(strstr(after, "\n2,"));
+	assert_null(strstr(after, "\n8,"));
+	char *a = without_ids(before), *b = without_ids(after);
+	assert_string_equal(b, a);
+	free(a);
+	free(b);
+	free(before);
+	free(after);
+	free(copy.db);
+}
+
+static void test_export_errors(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "export", "-o",
+	      "/nonexistent/dir/out.csv", NULL);
+	expect_failure(&result, 3, "olhar: /nonexistent/dir/out.csv: cannot write: "
+				   "No such file or directory\n");
+	olhar(&result, fixture, NULL, "annotate", "export", "extra", NULL);
+	expect_failure(&result, 2, "olhar: unexpected argument 'extra' (usage: "
+				   "olhar annotate export [--format csv|json] "
+				   "[-o FILE])\n");
+	char *out = olhar_ok(fixture, "annotate", "export", "--format", "json", NULL);
+	assert_string_equal(out, "[]\n");
+	free(out);
+	out = olhar_ok(fixture, "annotate", "export", NULL);
+	assert_int_equal(strncmp(out, "id,uuid,film,character,start,end,", 33), 0);
+	assert_int_equal(strchr(out, '\n') - out + 1, (long)strlen(out));
+	free(out);
+}
+
+static void test_a_missing_database(void **state)
+{
+	struct fixture *fixture = *state;
+	struct fixture missing = { fixture->dir, path_join(fixture->dir, "none.db") };
+	struct run_result result;
+	olhar(&result, &missing, NULL, "annotate", "list", NULL);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s: no such database; create it with "
+		      "'olhar --db %s db init'\n", missing.db, missing.db);
+	expect_failure(&result, 3, expected.data);
+	strbuf_free(&expected);
+	olhar(&result, &missing, NULL, "film", "add", "Up", NULL);
+	assert_int_equal(result.status, 3);
+	run_result_free(&result);
+	assert_false(file_exists(missing.db));
+	free(missing.db);
+}
+
+int main(void)
+{
+#define TEST(name) cmocka_unit_test_setup_teardown(name, setup, teardown)
+	const struct CMUnitTest tests[] = {
+		TEST(test_every_command_has_help),
+		TEST(test_films),
+		TEST(test_emotions),
+		TEST(test_add_prints_the_id_and_stores_the_values),
+		TEST(test_portuguese_names_and_accents),
+		TEST(test_add_refuses_bad_input),
+		TEST(test_create_film),
+		TEST(test_sql_looking_text_is_stored_verbatim),
+		TEST(test_show),
+		TEST(test_list_filters_and_formats),
+		TEST(test_edit_keeps_history),
+		TEST(test_rm_and_restore),
+		TEST(test_import_reports_every_bad_row),
+		TEST(test_import_from_stdin_and_json),
+		TEST(test_export_import_export_round_trip),
+		TEST(test_export_errors),
+		TEST(test_a_missing_database),
+	};
+#undef TEST
+	return cmocka_run_group_tests_name("annotate_cli", tests, NULL, NULL);
+}
