@@ -1,0 +1,498 @@
+/*
+ * FAP files as olhar writes them: the strict reader of tests/test_fap_reader.h
+ * refuses each broken rule of DESIGN.md §8, and accepts every file `olhar
+ * generate` writes (the thesis' storyboard, the Appendix C scenes, every
+ * behaviour, other frame rates, another face profile); the eye FAPs equal
+ * the trace's degrees converted to FAP units; the trace's FAP columns equal
+ * the file's; the signs follow §8's table.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "generate/generate.h"
+#include "tests/harness.h"
+#include "tests/test_fap_reader.h"
+
+#define PI 3.14159265358979323846
+
+/* A scratch folder per test. */
+static int setup_scratch(void **state)
+{
+	*state = scratch_dir();
+	return 0;
+}
+
+static int remove_scratch(void **state)
+{
+	scratch_remove(*state);
+	free(*state);
+	return 0;
+}
+
+/* ---- the reader itself ---- */
+
+/* A valid two-frame file masking FAPs 3 and 48. */
+static const char valid_file[] =
+	"2.1 test 25 2\n"
+	"0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 "
+	"0 0 0 0 0 0 0 0 0 0 0 0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+	"0 10 -200\n"
+	"0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 "
+	"0 0 0 0 0 0 0 0 0 0 0 0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+	"1 0 36000\n";
+
+/* Replaces the first `from` in valid_file with `to`; the caller frees. */
+static char *mutate(const char *from, const char *to)
+{
+	const char *at = strstr(valid_file, from);
+	assert_non_null(at);
+	struct strbuf buf = { 0 };
+	strbuf_append_bytes(&buf, valid_file, (size_t)(at - valid_file));
+	strbuf_append(&buf, to);
+	strbuf_append(&buf, at + strlen(from));
+	return strbuf_take(&buf);
+}
+
+/* Asserts that text is refused with a problem containing `expected`. */
+static void assert_refused(const char *text, const char *expected)
+{
+	struct fap_file file;
+	char problem[256];
+	if (fap_read(text, strlen(text), &file, problem, sizeof problem))
+		fail_msg("accepted a file that should fail with '%s'", expected);
+	if (strstr(problem, expected) == NULL)
+		fail_msg("problem '%s' does not say '%s'", problem, expected);
+}
+
+static void test_reader_accepts_a_valid_file(void **state)
+{
+	(void)state;
+	struct fap_file file;
+	char problem[256];
+	assert_true(fap_read(valid_file, strlen(valid_file), &file, problem,
+			     sizeof problem));
+	assert_string_equal(file.name, "test");
+	assert_int_equal(file.fps, 25);
+	assert_int_equal(file.frame_count, 2);
+	assert_int_equal(file.masked, 2);
+	assert_int_equal(file.numbers[0], 3);
+	assert_int_equal(file.numbers[1], 48);
+	assert_int_equal(fap_file_value(&file, 0, 48), -200);
+	assert_int_equal(fap_file_value(&file, 1, 48), 36000);
+	fap_file_free(&file);
+}
+
+static void test_reader_refuses_each_broken_rule(void **state)
+{
+	(void)state;
+	const struct {
+		const char *from, *to, *problem;
+	} cases[] = {
+		{ "2.1 test", "2.0 test", "version" },
+		{ "2.1 test", "2.1  test", "single spaces" },
+		{ "2.1 test 25 2", "2.1 test 25.0 2", "whole numbers" },
+		{ "2.1 test 25 2", "2.1 test 25 3", "fewer frames" },
+		{ "2.1 test 25 2", "2.1 test 25 1", "more frames" },
+		{ "2.1 test 25 2", "2.1 te\tst 25 2", "whitespace" },
+		{ "2.1 test 25 2\n0 0", "2.1 test 25 2\n1 0", "FAP 1 or 2" },
+		{ "2.1 test 25 2\n0 0 1", "2.1 test 25 2\n0 1 1", "FAP 1 or 2" },
+		{ "0 0 0 0 0 0\n0 10", "0 0 0 0 0\n0 10", "68 flags" },
+		{ "0 0 0 0 0 0\n1 0", "0 0 0 0 0 1\n1 0", "differs" },
+		{ "0 10 -200", "0 10 -200.5", "not an integer" },
+		{ "0 10 -200", "0 10  -200", "single spaces" },
+		{ "0 10 -200", "0 010 -200", "not an integer" },
+		{ "0 10 -200", "0 -0 -200", "not an integer" },
+		{ "0 10 -200", "0 10", "does not match the mask" },
+		{ "0 10 -200", "1 10 -200", "frame number" },
+		{ "1 0 36000", "2 0 36000", "frame number" },
+		{ "0 10 -200\n", "0 10 -200\r\n", "CR" },
+		{ "0 10 -200\n", "0 10 -200\n\n", "blank line" },
+		{ "0 10 -200\n", "0 10 -200\n-- comment\n", "mask" },
+		{ "1 0 36000\n", "1 0 36000", "final newline" },
+		{ "1 0 36000\n", "1 0 36000\n\n", "final newline" },
+		{ "1 0 36000\n", "1 0 36000 \n", "single spaces" },
+	};
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		char *text = mutate(cases[i].from, cases[i].to);
+		assert_refused(text, cases[i].problem);
+		free(text);
+	}
+}
+
+/* ---- files olhar writes ---- */
+
+/* Reads path and checks it under every rule; returns the file. */
+static struct fap_file read_checked(const char *path, long frames, long fps)
+{
+	char *text = file_read(path);
+	assert_non_null(text);
+	struct fap_file file;
+	char problem[256];
+	if (!fap_read(text, strlen(text), &file, problem, sizeof problem))
+		fail_msg("%s: %s", path, problem);
+	free(text);
+	assert_int_equal(file.frame_count, frames);
+	assert_int_equal(file.fps, fps);
+	/* The mask is exactly the FAPs the generator writes. */
+	assert_int_equal(file.masked, GENERATOR_FAP_COUNT);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		assert_int_equal(file.numbers[i], generator_fap_numbers[i]);
+	return file;
+}
+
+/* Splits a CSV line without quotes (modified in place) at commas. */
+static int split_csv(char *line, char **fields, int most)
+{
+	int count = 0;
+	fields[count++] = line;
+	for (char *p = line; *p && count < most; p++)
+		if (*p == ',') {
+			*p = '\0';
+			fields[count++] = p + 1;
+		}
+	return count;
+}
+
+/* degrees -> FAP units, written out again: 1e-5 rad, rounded. */
+static long to_au(double degrees)
+{
+	return lround(degrees * PI / 180.0 * 1e5);
+}
+
+/* Checks the trace against the FAP file: one row per frame, its FAP
+ * columns equal to the file's, the eye FAPs equal to its degrees in AU,
+ * the head's degrees equal to its FAPs. */
+static void check_trace(const char *trace_path, const struct fap_file *file)
+{
+	char *text = file_read(trace_path);
+	assert_non_null(text);
+	char *line = text, *end = strchr(line, '\n');
+	*end = '\0';
+	struct strbuf header = { 0 };
+	strbuf_append(&header, "frame,time_s,action,behaviour,gaze_x_deg,"
+			       "gaze_y_deg,head_pitch,head_yaw,head_roll,blink");
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		strbuf_printf(&header, ",fap%d", generator_fap_numbers[i]);
+	assert_string_equal(line, header.data);
+	strbuf_free(&header);
+	long frame = 0;
+	for (line = end + 1; *line; line = end + 1, frame++) {
+		end = strchr(line, '\n');
+		assert_non_null(end);
+		*end = '\0';
+		char *fields[64];
+		assert_int_equal(split_csv(line, fields, 64), 10 + GENERATOR_FAP_COUNT);
+		assert_int_equal(strtol(fields[0], NULL, 10), frame);
+		char time[32];
+		snprintf(time, sizeof time, "%.6f", (double)frame / file->fps);
+		assert_string_equal(fields[1], time);
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			assert_int_equal(strtol(fields[10 + i], NULL, 10),
+					 fap_file_value(file, frame,
+							generator_fap_numbers[i]));
+		double x = strtod(fields[4], NULL), y = strtod(fields[5], NULL);
+		/* Yaw > 0 is the character's left (x < 0); pitch > 0 is down. */
+		assert_int_equal(fap_file_value(file, frame, 23), to_au(-x));
+		assert_int_equal(fap_file_value(file, frame, 24), to_au(-x));
+		assert_int_equal(fap_file_value(file, frame, 25), to_au(-y));
+		assert_int_equal(fap_file_value(file, frame, 26), to_au(-y));
+		for (int axis = 0; axis < 3; axis++) {
+			double degrees = strtod(fields[6 + axis], NULL);
+			long value = fap_file_value(file, frame, 48 + axis);
+			assert_true(fabs(degrees * PI / 180.0 * 1e5 - value) <= 0.51);
+		}
+		double blink = strtod(fields[9], NULL);
+		assert_true(blink >= 0.0 && blink <= 1.0);
+	}
+	assert_int_equal(frame, file->frame_count);
+	free(text);
+}
+
+/* Runs olhar generate with the arguments (NULL-terminated) and expects
+ * success. */
+static void generate_ok(const char *const *arguments)
+{
+	struct run_result result;
+	if (run_olhar_argv(&result, NULL, arguments) != 0)
+		fail_msg("olhar generate failed (%d): %s", result.status, result.err);
+	run_result_free(&result);
+}
+
+/* Generates STORYBOARD with --gdl-dir examples/gdl into dir, checks the
+ * FAP file and the trace, and returns the FAP file. db may be NULL. */
+static struct fap_file generate_checked(const char *dir, const char *storyboard,
+					const char *db, const char *fps,
+					long frames, const char *face)
+{
+	char *out = path_join(dir, "out.fap");
+	char *trace = path_join(dir, "trace.csv");
+	char *gdl_dir = source_path("examples/gdl");
+	char *none = path_join(dir, "none.db");
+	const char *arguments[24];
+	int n = 0;
+	arguments[n++] = "--db";
+	arguments[n++] = db ? db : none;
+	arguments[n++] = "generate";
+	arguments[n++] = storyboard;
+	arguments[n++] = "--gdl-dir";
+	arguments[n++] = gdl_dir;
+	arguments[n++] = "-o";
+	arguments[n++] = out;
+	arguments[n++] = "--trace";
+	arguments[n++] = trace;
+	arguments[n++] = "--fps";
+	arguments[n++] = fps;
+	if (face) {
+		arguments[n++] = "--face";
+		arguments[n++] = face;
+	}
+	arguments[n] = NULL;
+	generate_ok(arguments);
+	struct fap_file file = read_checked(out, frames, strtol(fps, NULL, 10));
+	check_trace(trace, &file);
+	free(out);
+	free(trace);
+	free(gdl_dir);
+	free(none);
+	return file;
+}
+
+/* A fresh database in dir (for aliases such as sad -> sadness). */
+static char *new_database(const char *dir)
+{
+	char *db = path_join(dir, "olhar.db");
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "db", "init", NULL), 0);
+	run_result_free(&result);
+	return db;
+}
+
+static void test_thesis_storyboard(void **state)
+{
+	const char *dir = *state;
+	char *db = new_database(dir);
+	char *storyboard = source_path("examples/storyboards/thesis.gdl");
+	struct fap_file file = generate_checked(dir, storyboard, db, "25",
+						3000 + 1000 + 1000 + 200 + 50, NULL);
+	assert_string_equal(file.name, "thesis");
+	/* "sad" played sadness' raised inner brows (1.0 of 370 ENS). */
+	assert_int_equal(fap_file_value(&file, 3500, 31), 370);
+	assert_int_equal(fap_file_value(&file, 100, 31), 0);
+	fap_file_free(&file);
+	free(storyboard);
+	free(db);
+}
+
+static void test_appendix_c_storyboards(void **state)
+{
+	const char *dir = *state;
+	const struct {
+		const char *name;
+		long frames;
+		int fap, value; /* a FAP the expression sets, mid-scene */
+	} scenes[4] = {
+		{ "anger", 425, 31, -137 },          /* inner brows down 0.7 */
+		{ "fears-confirmed", 425, 32, 370 }, /* inner right up 1.0 */
+		{ "shame", 450, 31, 333 },           /* inner brows up 0.9 */
+		{ "arrogance", 425, 31, -98 },       /* inner brows down 0.5 */
+	};
+	for (int i = 0; i < 4; i++) {
+		struct strbuf path = { 0 };
+		strbuf_printf(&path, "examples/storyboards/%s.gdl", scenes[i].name);
+		char *storyboard = source_path(path.data);
+		struct fap_file file = generate_checked(dir, storyboard, NULL, "25",
+							scenes[i].frames, NULL);
+		assert_string_equal(file.name, scenes[i].name);
+		assert_int_equal(fap_file_value(&file, 200, scenes[i].fap),
+				 scenes[i].value);
+		/* Neutral before the scene. */
+		assert_int_equal(fap_file_value(&file, 10, scenes[i].fap), 0);
+		fap_file_free(&file);
+		free(storyboard);
+		strbuf_free(&path);
+	}
+}
+
+/* A storyboard that plays every behaviour and a state. */
+static const char every_behaviour[] =
+	"Storyboard = {\n"
+	"  { \"default\", \"talking\", 200 },\n"
+	"  { \"default\", \"listening\", 100 },\n"
+	"  { \"static\", 30 },\n"
+	"  { \"perlin\", 60 },\n"
+	"  { \"perlin\", 3.0, 30 },\n"
+	"  { \"lookTo\", \"rup\", 12.0, 30 },\n"
+	"  { \"visualConstruct\", 20 },\n"
+	"  { \"visualRecall\", 10.0, 20 },\n"
+	"  { \"audioConstruct\", 20 },\n"
+	"  { \"audioRecall\", 20 },\n"
+	"  { \"kinesthetic\", 20 },\n"
+	"  { \"internalDialogue\", 20 },\n"
+	"  { \"concentration\", 0.5, 40 },\n"
+	"  { \"concentration\", 0.5, 1.0, 50 },\n"
+	"  { \"discomfort\", 0.9, 0.5, 100 },\n"
+	"  { \"distress\", 320 },\n"
+	"  { \"irony\", 0.7, 60 },\n"
+	"  { \"slideDown\", 300 },\n"
+	"  { \"turnEyes\", 40 },\n"
+	"  { \"observed\", directions = { 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 0.2, 0.1 },"
+	" magnitude = 0.8, interval = 1.2, mutual = 0.5, 100 },\n"
+	"  { state = \"anger\", 50 },\n"
+	"}\n";
+
+static void test_every_behaviour_at_several_rates(void **state)
+{
+	const char *dir = *state;
+	char *storyboard = path_join(dir, "every.gdl");
+	file_write(storyboard, every_behaviour);
+	const long frames = 200 + 100 + 30 + 60 + 30 + 30 + 20 * 6 + 40 + 50 + 100 +
+			    320 + 60 + 300 + 40 + 100 + 50;
+	const struct {
+		const char *fps;
+		long frames;
+	} rates[4] = { { "25", frames },
+		       { "30", (frames * 30 + 12) / 25 },
+		       { "50", frames * 2 },
+		       { "1", (frames + 12) / 25 } };
+	for (int i = 0; i < 4; i++) {
+		struct fap_file file = generate_checked(dir, storyboard, NULL,
+							rates[i].fps, rates[i].frames,
+							NULL);
+		assert_string_equal(file.name, "every");
+		fap_file_free(&file);
+	}
+	free(storyboard);
+}
+
+static void test_face_profile_file(void **state)
+{
+	const char *dir = *state;
+	char *face = path_join(dir, "face.gdl");
+	file_write(face, "Face = { brow_up_inner = 100, head_pitch = 1000 }\n");
+	char *storyboard = source_path("examples/storyboards/shame.gdl");
+	struct fap_file file = generate_checked(dir, storyboard, NULL, "25", 450,
+						face);
+	/* shame's inner brows up 0.9, of 100 now; head pitch -0.05 of 1000,
+	 * plus what distress' head coupling adds, within +-1000. */
+	assert_int_equal(fap_file_value(&file, 200, 31), 90);
+	for (long f = 0; f < file.frame_count; f++)
+		assert_true(labs(fap_file_value(&file, f, 48)) <= 1000);
+	fap_file_free(&file);
+	free(storyboard);
+	free(face);
+}
+
+static void test_signs_follow_the_table(void **state)
+{
+	const char *dir = *state;
+	char *gdl_dir = path_join(dir, "gdl");
+	shell(NULL, "mkdir -p '%s'", gdl_dir);
+	char *expression = path_join(gdl_dir, "joy.gdl");
+	file_write(expression,
+		   "Animation = {\n"
+		   "  eyebrows = { inner = { { \"l\", \"up\", 1.0 } },\n"
+		   "               outer = { { \"lr\", \"down\", 1.0 } } },\n"
+		   "  eyelids = { upper = { \"lr\", \"lowered\", 1.0 },\n"
+		   "              lower = { \"lr\", \"raised\", 1.0 } },\n"
+		   "  eyeballs = { pupil = \"dilated\", behavior = { \"static\" } },\n"
+		   "  head = { pitch = 0.5, yaw = 0.5, roll = 0.5 },\n"
+		   "  mouth = \"smile\",\n"
+		   "}\n");
+	char *storyboard = path_join(dir, "signs.gdl");
+	file_write(storyboard, "Storyboard = {\n"
+			       "  { \"lookTo\", \"right\", 10.0, 25 },\n"
+			       "  { \"lookTo\", \"left\", 10.0, 25 },\n"
+			       "  { \"lookTo\", \"up\", 10.0, 25 },\n"
+			       "  { \"lookTo\", \"down\", 10.0, 25 },\n"
+			       "  { \"joy\", 50 },\n"
+			       "}\n");
+	char *out = path_join(dir, "signs.fap");
+	char *none = path_join(dir, "none.db");
+	const char *arguments[] = { "--db", none, "generate", storyboard,
+				    "--gdl-dir", gdl_dir, "-o", out, NULL };
+	generate_ok(arguments);
+	struct fap_file file = read_checked(out, 150, 25);
+	/* Eyes: yaw > 0 is the character's left, pitch > 0 is down. */
+	assert_true(fap_file_value(&file, 20, 23) < 0); /* right */
+	assert_true(fap_file_value(&file, 45, 23) > 0); /* left */
+	assert_true(fap_file_value(&file, 70, 25) < 0); /* up */
+	assert_true(fap_file_value(&file, 95, 25) > 0); /* down */
+	assert_int_equal(fap_file_value(&file, 20, 23), -17453);
+	long f = 140;
+	/* Head: pitch > 0 down, yaw > 0 left, roll > 0 right. */
+	assert_int_equal(fap_file_value(&file, f, 48), 18000);
+	assert_int_equal(fap_file_value(&file, f, 49), 30000);
+	assert_int_equal(fap_file_value(&file, f, 50), 30000);
+	/* Odd FAPs are the left: the left inner brow only. */
+	assert_int_equal(fap_file_value(&file, f, 31), 370);
+	assert_int_equal(fap_file_value(&file, f, 32), 0);
+	assert_int_equal(fap_file_value(&file, f, 35), -100);
+	assert_int_equal(fap_file_value(&file, f, 36), -100);
+	assert_int_equal(fap_file_value(&file, f, 19), 940);
+	assert_int_equal(fap_file_value(&file, f, 20), 940);
+	assert_int_equal(fap_file_value(&file, f, 21), 650);
+	assert_int_equal(fap_file_value(&file, f, 29), 256);
+	assert_int_equal(fap_file_value(&file, f, 12), 200);
+	assert_int_equal(fap_file_value(&file, f, 13), 200);
+	assert_int_equal(fap_file_value(&file, f, 6), 150);
+	assert_int_equal(fap_file_value(&file, f, 7), 150);
+	fap_file_free(&file);
+	free(out);
+	free(none);
+	free(storyboard);
+	free(expression);
+	free(gdl_dir);
+}
+
+static void test_standard_output(void **state)
+{
+	const char *dir = *state;
+	char *storyboard = path_join(dir, "short.gdl");
+	file_write(storyboard, "Storyboard = { { \"default\", \"talking\", 60 } }\n");
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "generate", storyboard, NULL), 0);
+	struct fap_file file;
+	char problem[256];
+	if (!fap_read(result.out, strlen(result.out), &file, problem, sizeof problem))
+		fail_msg("stdout: %s", problem);
+	assert_int_equal(file.frame_count, 60);
+	assert_string_equal(file.name, "short");
+	assert_string_equal(result.err, "");
+	fap_file_free(&file);
+	run_result_free(&result);
+	/* A storyboard on standard input is called "storyboard". */
+	assert_int_equal(run_olhar(&result, "Storyboard = { { \"static\", 3 } }\n",
+				   "generate", "-", NULL),
+			 0);
+	assert_true(strncmp(result.out, "2.1 storyboard 25 3\n", 20) == 0);
+	run_result_free(&result);
+	free(storyboard);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_reader_accepts_a_valid_file),
+		cmocka_unit_test(test_reader_refuses_each_broken_rule),
+		cmocka_unit_test_setup_teardown(test_thesis_storyboard, setup_scratch,
+						remove_scratch),
+		cmocka_unit_test_setup_teardown(test_appendix_c_storyboards,
+						setup_scratch, remove_scratch),
+		cmocka_unit_test_setup_teardown(test_every_behaviour_at_several_rates,
+						setup_scratch, remove_scratch),
+		cmocka_unit_test_setup_teardown(test_face_profile_file, setup_scratch,
+						remove_scratch),
+		cmocka_unit_test_setup_teardown(test_signs_follow_the_table,
+						setup_scratch, remove_scratch),
+		cmocka_unit_test_setup_teardown(test_standard_output, setup_scratch,
+						remove_scratch),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
