@@ -66,6 +66,7 @@ static int check_one(const char *path)
 	return status;
 }
 
+/* olhar gdl check FILE...: checks every file, reporting each problem. */
 static int gdl_check_exec(struct cli_context *context, struct olhar_error *err)
 {
 	if (no_options(context, err) < 0)
@@ -139,6 +140,7 @@ static int format_one(const char *path, bool in_place,
 	return status;
 }
 
+/* olhar gdl fmt FILE [--in-place]: prints or rewrites canonical text. */
 static int gdl_fmt_exec(struct cli_context *context, struct olhar_error *err)
 {
 	static const struct option options[] = {
@@ -236,6 +238,8 @@ static int store_authored(const char *database_path, const char *name,
 	return status;
 }
 
+/* olhar gdl import FILE [--as NAME]: validates, then stores the
+ * canonical text as the state's authored expression. */
 static int gdl_import_exec(struct cli_context *context, struct olhar_error *err)
 {
 	static const struct option options[] = {
@@ -335,6 +339,7 @@ static int find_expression(struct db *db, const char *state, int source,
 	return status;
 }
 
+/* olhar gdl show NAME: prints the state's stored expression. */
 static int gdl_show_exec(struct cli_context *context, struct olhar_error *err)
 {
 	static const struct option options[] = {
@@ -485,6 +490,8 @@ static int export_one(const char *dir, const struct export_item *item,
 	return status;
 }
 
+/* olhar gdl export --out-dir DIR: writes DIR/NAME.gdl for every state
+ * with an expression. */
 static int gdl_export_exec(struct cli_context *context, struct olhar_error *err)
 {
 	static const struct option options[] = {

@@ -165,6 +165,7 @@ static void refuse(struct gdl_value *out, const char *reason)
 	out->string_length = strlen(reason);
 }
 
+/* Copies any value (declared here: tables recurse through it). */
 static void copy_value(lua_State *L, int index, struct gdl_value *out,
 		       int depth, struct sandbox *box);
 
