@@ -21,10 +21,14 @@ struct coverage_format {
 	void (*write)(const struct coverage_report *report, struct strbuf *buf);
 };
 
+/* In cli/coverage_html.c: the emotion × key heat map page. */
+void coverage_write_html(const struct coverage_report *report, struct strbuf *buf);
+
 static const struct coverage_format coverage_formats[] = {
 	{ "table", coverage_write_table },
 	{ "csv", coverage_write_csv },
 	{ "json", coverage_write_json },
+	{ "html", coverage_write_html },
 };
 #define COVERAGE_FORMAT_COUNT (sizeof coverage_formats / sizeof coverage_formats[0])
 
@@ -188,7 +192,7 @@ static int coverage_exec(struct cli_context *context, struct olhar_error *err)
 }
 
 const struct cmd_entry cmd_coverage_entry = {
-	NULL, "coverage", "coverage [--format table|csv|json] [--min-obs N] [--require E,...]",
+	NULL, "coverage", "coverage [--format table|csv|json|html] [--min-obs N] [--require E,...]",
 	"show what the behavioural database covers, per affective state",
 	"For every affective state: its live (and deleted) observations, scenes,\n"
 	"films, film styles and annotators; the behaviour the compiler's rules\n"
@@ -197,7 +201,8 @@ const struct cmd_entry cmd_coverage_entry = {
 	"whether an authored or a compiled expression exists; and the states with\n"
 	"no data. docs/compile.md describes every field.\n"
 	"\n"
-	"  --format F        table (default), csv or json\n"
+	"  --format F        table (default), csv, json, or html (a page with\n"
+	"                    the emotion x key table as a heat map of support)\n"
 	"  --min-obs N       the live observations a state needs (1 or more;\n"
 	"                    default 1): the 'enough' column\n"
 	"  --require E,...   check that each state named (names or aliases) has\n"

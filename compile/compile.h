@@ -281,6 +281,9 @@ struct coverage_state {
 	size_t disputed_count, uninformative_count;
 	int disputed[DB_KEY_COUNT + 1], uninformative[DB_KEY_COUNT + 1];
 	bool authored, compiled;     /* expressions present in the database */
+	/* Each key's winner (DB_KEY_COUNT: the role), when observations > 0:
+	 * what coverage --format html draws. */
+	struct compile_key_summary keys[DB_KEY_COUNT + 1];
 };
 
 /* Every state of the vocabulary, by name; free with coverage_report_free. */

@@ -69,9 +69,12 @@ static void fill_from_tally(struct coverage_state *state,
 	struct strbuf tuple = {0};
 	compile_append_behaviour(&tuple, &derivation.seed_behaviour);
 	state->behaviour = strbuf_take(&tuple);
-	for (int key = 0; key < DB_KEY_COUNT; key++)
+	for (int key = 0; key < DB_KEY_COUNT; key++) {
 		classify_key(state, key, &derivation.keys[key]);
+		state->keys[key] = derivation.keys[key];
+	}
 	classify_key(state, KEY_ROLE, &derivation.role);
+	state->keys[KEY_ROLE] = derivation.role;
 }
 
 void coverage_build(const struct compile_tally *tally,

@@ -355,10 +355,10 @@ static void test_cli_require(void **state)
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--min-obs", "-2",
 				   NULL), 2);
 	run_result_free(&result);
-	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format", "html",
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format", "xml",
 				   NULL), 2);
-	assert_string_equal(result.err, "olhar: --format: unknown format 'html'; allowed: "
-					"table, csv, json\n");
+	assert_string_equal(result.err, "olhar: --format: unknown format 'xml'; allowed: "
+					"table, csv, json, html\n");
 	run_result_free(&result);
 	scratch_remove(dir);
 	free(dir);
@@ -384,7 +384,7 @@ static void test_cli_empty(void **state)
 					"of --min-obs 1: joy: no observations\n");
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "coverage", "--help", NULL), 0);
-	assert_non_null(strstr(result.out, "usage: olhar coverage [--format table|csv|json] "
+	assert_non_null(strstr(result.out, "usage: olhar coverage [--format table|csv|json|html] "
 					   "[--min-obs N] [--require E,...]\n"));
 	run_result_free(&result);
 	scratch_remove(dir);

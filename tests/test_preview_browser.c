@@ -1,6 +1,7 @@
 /*
  * The preview in a real browser: olhar plays a storyboard into a preview
- * page (and a trace and plots of the same animation), then
+ * page (and a trace and plots of the same animation, and a coverage heat
+ * map), then
  * tests/browser/check_preview.js opens them in headless Chromium and
  * reports what is on screen at frames chosen from the trace: the gaze
  * right, left, up and down, a blink, a talking mouth. Each check it
@@ -216,8 +217,9 @@ static void run_checker(struct browser_fixture *fixture, const char *ignore,
 	if (ignore[0])
 		strbuf_printf(&command, " --ignore %s", ignore);
 	if (with_plots)
-		strbuf_printf(&command, " --svg '%s/trace.svg' --svg '%s/fap.svg'",
-			      fixture->dir, fixture->dir);
+		strbuf_printf(&command, " --svg '%s/trace.svg' --svg '%s/fap.svg' "
+			      "--html '%s/coverage.html'",
+			      fixture->dir, fixture->dir, fixture->dir);
 	strbuf_append(&command, " 2>&1");
 	run->status = shell(&run->output, "%s", command.data);
 	strbuf_free(&command);
@@ -242,8 +244,9 @@ static void require_browser(void)
 			 "check' installs it (mk/browser-deps.sh)");
 }
 
-/* Runs olhar with the arguments and fails the setup when it fails. */
-static void olhar_ok(const char *first, ...)
+/* Runs olhar with the arguments and fails the setup when it fails;
+ * returns what it printed on standard output (caller frees). */
+static char *olhar_ok(const char *first, ...)
 {
 	const char *argv[32];
 	size_t count = 0;
@@ -257,7 +260,28 @@ static void olhar_ok(const char *first, ...)
 	run_olhar_argv(&result, NULL, argv);
 	if (result.status != 0)
 		fail_msg("olhar %s failed (%d): %s", first, result.status, result.err);
+	char *out = result.out;
+	result.out = NULL;
 	run_result_free(&result);
+	return out;
+}
+
+/* Writes coverage --format html of a small database to path. */
+static void write_coverage_page(const char *dir, const char *path)
+{
+	char *db = path_join(dir, "coverage.db");
+	free(olhar_ok("--db", db, "db", "init", NULL));
+	free(olhar_ok("--db", db, "film", "add", "Up", NULL));
+	free(olhar_ok("--db", db, "annotate", "add", "--film", "Up", "--start",
+		      "00:01:00", "--end", "00:01:02", "--emotion", "anger",
+		      "brows.inner=down", "eyes.direction=down", NULL));
+	free(olhar_ok("--db", db, "annotate", "add", "--film", "Up", "--start",
+		      "00:02:00", "--end", "00:02:02", "--emotion", "anger",
+		      "brows.inner=down", NULL));
+	char *page = olhar_ok("--db", db, "coverage", "--format", "html", NULL);
+	file_write(path, page);
+	free(page);
+	free(db);
 }
 
 static int setup(void **state)
@@ -278,12 +302,15 @@ static int setup(void **state)
 	shell(NULL, "mkdir -p '%s'", gdl_dir);
 	file_write(storyboard, storyboard_text);
 	file_write(talk, talk_text);
-	olhar_ok("--db", db, "preview", storyboard, "--gdl-dir", gdl_dir, "--seed", "7",
-		 "-o", fixture->page, NULL);
-	olhar_ok("--db", db, "generate", storyboard, "--gdl-dir", gdl_dir, "--seed",
-		 "7", "-o", fap, "--trace", fixture->trace, NULL);
-	olhar_ok("plot", fixture->trace, "-o", trace_svg, NULL);
-	olhar_ok("plot", fap, "-o", fap_svg, NULL);
+	free(olhar_ok("--db", db, "preview", storyboard, "--gdl-dir", gdl_dir,
+		      "--seed", "7", "-o", fixture->page, NULL));
+	free(olhar_ok("--db", db, "generate", storyboard, "--gdl-dir", gdl_dir,
+		      "--seed", "7", "-o", fap, "--trace", fixture->trace, NULL));
+	free(olhar_ok("plot", fixture->trace, "-o", trace_svg, NULL));
+	free(olhar_ok("plot", fap, "-o", fap_svg, NULL));
+	char *coverage = path_join(fixture->dir, "coverage.html");
+	write_coverage_page(fixture->dir, coverage);
+	free(coverage);
 
 	struct strbuf actions = {0};
 	choose_frames(fixture->trace, &fixture->chosen, &actions);
@@ -433,6 +460,12 @@ static void test_the_plots_are_well_formed_and_render(void **state)
 	assert_check_passes(state, "svg-renders:fap.svg");
 }
 
+static void test_the_coverage_heat_map_is_well_formed_and_renders(void **state)
+{
+	assert_check_passes(state, "html-well-formed:coverage.html");
+	assert_check_passes(state, "html-renders:coverage.html");
+}
+
 static void test_the_page_logs_no_error(void **state)
 {
 	assert_check_passes(state, "no-console-error");
@@ -502,6 +535,7 @@ int main(void)
 		cmocka_unit_test(test_space_and_arrows_play_and_step),
 		cmocka_unit_test(test_playing_moves_the_frames_on),
 		cmocka_unit_test(test_the_plots_are_well_formed_and_render),
+		cmocka_unit_test(test_the_coverage_heat_map_is_well_formed_and_renders),
 		cmocka_unit_test(test_the_page_logs_no_error),
 		cmocka_unit_test(test_the_page_makes_no_network_request),
 		cmocka_unit_test(test_a_face_ignoring_the_eyes_fails_the_gaze_checks),

@@ -1021,8 +1021,9 @@ static void test_heatmap_colours_cells_by_share(void **state)
 	const char *details[] = { "3 observations", NULL };
 	const char *columns[] = { "brows.inner.l", "eyes.direction", "role" };
 	struct view_heat_cell cells[] = {
-		{ 1.0, "3 of 3: up" }, { 0.5, "1 of 2 & more" }, { -1, NULL },
-		{ 0.0, "0 of 1" }, { 0.8333, "5 of 6: <down>" }, { 0.25, "1 of 4" },
+		{ 1.0, "3 of 3: up", false }, { 0.5, "1 of 2 & more", false },
+		{ -1, NULL, false }, { 0.0, "0 of 1", false },
+		{ 0.8333, "5 of 6: <down>", false }, { 0.25, "1 of 4", true },
 	};
 	const char *notes[] = { "shame", "pride" };
 	struct view_heatmap heatmap = {
@@ -1044,6 +1045,7 @@ static void test_heatmap_colours_cells_by_share(void **state)
 					  "title=\"fear, brows.inner.l: 0 of 1\">0</td>"));
 	assert_non_null(strstr(html.data, "title=\"fear, eyes.direction: 5 of 6: "
 					  "&lt;down&gt;\">83</td>"));
+	assert_non_null(strstr(html.data, "<td class=\"light muted\" style=\"background:"));
 	assert_non_null(strstr(html.data, "<th class=\"row\" scope=\"row\" "
 					  "title=\"3 observations\">anger</th>"));
 	assert_non_null(strstr(html.data, "<h2>states with no observations (2)</h2>"));

@@ -71,6 +71,7 @@ static const char *const heatmap_style =
 	"  font-variant-numeric: tabular-nums; }\n"
 	"td.none { background: #eeeeee; color: #999; }\n"
 	"td.dark { color: #fff; }\n"
+	"td.muted { font-style: italic; opacity: 0.55; }\n"
 	"td:hover { outline: 2px solid #e65100; }\n"
 	".legend { display: flex; align-items: center; gap: 8px;\n"
 	"  margin: 12px 0; font-size: 12px; }\n"
@@ -105,8 +106,9 @@ static void append_cell(const struct view_heat_cell *cell, const char *row,
 		strbuf_append(html, "\">\xE2\x80\x93</td>");
 		return;
 	}
-	strbuf_printf(html, "<td class=\"%s\" style=\"background:",
-		      cell->share > 0.6 ? "dark" : "light");
+	strbuf_printf(html, "<td class=\"%s%s\" style=\"background:",
+		      cell->share > 0.6 ? "dark" : "light",
+		      cell->muted ? " muted" : "");
 	append_colour(html, cell->share);
 	strbuf_append(html, "\" title=\"");
 	append_escaped(html, row);
@@ -141,7 +143,8 @@ void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html)
 	strbuf_append(html, ", ");
 	append_colour(html, 1.0);
 	strbuf_append(html, ")\"></span>100 % support (hover over a cell for "
-			    "its counts)</div>\n<table>\n");
+			    "its counts; faint italic figures: neutral values "
+			    "only)</div>\n<table>\n");
 	append_header_row(heatmap, html);
 	strbuf_append(html, "<tbody>\n");
 	for (size_t row = 0; row < heatmap->row_count; row++) {

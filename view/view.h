@@ -193,11 +193,13 @@ void view_plot_svg(const struct view_timeline *timeline, struct strbuf *svg);
 void view_preview_html(const struct view_timeline *timeline,
 		       struct strbuf *html);
 
-/* One cell of a heat map: a share in [0, 1] (negative: no value) and the
- * text shown on hover. */
+/* One cell of a heat map: a share in [0, 1] (negative: no value), the
+ * text shown on hover, and whether to draw its figure muted (say, a share
+ * of neutral values only). */
 struct view_heat_cell {
 	double share;
 	const char *detail;
+	bool muted;
 };
 
 /*

@@ -6,14 +6,16 @@
  *
  * Usage:
  *   node check_preview.js --page PREVIEW.html --frames FRAMES.json
- *        [--ignore 23,24] [--svg PLOT.svg]... [--screenshot FRAME:PNG]...
- *        [--playback SECONDS]
+ *        [--ignore 23,24] [--svg PLOT.svg]... [--html PAGE.html]...
+ *        [--screenshot FRAME:PNG]... [--playback SECONDS]
  *
  * FRAMES.json names the frames to look at, chosen from the trace:
  *   { "frames": N, "fps": F, "neutral": n, "right": n, "left": n, "up": n,
  *     "down": n, "blink": n, "talk": n, "actions": [[frame, "name"], ...] }
  * --ignore opens the page with "#ignore=LIST", which makes the face ignore
- * those FAP channels (the checks that need them must then fail).
+ * those FAP channels (the checks that need them must then fail). --svg
+ * (a plot) and --html (another page, such as coverage --format html) are
+ * checked to be well-formed and to render.
  *
  * Prints one line per check, "CHECK name pass|fail detail", then
  * "DONE"; exits 0 when the checks ran (whatever they found), 2 on a usage
@@ -37,7 +39,7 @@ const MOVED = 2;
 
 /* Reads the command line into { page, frames, ignore, svgs, screenshots }. */
 function parseArguments(argv) {
-  const options = { svgs: [], screenshots: [], ignore: '', playback: 0 };
+  const options = { svgs: [], htmls: [], screenshots: [], ignore: '', playback: 0 };
   for (let i = 0; i < argv.length; i++) {
     const name = argv[i];
     const value = argv[i + 1];
@@ -47,6 +49,7 @@ function parseArguments(argv) {
     else if (name === '--frames') options.frames = JSON.parse(fs.readFileSync(value, 'utf8'));
     else if (name === '--ignore') options.ignore = value;
     else if (name === '--svg') options.svgs.push(path.resolve(value));
+    else if (name === '--html') options.htmls.push(path.resolve(value));
     else if (name === '--playback') options.playback = Number(value);
     else if (name === '--screenshot') {
       const colon = value.indexOf(':');
@@ -72,6 +75,19 @@ function reporter() {
 }
 
 function round(x) { return Math.round(x * 100) / 100; }
+
+/* Records a page's console errors and warnings, uncaught errors, and any
+ * request for something other than the page's own file. */
+function watch(page, ownUrl, problems, requests) {
+  page.on('console', (message) => {
+    if (message.type() === 'error' || message.type() === 'warning')
+      problems.push(`console ${message.type()}: ${message.text()}`);
+  });
+  page.on('pageerror', (error) => problems.push(`page error: ${error.message}`));
+  page.on('request', (request) => {
+    if (request.url().split('#')[0] !== ownUrl) requests.push(request.url());
+  });
+}
 
 /* Parses text as XML in the page; returns the parser's error or "". */
 async function xmlError(page, text, type) {
@@ -216,7 +232,7 @@ async function checkPreview(page, report, frames, text) {
 }
 
 /* Each plot: well-formed SVG that renders with a size in Chromium. */
-async function checkSvgs(context, page, report, svgs) {
+async function checkSvgs(context, page, report, svgs, problems, requests) {
   for (const file of svgs) {
     const label = path.basename(file);
     const parseError = await xmlError(page, fs.readFileSync(file, 'utf8'),
@@ -224,6 +240,7 @@ async function checkSvgs(context, page, report, svgs) {
     report.check(`svg-well-formed:${label}`, parseError === '',
                  parseError || 'parses as XML (SVG)');
     const svgPage = await context.newPage();
+    watch(svgPage, 'file://' + file, problems, requests);
     await svgPage.goto('file://' + file);
     const shape = await svgPage.evaluate(() => {
       const root = document.documentElement;
@@ -238,6 +255,32 @@ async function checkSvgs(context, page, report, svgs) {
                  shape ? `drawn ${round(shape.width)}x${round(shape.height)}, ` +
                          `${shape.polylines} curves` : 'the document is not an SVG');
     await svgPage.close();
+  }
+}
+
+/* Each other page: well-formed XHTML that renders its table. */
+async function checkHtmls(context, page, report, files, problems, requests) {
+  for (const file of files) {
+    const label = path.basename(file);
+    const parseError = await xmlError(page, fs.readFileSync(file, 'utf8'),
+                                      'application/xhtml+xml');
+    report.check(`html-well-formed:${label}`, parseError === '',
+                 parseError || 'parses as XML (XHTML)');
+    const other = await context.newPage();
+    watch(other, 'file://' + file, problems, requests);
+    await other.goto('file://' + file);
+    const shape = await other.evaluate(() => {
+      const table = document.querySelector('table');
+      const box = table ? table.getBoundingClientRect() : null;
+      return { rows: document.querySelectorAll('tbody tr').length,
+               cells: document.querySelectorAll('tbody td').length,
+               width: box ? box.width : 0, height: box ? box.height : 0 };
+    });
+    report.check(`html-renders:${label}`,
+                 shape.rows > 0 && shape.width > 100 && shape.height > 20,
+                 `${shape.rows} rows, ${shape.cells} cells, table ` +
+                 `${round(shape.width)}x${round(shape.height)}`);
+    await other.close();
   }
 }
 
@@ -285,14 +328,7 @@ async function main() {
     const problems = [];
     const requests = [];
     const pageUrl = 'file://' + options.page;
-    page.on('console', (message) => {
-      if (message.type() === 'error' || message.type() === 'warning')
-        problems.push(`console ${message.type()}: ${message.text()}`);
-    });
-    page.on('pageerror', (error) => problems.push(`page error: ${error.message}`));
-    page.on('request', (request) => {
-      if (request.url() !== pageUrl) requests.push(request.url());
-    });
+    watch(page, pageUrl, problems, requests);
     const hash = options.ignore ? `#ignore=${options.ignore}` : '';
     await page.goto(pageUrl + hash, { waitUntil: 'load' });
     const text = fs.readFileSync(options.page, 'utf8');
@@ -304,7 +340,8 @@ async function main() {
       report.check(`screenshot:${path.basename(shot.file)}`, true,
                    `frame ${shot.frame}`);
     }
-    await checkSvgs(context, page, report, options.svgs);
+    await checkSvgs(context, page, report, options.svgs, problems, requests);
+    await checkHtmls(context, page, report, options.htmls, problems, requests);
     report.check('no-console-error', problems.length === 0,
                  problems.length ? problems.join(' | ') : 'none');
     report.check('no-network-request', requests.length === 0,

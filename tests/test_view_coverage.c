@@ -1,0 +1,146 @@
+/*
+ * olhar coverage --format html end to end: the emotion × key heat map of
+ * support drawn by view_heatmap_html from a real database, with counts on
+ * hover and the uncovered states listed. (tests/test_preview_browser.c
+ * opens such a page in Chromium.)
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tests/harness.h"
+#include "base/base.h"
+
+/* Runs olhar on db with the arguments; fails unless it exits 0. */
+static void olhar_ok(const char *db, const char *first, ...)
+{
+	const char *argv[32] = { "--db", db };
+	size_t count = 2;
+	va_list args;
+	va_start(args, first);
+	for (const char *arg = first; arg && count < 31; arg = va_arg(args, const char *))
+		argv[count++] = arg;
+	va_end(args);
+	argv[count] = NULL;
+	struct run_result result;
+	run_olhar_argv(&result, NULL, argv);
+	if (result.status != 0)
+		fail_msg("olhar %s failed (%d): %s", first, result.status, result.err);
+	run_result_free(&result);
+}
+
+/* A database with three anger observations (two with lowered inner brows,
+ * all talking) and one of joy. */
+static char *project(char **db)
+{
+	char *dir = scratch_dir();
+	*db = path_join(dir, "olhar.db");
+	olhar_ok(*db, "db", "init", NULL);
+	olhar_ok(*db, "film", "add", "Up", "--style", "cartoon-human", NULL);
+	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
+		 "--end", "00:01:02", "--emotion", "anger", "--annotator", "ana",
+		 "--role", "talking", "brows.inner=down", NULL);
+	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
+		 "--end", "00:01:02", "--emotion", "Raiva", "--annotator", "rui",
+		 "--role", "talking", "brows.inner=down", "eyes.direction=down", NULL);
+	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:02:00",
+		 "--end", "00:02:05", "--emotion", "anger", "--annotator", "ana",
+		 "--role", "talking", NULL);
+	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:03:00",
+		 "--end", "00:03:01", "--emotion", "joy", "--annotator", "ana",
+		 "head.pitch=up", NULL);
+	return dir;
+}
+
+static void test_coverage_html_is_a_heat_map_of_support(void **state)
+{
+	(void)state;
+	char *db;
+	char *dir = project(&db);
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format",
+				   "html", "--min-obs", "2", NULL),
+			 0);
+	const char *page = result.out;
+	assert_true(strncmp(page, "<!DOCTYPE html>\n<html xmlns=", 28) == 0);
+	assert_non_null(strstr(page, "<h1>olhar coverage</h1>"));
+	assert_non_null(strstr(page, "2 of "));
+	assert_non_null(strstr(page, " affective states have observations (--min-obs 2)."));
+	/* A row per state with data; its figures on hover. */
+	assert_non_null(strstr(page, "<tr><th class=\"row\" scope=\"row\" title=\"3 "
+				     "observations (0 deleted), 2 scenes, 1 films, "
+				     "2 annotators; behaviour "));
+	assert_non_null(strstr(page, "\">anger</th>"));
+	assert_non_null(strstr(page, "\">joy (short of --min-obs 2)</th>"));
+	/* Two of three observations lower the inner brows: 67 % support. */
+	assert_non_null(strstr(page, "title=\"anger, brows.inner.l: 2 of 3 "
+				     "observations give 'down' (support 0.67)\">67</td>"));
+	assert_non_null(strstr(page, "title=\"anger, eyes.direction: 2 of 3 "
+				     "observations give 'default' (support 0.67)\">67</td>"));
+	/* Every observation neutral: full support, drawn muted. */
+	assert_non_null(strstr(page, "<td class=\"dark muted\" style=\"background:"
+				     "#08306b\" title=\"anger, lids.upper.l: 3 of 3 "
+				     "observations give 'default' (support 1.00); every "
+				     "one neutral\">100</td>"));
+	assert_non_null(strstr(page, "title=\"anger, role: 3 of 3 observations give "
+				     "'talking' (support 1.00)\">100</td>"));
+	assert_non_null(strstr(page, "title=\"joy (short of --min-obs 2), head.pitch: "
+				     "1 of 1 observations give 'up' (support 1.00)\">"
+				     "100</td>"));
+	/* The header has every key and the role. */
+	assert_non_null(strstr(page, "<span>brows.inner.l</span>"));
+	assert_non_null(strstr(page, "<span>head.roll</span>"));
+	assert_non_null(strstr(page, "<span>role</span>"));
+	/* The uncovered states are listed. */
+	assert_non_null(strstr(page, "<li>joy: 1 observation, short of --min-obs 2</li>"));
+	assert_non_null(strstr(page, "<li>shame: no observations (a seeded state)</li>"));
+	assert_null(strstr(page, "<li>anger"));
+	assert_string_equal(page + strlen(page) - 8, "</html>\n");
+	run_result_free(&result);
+	/* --require still checks, after printing the page. */
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format",
+				   "html", "--min-obs", "2", "--require", "joy", NULL),
+			 1);
+	assert_non_null(strstr(result.out, "<h1>olhar coverage</h1>"));
+	assert_non_null(strstr(result.err, "joy"));
+	run_result_free(&result);
+	scratch_remove(dir);
+	free(dir);
+	free(db);
+}
+
+static void test_coverage_html_of_an_empty_database_lists_every_state(void **state)
+{
+	(void)state;
+	char *dir = scratch_dir();
+	char *db = path_join(dir, "olhar.db");
+	olhar_ok(db, "db", "init", NULL);
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format",
+				   "html", NULL),
+			 0);
+	assert_non_null(strstr(result.out, "<p class=\"subtitle\">0 of "));
+	assert_null(strstr(result.out, "<th class=\"row\""));
+	assert_non_null(strstr(result.out, "<li>admiration: no observations (a seeded "
+					   "state)</li>"));
+	assert_non_null(strstr(result.out, "<li>neutral: no observations"));
+	run_result_free(&result);
+	scratch_remove(dir);
+	free(db);
+	free(dir);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_coverage_html_is_a_heat_map_of_support),
+		cmocka_unit_test(test_coverage_html_of_an_empty_database_lists_every_state),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
