@@ -118,6 +118,16 @@ static int olhar_main(int argc, char **argv, struct olhar_error *err)
 		argc = 1;
 		index = 0;
 	}
+	/* `olhar db --help` lists the group's commands, as `olhar help db`. */
+	char *group_help_argv[] = { help_word, NULL, NULL };
+	if (argc - index >= 2 && is_group(argv[index]) &&
+	    (strcmp(argv[index + 1], "--help") == 0 ||
+	     strcmp(argv[index + 1], "-h") == 0)) {
+		group_help_argv[1] = argv[index];
+		argv = group_help_argv;
+		argc = 2;
+		index = 0;
+	}
 	int used = 0;
 	const struct cmd_entry *entry =
 		command_find(argc - index, argv + index, &used);
