@@ -27,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli/cli.h"
@@ -371,12 +372,28 @@ struct outputs {
 	bool has_trace, has_events;
 };
 
+/* Fails when path names an existing folder: its rename would fail only
+ * after the other outputs were already in place. */
+static int refuse_folder(const char *path, struct olhar_error *err)
+{
+	struct stat info;
+	if (path && strcmp(path, "-") != 0 && stat(path, &info) == 0 &&
+	    S_ISDIR(info.st_mode))
+		return error_set(err, OLHAR_IO,
+				 "%s: is a folder; give the output a file name",
+				 path);
+	return OLHAR_OK;
+}
+
 /* Opens every output; on failure closes and removes what was opened. */
 static int outputs_open(struct outputs *outputs, const char *fap_path,
 			const char *trace_path, const char *events_path,
 			struct olhar_error *err)
 {
 	memset(outputs, 0, sizeof *outputs);
+	if (refuse_folder(fap_path, err) || refuse_folder(trace_path, err) ||
+	    refuse_folder(events_path, err))
+		return err->status;
 	if (atomic_file_open(&outputs->fap, fap_path, err))
 		return err->status;
 	if (trace_path) {
@@ -480,7 +497,8 @@ struct generate_arguments {
 	double blink_jitter;
 };
 
-/* Reads the options; returns -1 after --help, else a status. */
+/* Reads the options; returns -1 after --help or a bad option (err then
+ * holds the status: OK after --help, USAGE otherwise), else a status. */
 static int parse_arguments(struct cli_context *context,
 			   struct generate_arguments *arguments,
 			   struct olhar_error *err)
@@ -558,7 +576,7 @@ static int generate_exec(struct cli_context *context, struct olhar_error *err)
 	struct generate_arguments arguments;
 	int status = parse_arguments(context, &arguments, err);
 	if (status < 0)
-		return OLHAR_OK;
+		return err->status;
 	if (status != OLHAR_OK || check_distinct(&arguments, err))
 		return err->status;
 	const char *storyboard_path = cli_operands(context)[0];
