@@ -130,6 +130,9 @@ static void test_plot_of_a_storyboard_shows_its_actions(void **state)
 				     "0.000 s to 2.400 s</title>"));
 	assert_non_null(strstr(text, "<title>2: glum ("));
 	assert_non_null(strstr(text, "<title>3: lookTo (lookTo), frames 100 to 124"));
+	/* A label names the behaviour only when it says more than the action. */
+	assert_non_null(strstr(text, ">lookTo</text>"));
+	assert_non_null(strstr(text, ">default</text>"));
 	/* The same seed draws the same picture; the rate changes the frames. */
 	assert_int_equal(run_olhar(&result, NULL, "--db", fixture->db, "plot",
 				   fixture->storyboard, "--gdl-dir", fixture->gdl_dir,

@@ -771,7 +771,7 @@ static void test_plot_draws_every_part_with_units(void **state)
 	assert_int_equal(ticks, 5);
 	assert_non_null(strstr(svg.data, "<title>2: right (test), frames 25 to 49, "
 					 "1.000 s to 2.000 s</title>"));
-	assert_non_null(strstr(svg.data, ">right</text>"));
+	assert_non_null(strstr(svg.data, ">right (test)</text>"));
 	assert_non_null(strstr(svg.data, "gaze x (+ character's right)"));
 	assert_non_null(strstr(svg.data, "head yaw (+ character's left)"));
 	strbuf_free(&svg);
@@ -812,7 +812,7 @@ static void test_plot_of_thirty_minutes_stays_readable_and_small(void **state)
 	assert_true(svg.length < 700 * 1024);
 	/* The actions are too narrow for labels, but each keeps its details. */
 	assert_int_equal(count_of(svg.data, "<title>"), timeline.band_count);
-	assert_null(strstr(svg.data, ">right</text>"));
+	assert_null(strstr(svg.data, ">right"));
 	strbuf_free(&svg);
 	view_timeline_free(&timeline);
 }

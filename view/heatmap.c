@@ -76,7 +76,8 @@ static const char *const heatmap_style =
 	".legend { display: flex; align-items: center; gap: 8px;\n"
 	"  margin: 12px 0; font-size: 12px; }\n"
 	".legend .bar { width: 220px; height: 12px; border: 1px solid #ccc; }\n"
-	"ul.notes { columns: 3; max-width: 720px; }\n"
+	"h2 { font-size: 15px; margin: 18px 0 6px; }\n"
+	"ul.notes { columns: 3; max-width: 900px; font-size: 13px; }\n"
 	"/*]]>*/</style>\n";
 
 /* Writes the header row of column names. */

@@ -308,6 +308,14 @@ static void draw_signal(const struct view_timeline *timeline,
 	strbuf_append(svg, "\"/>\n");
 }
 
+/* True when the blinks shade the gaze panel: when the plot draws every
+ * frame (else they are a rug of ticks). */
+static bool blinks_shaded(const struct view_timeline *timeline)
+{
+	long columns = (long)(PLOT_RIGHT - PLOT_LEFT);
+	return timeline->frame_count <= 2 * columns;
+}
+
 /* Appends one blink mark: a shade across the gaze panel, or a tick of
  * the rug along its bottom. */
 static void append_blink(struct strbuf *svg, double x0, double x1, bool shade)
@@ -327,8 +335,7 @@ static void append_blink(struct strbuf *svg, double x0, double x1, bool shade)
 static long draw_blinks(const struct view_timeline *timeline,
 			struct strbuf *svg)
 {
-	long columns = (long)(PLOT_RIGHT - PLOT_LEFT);
-	bool shade = timeline->frame_count <= 2 * columns;
+	bool shade = blinks_shaded(timeline);
 	long count = 0;
 	double open_start = -1.0, open_end = -1.0;
 	strbuf_printf(svg, "<g class=\"blinks\" fill=\"%s\" fill-opacity=\"%s\">\n",
@@ -414,16 +421,26 @@ static size_t *band_colour_indices(const struct view_timeline *timeline)
 	return indices;
 }
 
-/* Writes a band's label: its action, cut with "…" to fit width, or
- * nothing when not even three characters fit. */
+/*
+ * Writes a band's label: "action (behaviour)" when the behaviour says
+ * more than the action's name and it fits, else the action, cut with "…"
+ * to fit width, or nothing when not even three characters fit.
+ */
 static void draw_band_label(const struct view_band *band, double x,
 			    double width, struct strbuf *svg)
 {
 	size_t fits = (size_t)((width - 6.0) / CHARACTER_WIDTH);
-	size_t length = strlen(band->action);
-	if (fits < 3 || length == 0)
+	struct strbuf text = {0};
+	strbuf_append(&text, band->action);
+	if (band->behaviour[0] && strcmp(band->behaviour, band->action) != 0 &&
+	    strlen(band->action) + strlen(band->behaviour) + 3 <= fits)
+		strbuf_printf(&text, " (%s)", band->behaviour);
+	char *label = strbuf_take(&text);
+	size_t length = strlen(label);
+	if (fits < 3 || length == 0) {
+		free(label);
 		return;
-	char *label = xstrdup(band->action);
+	}
 	if (length > fits) {
 		/* Cut on a UTF-8 character boundary, then add the ellipsis. */
 		size_t cut = fits - 1;
@@ -493,8 +510,8 @@ static void draw_bands(const struct view_timeline *timeline, struct strbuf *svg)
 }
 
 /* Draws the legend: one swatch per curve, the saccade tick and the blink
- * shade. */
-static void draw_legend(struct strbuf *svg)
+ * mark (a shade, or a rug tick when blinks are ticks). */
+static void draw_legend(bool blinks_shaded, struct strbuf *svg)
 {
 	double x = PLOT_LEFT;
 	strbuf_append(svg, "<g class=\"legend\">\n");
@@ -513,12 +530,16 @@ static void draw_legend(struct strbuf *svg)
 				      "y2=\"%.1f\" stroke=\"#d81b60\" "
 				      "stroke-width=\"1.2\"/>\n"
 				      "<text x=\"%.1f\" y=\"%.1f\">saccade</text>\n"
-				      "<rect x=\"%.1f\" y=\"%.1f\" width=\"12\" "
-				      "height=\"12\" fill=\"#000\" "
-				      "fill-opacity=\"0.13\"/>\n"
+				      "<rect x=\"%.1f\" y=\"%.1f\" width=\"%s\" "
+				      "height=\"12\" fill=\"%s\" "
+				      "fill-opacity=\"%s\"/>\n"
 				      "<text x=\"%.1f\" y=\"%.1f\">blink</text>\n",
 				      x + 4, LEGEND_TOP - 6, x + 4, LEGEND_TOP + 6,
-				      x + 11, LEGEND_TOP + 4, x + 72, LEGEND_TOP - 6,
+				      x + 11, LEGEND_TOP + 4,
+				      x + (blinks_shaded ? 72 : 78), LEGEND_TOP - 6,
+				      blinks_shaded ? "12" : "1.5",
+				      blinks_shaded ? "#000" : "#555",
+				      blinks_shaded ? "0.13" : "0.8",
 				      x + 89, LEGEND_TOP + 4);
 			/* The head's curves go on a second row. */
 			x = PLOT_LEFT;
@@ -576,7 +597,7 @@ void view_plot_svg(const struct view_timeline *timeline, struct strbuf *svg)
 		draw_signal(timeline, signal, &gaze, &body);
 	for (int signal = SIGNAL_HEAD_PITCH; signal <= SIGNAL_HEAD_ROLL; signal++)
 		draw_signal(timeline, signal, &head, &body);
-	draw_legend(&body);
+	draw_legend(blinks_shaded(timeline), &body);
 	draw_title(timeline, saccades, blinks, svg);
 	strbuf_append(svg, body.data ? body.data : "");
 	strbuf_free(&body);
