@@ -318,6 +318,14 @@ static void test_appendix_c_storyboards(void **state)
 		free(storyboard);
 		strbuf_free(&path);
 	}
+	/* The four in a row. */
+	char *storyboard = source_path("examples/storyboards/scenes.gdl");
+	struct fap_file file = generate_checked(dir, storyboard, NULL, "25",
+						5 * 50 + 3 * 250 + 350, NULL);
+	assert_int_equal(fap_file_value(&file, 150, 31), -137); /* anger */
+	assert_int_equal(fap_file_value(&file, 950, 31), 333);  /* shame */
+	fap_file_free(&file);
+	free(storyboard);
 }
 
 /* A storyboard that plays every behaviour and a state. */
