@@ -571,6 +571,7 @@ static int check_distinct(const struct generate_arguments *arguments,
 	return OLHAR_OK;
 }
 
+/* olhar generate: prepares the generator, then writes every output. */
 static int generate_exec(struct cli_context *context, struct olhar_error *err)
 {
 	struct generate_arguments arguments;

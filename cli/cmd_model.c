@@ -31,6 +31,7 @@ static void print_report(const struct model_check_report *report,
 				    : "some statistics are off (marked OFF)");
 }
 
+/* olhar model check: draws, compares, prints the table; 1 when off. */
 static int model_check_exec(struct cli_context *context,
 			    struct olhar_error *err)
 {
