@@ -2,8 +2,9 @@
  * The tally: observations counted per affective state (compile.h, layer
  * 1). Names (emotions, films, characters, annotators, styles) are interned
  * to small integers once, so that the per-observation work is a few
- * comparisons, nineteen counters and three insertions into sets of
- * integer tuples (the distinct scenes, films and annotators of each state).
+ * comparisons, nineteen counters, two bits (the state's film and
+ * annotator) and, for an observation of another scene than the state's
+ * last one, an insertion into the set of distinct scenes.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -95,27 +96,29 @@ static void intern_free(struct intern_table *table)
 
 /* ---- sets of integer tuples ---- */
 
-#define TUPLE_WIDTH 5
+#define TUPLE_WIDTH 4
 
-/* A set of TUPLE_WIDTH-integer tuples, open addressing. */
+/* A set of TUPLE_WIDTH-integer tuples, open addressing: the distinct
+ * (state, film, character, start, end) scenes, with state and film packed
+ * into the first integer. */
 struct tuple_set {
 	int64_t *keys;         /* capacity * TUPLE_WIDTH */
 	unsigned char *used;   /* capacity flags */
 	size_t count, capacity;
 };
 
-/* Mixes the tuple's integers into one hash (splitmix64 finaliser). */
+/* Mixes the tuple's integers into one hash: a multiplicative combination
+ * and the splitmix64 finaliser. */
 static uint64_t hash_tuple(const int64_t *key)
 {
-	uint64_t hash = 0x9E3779B97F4A7C15u;
-	for (int i = 0; i < TUPLE_WIDTH; i++) {
-		hash ^= (uint64_t)key[i] + 0x9E3779B97F4A7C15u + (hash << 6) + (hash >> 2);
-		hash ^= hash >> 30;
-		hash *= 0xBF58476D1CE4E5B9u;
-		hash ^= hash >> 27;
-		hash *= 0x94D049BB133111EBu;
-		hash ^= hash >> 31;
-	}
+	uint64_t hash = 0;
+	for (int i = 0; i < TUPLE_WIDTH; i++)
+		hash = (hash + (uint64_t)key[i]) * 0x9E3779B97F4A7C15u;
+	hash ^= hash >> 30;
+	hash *= 0xBF58476D1CE4E5B9u;
+	hash ^= hash >> 27;
+	hash *= 0x94D049BB133111EBu;
+	hash ^= hash >> 31;
 	return hash;
 }
 
@@ -151,11 +154,11 @@ static void tuple_set_grow(struct tuple_set *set)
 	free(old.used);
 }
 
-/* Inserts the tuple (a, b, c, d, e); true when it is new. */
+/* Inserts the tuple (a, b, c, d); true when it is new. */
 static bool tuple_set_insert(struct tuple_set *set, int64_t a, int64_t b,
-			     int64_t c, int64_t d, int64_t e)
+			     int64_t c, int64_t d)
 {
-	const int64_t key[TUPLE_WIDTH] = { a, b, c, d, e };
+	const int64_t key[TUPLE_WIDTH] = { a, b, c, d };
 	if ((set->count + 1) * 4 > set->capacity * 3)
 		tuple_set_grow(set);
 	return tuple_set_place(set, key);
@@ -168,6 +171,67 @@ static void tuple_set_free(struct tuple_set *set)
 	memset(set, 0, sizeof *set);
 }
 
+/* ---- bit matrices ---- */
+
+/* A growable matrix of bits: which (state, film) and (state, annotator)
+ * pairs were seen. Both dimensions are small interned ids. */
+struct bit_matrix {
+	unsigned char *bits;   /* rows * columns bits, row by row */
+	size_t rows, columns;
+};
+
+/* Makes room for (row, column), keeping the bits set so far. */
+static void bit_matrix_reserve(struct bit_matrix *matrix, size_t row, size_t column)
+{
+	if (row < matrix->rows && column < matrix->columns)
+		return;
+	size_t rows = matrix->rows ? matrix->rows : 64;
+	size_t columns = matrix->columns ? matrix->columns : 64;
+	while (rows <= row)
+		rows *= 2;
+	while (columns <= column)
+		columns *= 2;
+	unsigned char *bits = xcalloc(rows * columns / 8 + 1, 1);
+	for (size_t r = 0; r < matrix->rows; r++)
+		for (size_t c = 0; c < matrix->columns; c++) {
+			size_t old = r * matrix->columns + c;
+			if (matrix->bits[old / 8] & (1u << (old % 8))) {
+				size_t new_index = r * columns + c;
+				bits[new_index / 8] |= (unsigned char)(1u << (new_index % 8));
+			}
+		}
+	free(matrix->bits);
+	matrix->bits = bits;
+	matrix->rows = rows;
+	matrix->columns = columns;
+}
+
+/* Sets bit (row, column); true when it was not set. */
+static bool bit_matrix_set(struct bit_matrix *matrix, size_t row, size_t column)
+{
+	bit_matrix_reserve(matrix, row, column);
+	size_t index = row * matrix->columns + column;
+	unsigned char mask = (unsigned char)(1u << (index % 8));
+	if (matrix->bits[index / 8] & mask)
+		return false;
+	matrix->bits[index / 8] |= mask;
+	return true;
+}
+
+static void bit_matrix_free(struct bit_matrix *matrix)
+{
+	free(matrix->bits);
+	memset(matrix, 0, sizeof *matrix);
+}
+
+/* The last scene a state counted: observations of one scene usually come
+ * one after another, and then need no set lookup. */
+struct last_scene {
+	bool valid;
+	int32_t film, character;
+	int64_t start_ms, end_ms;
+};
+
 /* ---- the tally ---- */
 
 struct compile_tally {
@@ -175,8 +239,10 @@ struct compile_tally {
 	int32_t *film_style;          /* by film id: style id, or -1 */
 	size_t film_style_capacity;
 	struct compile_state *states; /* by emotion id until finish */
+	struct last_scene *last_scenes; /* by emotion id */
 	size_t state_capacity;
-	struct tuple_set scenes, state_films, state_annotators, state_styles;
+	struct tuple_set scenes;
+	struct bit_matrix state_films, state_annotators, state_styles;
 	struct compile_state **ordered; /* by name, after finish */
 	bool finished;
 };
@@ -212,10 +278,11 @@ void compile_tally_free(struct compile_tally *tally)
 	intern_free(&tally->styles);
 	free(tally->film_style);
 	free(tally->states);
+	free(tally->last_scenes);
 	tuple_set_free(&tally->scenes);
-	tuple_set_free(&tally->state_films);
-	tuple_set_free(&tally->state_annotators);
-	tuple_set_free(&tally->state_styles);
+	bit_matrix_free(&tally->state_films);
+	bit_matrix_free(&tally->state_annotators);
+	bit_matrix_free(&tally->state_styles);
 	free(tally->ordered);
 	free(tally);
 }
@@ -254,6 +321,10 @@ static struct compile_state *state_for(struct compile_tally *tally,
 					 tally->state_capacity * sizeof *tally->states);
 		memset(tally->states + old, 0,
 		       (tally->state_capacity - old) * sizeof *tally->states);
+		tally->last_scenes = xrealloc(tally->last_scenes, tally->state_capacity *
+									 sizeof *tally->last_scenes);
+		memset(tally->last_scenes + old, 0,
+		       (tally->state_capacity - old) * sizeof *tally->last_scenes);
 	}
 	return &tally->states[emotion];
 }
@@ -276,27 +347,42 @@ static void count_values(struct compile_state *state,
 	state->role_counts[role >= 0 && role < DB_ROLE_COUNT ? role : 0]++;
 }
 
+/* Counts the scene of a live observation when the state has not seen it. */
+static void count_scene(struct compile_tally *tally, int32_t emotion,
+			struct compile_state *state, int32_t film,
+			const struct db_observation *observation)
+{
+	int32_t character = intern(&tally->characters,
+				   observation->character ? observation->character : "");
+	struct last_scene *last = &tally->last_scenes[emotion];
+	if (last->valid && last->film == film && last->character == character &&
+	    last->start_ms == observation->start_ms && last->end_ms == observation->end_ms)
+		return;
+	*last = (struct last_scene){ true, film, character, observation->start_ms,
+				     observation->end_ms };
+	int64_t state_and_film = ((int64_t)emotion << 32) | (int64_t)film;
+	if (tuple_set_insert(&tally->scenes, state_and_film, character,
+			     observation->start_ms, observation->end_ms))
+		state->scenes++;
+}
+
 /* Counts the distinct scene, film, style and annotator of a live one. */
 static void count_distinct(struct compile_tally *tally, int32_t emotion,
 			   struct compile_state *state,
 			   const struct db_observation *observation)
 {
 	int32_t film = film_id(tally, observation->film);
-	int32_t character = intern(&tally->characters,
-				   observation->character ? observation->character : "");
-	if (tuple_set_insert(&tally->scenes, emotion, film, character,
-			     observation->start_ms, observation->end_ms))
-		state->scenes++;
-	if (tuple_set_insert(&tally->state_films, emotion, film, 0, 0, 0)) {
+	count_scene(tally, emotion, state, film, observation);
+	if (bit_matrix_set(&tally->state_films, (size_t)emotion, (size_t)film)) {
 		state->films++;
 		int32_t style = tally->film_style[film];
 		if (style >= 0)
-			tuple_set_insert(&tally->state_styles, emotion, style, 0, 0, 0);
+			bit_matrix_set(&tally->state_styles, (size_t)emotion, (size_t)style);
 	}
 	const char *annotator = observation->annotator;
 	if (annotator && annotator[0]) {
 		int32_t id = intern(&tally->annotators, annotator);
-		if (tuple_set_insert(&tally->state_annotators, emotion, id, 0, 0, 0))
+		if (bit_matrix_set(&tally->state_annotators, (size_t)emotion, (size_t)id))
 			state->annotators++;
 	}
 }
@@ -329,26 +415,32 @@ static int compare_names(const void *a, const void *b)
 	return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
 
+/* True when bit (row, column) of matrix is set. */
+static bool bit_matrix_get(const struct bit_matrix *matrix, size_t row, size_t column)
+{
+	if (row >= matrix->rows || column >= matrix->columns)
+		return false;
+	size_t index = row * matrix->columns + column;
+	return (matrix->bits[index / 8] & (1u << (index % 8))) != 0;
+}
+
 /* Gives each state the sorted names of its film styles. */
 static void collect_styles(struct compile_tally *tally)
 {
-	const struct tuple_set *set = &tally->state_styles;
-	for (size_t slot = 0; slot < set->capacity; slot++) {
-		if (!set->used[slot])
-			continue;
-		const int64_t *key = set->keys + slot * TUPLE_WIDTH;
-		struct compile_state *state = &tally->states[key[0]];
-		state->film_styles = xrealloc(state->film_styles,
-					      (state->film_style_count + 1) *
-						      sizeof *state->film_styles);
-		state->film_styles[state->film_style_count++] =
-			tally->styles.names[key[1]];
+	for (size_t i = 0; i < tally->emotions.count; i++) {
+		struct compile_state *state = &tally->states[i];
+		for (size_t style = 0; style < tally->styles.count; style++) {
+			if (!bit_matrix_get(&tally->state_styles, i, style))
+				continue;
+			state->film_styles = xrealloc(state->film_styles,
+						      (state->film_style_count + 1) *
+							      sizeof *state->film_styles);
+			state->film_styles[state->film_style_count++] = tally->styles.names[style];
+		}
+		if (state->film_style_count > 1)
+			qsort(state->film_styles, state->film_style_count,
+			      sizeof *state->film_styles, compare_names);
 	}
-	for (size_t i = 0; i < tally->emotions.count; i++)
-		if (tally->states[i].film_style_count > 1)
-			qsort(tally->states[i].film_styles,
-			      tally->states[i].film_style_count,
-			      sizeof *tally->states[i].film_styles, compare_names);
 }
 
 void compile_tally_finish(struct compile_tally *tally)
