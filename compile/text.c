@@ -21,7 +21,7 @@ static void append_float(struct strbuf *buf, double number)
 {
 	size_t before = buf->length;
 	compile_append_number(buf, number);
-	if (strpbrk(buf->data + before, ".einfINF") == NULL)
+	if (strpbrk(buf->data + before, ".e") == NULL)
 		strbuf_append(buf, ".0");
 }
 

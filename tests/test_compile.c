@@ -513,6 +513,22 @@ static void test_rule_distress_and_smoothing(void **state)
 	assert_true(fabs(derivation.seed_behaviour.bias - 0.48) < 1e-12);
 }
 
+/* Rule 2 comes before rule 3: both holding at 0.5, distress wins. */
+static void test_rule_distress_before_irony(void **state)
+{
+	(void)state;
+	struct db_observation list[4];
+	struct compile_derivation derivation;
+	fill(list, 4);
+	list[0].values[DB_KEY_EYES_DIRECTION] = 1 + GDL_DIRECTION_UP;
+	list[1].values[DB_KEY_EYES_DIRECTION] = 1 + GDL_DIRECTION_UP_LEFT;
+	list[2].values[DB_KEY_EYES_DIRECTION] = 1 + GDL_DIRECTION_DOWN;
+	list[3].values[DB_KEY_EYES_DIRECTION] = 1 + GDL_DIRECTION_DOWN_RIGHT;
+	derive_all(list, 4, COMPILE_BEHAVIOUR_SEED, &derivation);
+	assert_int_equal(derivation.rule, COMPILE_RULE_DISTRESS);
+	assert_true(derivation.rule_support == 0.5);
+}
+
 /* Rule 3: up, up-left, up-right → irony(b); before lookTo. */
 static void test_rule_irony(void **state)
 {
@@ -712,6 +728,62 @@ static void test_provenance_text(void **state)
 	compile_tally_free(tally);
 }
 
+/* The tuple text of the parameter set is what gdl_emit writes in the
+ * file's behavior line, for every kind the compiler gives. */
+static void test_behaviour_text_matches_emitter(void **state)
+{
+	(void)state;
+	struct gdl_behaviour behaviours[6];
+	memset(behaviours, 0, sizeof behaviours);
+	behaviours[0].kind = GDL_BEHAVIOUR_LOOK_TO;
+	behaviours[0].direction = GDL_DIRECTION_RIGHT;
+	behaviours[0].magnitude = 20.0;
+	behaviours[1].kind = GDL_BEHAVIOUR_DEFAULT;
+	behaviours[1].mode = GDL_MODE_LISTENING;
+	behaviours[2].kind = GDL_BEHAVIOUR_DISCOMFORT;
+	behaviours[2].frequency = 1.0;
+	behaviours[2].magnitude_reduction = 0.25;
+	behaviours[3].kind = GDL_BEHAVIOUR_CONCENTRATION;
+	behaviours[3].range = 0.0;
+	behaviours[3].interval_increase = 0.75;
+	behaviours[4].kind = GDL_BEHAVIOUR_IRONY;
+	behaviours[4].bias = 0.53;
+	behaviours[5].kind = GDL_BEHAVIOUR_OBSERVED;
+	for (int i = 0; i < GDL_DIRECTION_COUNT; i++)
+		behaviours[5].directions[i] = compile_lee_directions[i];
+	behaviours[5].magnitude_scale = 2.0 / 3.0;
+	behaviours[5].interval_scale = 1.0;
+	behaviours[5].mutual = 0.41;
+	static const char *const expected[] = {
+		"{ \"lookTo\", \"right\", 20.0 }",
+		"{ \"default\", \"listening\" }",
+		"{ \"discomfort\", 1.0, 0.25 }",
+		"{ \"concentration\", 0.0, 0.75 }",
+		"{ \"irony\", 0.53 }",
+		NULL,
+	};
+	for (int i = 0; i < 6; i++) {
+		struct gdl_document document;
+		memset(&document, 0, sizeof document);
+		document.kind = GDL_DOCUMENT_EXPRESSION;
+		document.expression.has_eyeballs = true;
+		document.expression.has_behaviour = true;
+		document.expression.behaviour = behaviours[i];
+		struct strbuf emitted = {0}, tuple = {0};
+		gdl_emit(&document, NULL, &emitted);
+		compile_append_behaviour(&tuple, &behaviours[i]);
+		if (expected[i])
+			assert_string_equal(tuple.data, expected[i]);
+		struct strbuf line = {0};
+		strbuf_printf(&line, "    behavior = %s,\n", tuple.data);
+		if (strstr(emitted.data, line.data) == NULL)
+			fail_msg("%s is not in\n%s", line.data, emitted.data);
+		strbuf_free(&line);
+		strbuf_free(&emitted);
+		strbuf_free(&tuple);
+	}
+}
+
 /* Numbers are written in their shortest exact form. */
 static void test_numbers(void **state)
 {
@@ -724,7 +796,18 @@ static void test_numbers(void **state)
 	compile_append_number(&text, 1.0 / 3.0);
 	strbuf_append(&text, " ");
 	compile_append_number(&text, 0.1 + 0.2);
-	assert_string_equal(text.data, "0.83 12 0.3333333333333333 0.30000000000000004");
+	strbuf_append(&text, " ");
+	compile_append_number(&text, 20.0);
+	strbuf_append(&text, " ");
+	compile_append_number(&text, 1500.0);
+	strbuf_append(&text, " ");
+	compile_append_number(&text, 1e-7);
+	strbuf_append(&text, " ");
+	compile_append_number(&text, 2.5e-9);
+	strbuf_append(&text, " ");
+	compile_append_number(&text, 1e20);
+	assert_string_equal(text.data, "0.83 12 0.3333333333333333 0.30000000000000004 20 "
+				       "1500 0.0000001 2.5e-09 1e+20");
 	strbuf_free(&text);
 }
 
@@ -746,12 +829,14 @@ int main(void)
 		cmocka_unit_test(test_rule_discomfort_first),
 		cmocka_unit_test(test_rule_threshold),
 		cmocka_unit_test(test_rule_distress_and_smoothing),
+		cmocka_unit_test(test_rule_distress_before_irony),
 		cmocka_unit_test(test_rule_irony),
 		cmocka_unit_test(test_rule_look_to),
 		cmocka_unit_test(test_rule_concentration),
 		cmocka_unit_test(test_rule_default_and_parameters),
 		cmocka_unit_test(test_observed_choice),
 		cmocka_unit_test(test_provenance_text),
+		cmocka_unit_test(test_behaviour_text_matches_emitter),
 		cmocka_unit_test(test_numbers),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
