@@ -12,6 +12,7 @@
 #include <stdbool.h>
 
 #include "base/base.h"
+#include "generate/generate.h"
 
 struct cmd_entry;
 
@@ -79,6 +80,27 @@ int cli_parse_double(const char *option_name, const char *text, double *value,
 struct db;
 int cli_open_database(const struct cli_context *context, bool create,
 		      bool read_only, struct db **db, struct olhar_error *err);
+
+/*
+ * Loads a storyboard, resolves its affective-state names (DIR/NAME.gdl of
+ * gdl_dir first, then the database's authored, then its compiled
+ * expression) and returns in *generator a generator with every action
+ * pushed, and in *name the animation's name; the caller frees both
+ * (cli/cmd_generate.c). generate, preview and plot share it.
+ */
+int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
+			 const char *face_path, const char *database_path,
+			 int fps, uint64_t seed, double blink_jitter,
+			 generator_event_callback on_event, void *event_data,
+			 struct generator **generator, char **name,
+			 struct olhar_error *err);
+
+/* What a picture command makes, and the steps plot and preview share:
+ * options, reading the input, drawing, the atomic write
+ * (cli/cmd_preview.c). */
+enum picture_kind { PICTURE_PLOT, PICTURE_PREVIEW };
+int picture_command_run(struct cli_context *context, enum picture_kind kind,
+			struct olhar_error *err);
 
 /* Prints an entry's usage and help text to stream. */
 void cli_print_help(const struct cmd_entry *entry, FILE *stream);

@@ -10,16 +10,7 @@
  * to a temporary name and renamed only when the whole animation is done.
  *
  * Other commands that play a storyboard (preview, plot) reuse
- * cli_generate_prepare below; its prototype, for their files:
- *
- *   int cli_generate_prepare(const char *storyboard_path,
- *                            const char *gdl_dir, const char *face_path,
- *                            const char *database_path, int fps,
- *                            uint64_t seed, double blink_jitter,
- *                            generator_event_callback on_event,
- *                            void *event_data,
- *                            struct generator **generator, char **name,
- *                            struct olhar_error *err);
+ * cli_generate_prepare, declared in cli/cli.h.
  */
 #include <dirent.h>
 #include <errno.h>
@@ -40,13 +31,6 @@
 
 /* Check the output streams for errors this often (frames). */
 #define CHECK_EVERY_FRAMES 4096
-
-int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
-			 const char *face_path, const char *database_path,
-			 int fps, uint64_t seed, double blink_jitter,
-			 generator_event_callback on_event, void *event_data,
-			 struct generator **generator, char **name,
-			 struct olhar_error *err);
 
 /* ---- resolving state names ---- */
 

@@ -5,13 +5,6 @@
  */
 #include "cli/cli.h"
 
-/* What a picture command makes (as cli/cmd_preview.c defines it). */
-enum picture_kind { PICTURE_PLOT, PICTURE_PREVIEW };
-
-/* Defined in cli/cmd_preview.c: options, input, picture, atomic write. */
-int picture_command_run(struct cli_context *context, enum picture_kind kind,
-			struct olhar_error *err);
-
 static int plot_exec(struct cli_context *context, struct olhar_error *err)
 {
 	return picture_command_run(context, PICTURE_PLOT, err);

@@ -13,22 +13,6 @@
 #include "cli/cli.h"
 #include "view/view.h"
 
-/* What a picture command makes. */
-enum picture_kind { PICTURE_PLOT, PICTURE_PREVIEW };
-
-/* Declared in cli/cmd_plot.c, which runs the same steps for plot. */
-int picture_command_run(struct cli_context *context, enum picture_kind kind,
-			struct olhar_error *err);
-
-/* Defined in cli/cmd_generate.c: loads a storyboard, resolves its names
- * and returns a generator with every action pushed. */
-int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
-			 const char *face_path, const char *database_path,
-			 int fps, uint64_t seed, double blink_jitter,
-			 generator_event_callback on_event, void *event_data,
-			 struct generator **generator, char **name,
-			 struct olhar_error *err);
-
 /* The options both commands take; the storyboard ones are generate's. */
 struct picture_options {
 	const char *output;
