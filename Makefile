@@ -57,7 +57,7 @@ FUZZ_SECONDS ?= 30
 SCHEMA   := $(sort $(wildcard schema/[0-9][0-9][0-9]_*.sql))
 LIBOLHAR := $(BUILD)/libolhar.a
 
-.PHONY: all deps demo check bench install fuzz fuzz-run clean
+.PHONY: all deps demo check bench install man fuzz fuzz-run clean
 all: $(BUILD)/olhar
 
 # The stamp keeps the package check off every incremental build.
@@ -131,6 +131,10 @@ fuzz-run: $(FUZZ_BIN)
 		$$harness -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
 			$(BUILD)/corpus/$$name tests/fuzz/$$name || exit 1; \
 	done
+
+# The man page is made from the commands' own help texts.
+man: $(BUILD)/olhar
+	sh mk/manpage.sh $(BUILD)/olhar > docs/olhar.1.tmp && mv docs/olhar.1.tmp docs/olhar.1
 
 install: $(BUILD)/olhar
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
