@@ -57,6 +57,10 @@ FUZZ_SECONDS ?= 30
 SCHEMA   := $(sort $(wildcard schema/[0-9][0-9][0-9]_*.sql))
 LIBOLHAR := $(BUILD)/libolhar.a
 
+# Keep the test and bench objects make would otherwise delete as
+# intermediates, so rebuilds stay incremental.
+.SECONDARY:
+
 .PHONY: all deps demo check bench install man fuzz fuzz-run clean
 all: $(BUILD)/olhar
 
