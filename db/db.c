@@ -15,6 +15,9 @@
 
 #include "schema/schema.h"
 
+/* How many busy_timeout rounds BEGIN IMMEDIATE waits for the lock. */
+#define DB_BEGIN_ATTEMPTS 6
+
 /* SQL of the cached statements, indexed by enum db_statement_id. */
 static const char *const statement_sql[STATEMENT_COUNT] = {
 	[STATEMENT_FILM_BY_TITLE] = "SELECT id, title, year, studio, style, fps "
@@ -88,8 +91,8 @@ int db_fail(struct db *db, const char *doing, struct olhar_error *err)
 	case SQLITE_BUSY:
 	case SQLITE_LOCKED:
 		return error_set(err, OLHAR_IO,
-				 "%s: the database stayed busy for more than 5 s "
-				 "while %s; try again",
+				 "%s: the database stayed busy (another process "
+				 "kept writing) while %s; try again",
 				 db->path, doing);
 	case SQLITE_FULL:
 		return error_set(err, OLHAR_IO,
@@ -380,7 +383,17 @@ int db_begin(struct db *db, struct olhar_error *err)
 				 "%s: the database is read-only; nothing was "
 				 "changed",
 				 db->path);
-	return db_exec(db, "BEGIN IMMEDIATE", "starting a transaction", err);
+	/* SQLite's busy handler polls, so a writer can lose the lock to
+	 * others committing in a tight loop for longer than busy_timeout;
+	 * a few more rounds let every annotator's save through. */
+	for (int attempt = 1;; attempt++) {
+		int result = sqlite3_exec(db->handle, "BEGIN IMMEDIATE", NULL, NULL,
+					  NULL);
+		if (result == SQLITE_OK)
+			return OLHAR_OK;
+		if ((result & 0xFF) != SQLITE_BUSY || attempt == DB_BEGIN_ATTEMPTS)
+			return db_fail(db, "starting a transaction", err);
+	}
 }
 
 int db_commit(struct db *db, struct olhar_error *err)

@@ -417,7 +417,7 @@ static void writer_process(const char *path, int writer, int count)
 	for (int i = 0; i < count; i++) {
 		struct db_observation observation =
 			sample("joy", (int64_t)(writer * 1000000 + i * 1000));
-		char annotator[16];
+		char annotator[32];
 		snprintf(annotator, sizeof annotator, "writer%d", writer);
 		observation.annotator = annotator;
 		if (db_observation_insert(db, &observation, false, &err) != OLHAR_OK) {
