@@ -216,19 +216,28 @@ void db_cache_clear(struct db_cache *cache)
 	cache->next = 0;
 }
 
-/* Reads one integer pragma (application_id, user_version). */
-static int pragma_integer(struct db *db, const char *sql, int *value,
-			  struct olhar_error *err)
+int db_query_integer(struct db *db, const char *sql, int64_t *value,
+		     struct olhar_error *err)
 {
 	sqlite3_stmt *statement;
 	if (db_prepare(db, sql, &statement, err))
 		return err->status;
 	int result = sqlite3_step(statement);
-	*value = result == SQLITE_ROW ? sqlite3_column_int(statement, 0) : 0;
+	*value = result == SQLITE_ROW ? sqlite3_column_int64(statement, 0) : 0;
 	sqlite3_finalize(statement);
 	if (result != SQLITE_ROW)
-		return db_fail(db, "reading the schema version", err);
+		return db_fail(db, "reading the database", err);
 	return OLHAR_OK;
+}
+
+/* Reads one integer pragma (application_id, user_version). */
+static int pragma_integer(struct db *db, const char *sql, int *value,
+			  struct olhar_error *err)
+{
+	int64_t wide = 0;
+	int status = db_query_integer(db, sql, &wide, err);
+	*value = (int)wide;
+	return status;
 }
 
 int db_schema_version(struct db *db)
@@ -394,6 +403,18 @@ int db_begin(struct db *db, struct olhar_error *err)
 		if ((result & 0xFF) != SQLITE_BUSY || attempt == DB_BEGIN_ATTEMPTS)
 			return db_fail(db, "starting a transaction", err);
 	}
+}
+
+int db_change_finish(struct db *db, bool own, int status,
+		     struct olhar_error *err)
+{
+	if (!own)
+		return status;
+	if (status != OLHAR_OK) {
+		db_rollback(db);
+		return status;
+	}
+	return db_commit(db, err);
 }
 
 int db_commit(struct db *db, struct olhar_error *err)

@@ -51,13 +51,7 @@ int db_expression_put(struct db *db, const struct db_expression *expression,
 			status = db_fail(db, "storing the expression", err);
 		sqlite3_finalize(statement);
 	}
-	if (!own)
-		return status;
-	if (status != OLHAR_OK) {
-		db_rollback(db);
-		return status;
-	}
-	return db_commit(db, err);
+	return db_change_finish(db, own, status, err);
 }
 
 /* Fills expression from a row of name, source, gdl, updated_at,
@@ -176,13 +170,7 @@ int db_behaviour_params_put(struct db *db,
 			status = db_fail(db, "storing the behaviour parameters", err);
 		sqlite3_finalize(statement);
 	}
-	if (!own)
-		return status;
-	if (status != OLHAR_OK) {
-		db_rollback(db);
-		return status;
-	}
-	return db_commit(db, err);
+	return db_change_finish(db, own, status, err);
 }
 
 int db_behaviour_params_get(struct db *db, const char *emotion_name,

@@ -68,6 +68,16 @@ int db_bind_text(sqlite3_stmt *statement, int index, const char *text);
 /* Copies column i as a new string ("" for NULL); the caller frees. */
 char *db_column_strdup(sqlite3_stmt *statement, int column);
 
+/* Ends a change: when it opened its own transaction (own), commits on
+ * success and rolls back on failure; inside the caller's, leaves it to
+ * the caller. Returns the change's status. */
+int db_change_finish(struct db *db, bool own, int status,
+		     struct olhar_error *err);
+
+/* Runs a query that gives one integer (a count, a pragma) into *value. */
+int db_query_integer(struct db *db, const char *sql, int64_t *value,
+		     struct olhar_error *err);
+
 /* True when a transaction is open on the connection. */
 bool db_in_transaction(struct db *db);
 

@@ -10,48 +10,33 @@
 #include "db/internal.h"
 #include "schema/schema.h"
 
-/* Runs a one-number query. */
-static int count_query(struct db *db, const char *sql, int64_t *value,
-		       struct olhar_error *err)
-{
-	sqlite3_stmt *statement;
-	if (db_prepare(db, sql, &statement, err))
-		return err->status;
-	int result = sqlite3_step(statement);
-	*value = result == SQLITE_ROW ? sqlite3_column_int64(statement, 0) : 0;
-	sqlite3_finalize(statement);
-	if (result != SQLITE_ROW)
-		return db_fail(db, "counting", err);
-	return OLHAR_OK;
-}
-
 int db_stats(struct db *db, struct db_stats *stats, struct olhar_error *err)
 {
 	memset(stats, 0, sizeof *stats);
-	if (count_query(db, "SELECT count(*) FROM film", &stats->films, err) ||
-	    count_query(db,
+	if (db_query_integer(db, "SELECT count(*) FROM film", &stats->films, err) ||
+	    db_query_integer(db,
 			"SELECT count(*) FROM scene s WHERE EXISTS (SELECT 1 FROM "
 			"observation o WHERE o.scene_id = s.id AND o.deleted = 0)",
 			&stats->scenes, err) ||
-	    count_query(db, "SELECT count(*) FROM observation WHERE deleted = 0",
+	    db_query_integer(db, "SELECT count(*) FROM observation WHERE deleted = 0",
 			&stats->observations, err) ||
-	    count_query(db, "SELECT count(*) FROM observation WHERE deleted = 1",
+	    db_query_integer(db, "SELECT count(*) FROM observation WHERE deleted = 1",
 			&stats->deleted_observations, err) ||
-	    count_query(db,
+	    db_query_integer(db,
 			"SELECT count(DISTINCT o.annotator_id) FROM observation o "
 			"JOIN annotator a ON a.id = o.annotator_id "
 			"WHERE o.deleted = 0 AND a.name <> ''",
 			&stats->annotators, err) ||
-	    count_query(db,
+	    db_query_integer(db,
 			"SELECT count(DISTINCT s.character_id) FROM observation o "
 			"JOIN scene s ON s.id = o.scene_id JOIN character c ON "
 			"c.id = s.character_id WHERE o.deleted = 0 AND c.name <> ''",
 			&stats->characters, err) ||
-	    count_query(db,
+	    db_query_integer(db,
 			"SELECT count(DISTINCT emotion_id) FROM observation "
 			"WHERE deleted = 0",
 			&stats->emotions_covered, err) ||
-	    count_query(db, "SELECT count(*) FROM expression", &stats->expressions,
+	    db_query_integer(db, "SELECT count(*) FROM expression", &stats->expressions,
 			err))
 		return err->status;
 	return OLHAR_OK;
@@ -256,7 +241,7 @@ int db_check(struct db *db, void (*report)(const char *problem, void *data),
 	int problems = 0;
 	int application_id = 0;
 	int64_t value = 0;
-	if (count_query(db, "PRAGMA application_id", &value, err))
+	if (db_query_integer(db, "PRAGMA application_id", &value, err))
 		return err->status;
 	application_id = (int)value;
 	if (application_id != DB_APPLICATION_ID)

@@ -291,20 +291,6 @@ static int observation_insert(struct db *db, struct db_observation *observation,
 	return OLHAR_OK;
 }
 
-/* Ends a change: when it opened its own transaction (own), commits on
- * success and rolls back on failure; inside the caller's, leaves it. */
-static int change_finish(struct db *db, bool own, int status,
-			 struct olhar_error *err)
-{
-	if (!own)
-		return status;
-	if (status != OLHAR_OK) {
-		db_rollback(db);
-		return status;
-	}
-	return db_commit(db, err);
-}
-
 int db_observation_insert(struct db *db, struct db_observation *observation,
 			  bool create_film, struct olhar_error *err)
 {
@@ -312,7 +298,7 @@ int db_observation_insert(struct db *db, struct db_observation *observation,
 	if (own && db_begin(db, err))
 		return err->status;
 	int status = observation_insert(db, observation, create_film, err);
-	return change_finish(db, own, status, err);
+	return db_change_finish(db, own, status, err);
 }
 
 int db_observation_get(struct db *db, int64_t id,
@@ -389,7 +375,7 @@ int db_observation_update(struct db *db,
 	if (own && db_begin(db, err))
 		return err->status;
 	int status = observation_update(db, observation, err);
-	return change_finish(db, own, status, err);
+	return db_change_finish(db, own, status, err);
 }
 
 /* The body of db_observation_set_deleted, inside a transaction. */
@@ -434,7 +420,7 @@ int db_observation_set_deleted(struct db *db, int64_t id, bool deleted,
 	if (own && db_begin(db, err))
 		return err->status;
 	int status = observation_set_deleted(db, id, deleted, err);
-	return change_finish(db, own, status, err);
+	return db_change_finish(db, own, status, err);
 }
 
 /* Steps statement, a query of OBSERVATION_COLUMNS, through visit. */
