@@ -1,0 +1,490 @@
+/*
+ * bench_import WORK_DIR: `olhar annotate import` of 1,000,000 generated CSV
+ * rows (DESIGN.md §10) against a bare C loop inserting the same rows.
+ *
+ *   olhar:    `$OLHAR_BIN --db FRESH annotate import rows.csv` as a child
+ *             process, on a database that has only the schema and the four
+ *             films: reading and checking every field, resolving names
+ *             and aliases, creating the characters, annotators and scenes,
+ *             and inserting every observation, in one transaction;
+ *   baseline: this process, on another fresh database (schema from
+ *             db_open), with the films, characters, annotators and scenes
+ *             already there and every emotion resolved to its id: one
+ *             prepared INSERT INTO observation, bound and stepped for each
+ *             row, in one transaction. Only the loop and its COMMIT are
+ *             timed.
+ * The rows are the same for both: generated from a fixed seed, four
+ * observations (annotators) per scene, with aliases among the emotion
+ * names, a quarter of the keys non-neutral, some notes quoted.
+ *
+ * It also imports 100,000 rows, to compare the peak memory (getrusage of
+ * the child) with that of the 1,000,000-row import: it must not grow with
+ * the file. Prints two ROW lines (bench/run.sh).
+ */
+/* wait4, to read the peak memory of one child. */
+#define _DEFAULT_SOURCE
+
+#include <sqlite3.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "db/db.h"
+
+#define ROWS 1000000
+#define SMALL_ROWS 100000
+#define OBSERVATIONS_PER_SCENE 4
+#define FILMS 4
+#define CHARACTERS_PER_FILM 6
+#define TARGET_RATIO 0.6
+/* Peak memory may differ by this much between the two imports. */
+#define FLAT_MARGIN_KB (8 * 1024)
+
+static const char *const film_titles[FILMS] = {
+	"The Incredibles", "Final Fantasy: The Spirits Within", "Ice Age",
+	"Ice Age: The Meltdown",
+};
+
+/* Emotion names as files write them (aliases among them) and the states
+ * they name. */
+static const char *const emotion_names[][2] = {
+	{ "anger", "anger" },	  { "Raiva", "anger" },
+	{ "shame", "shame" },	  { "Vergonha", "shame" },
+	{ "fears-confirmed", "fears-confirmed" },
+	{ "Medos-confirmados", "fears-confirmed" },
+	{ "arrogance", "arrogance" }, { "Arrogância", "arrogance" },
+	{ "surprise", "surprise" }, { "Surpresa", "surprise" },
+	{ "liking", "liking" },	  { "Gostar de", "liking" },
+	{ "love", "love" },	  { "fear", "fear" },
+	{ "joy", "joy" },	  { "distress", "distress" },
+	{ "sadness", "sadness" },  { "hope", "hope" },
+	{ "relief", "relief" },	  { "neutral", "neutral" },
+};
+#define EMOTION_NAMES (sizeof emotion_names / sizeof emotion_names[0])
+
+/* splitmix64: the same rows on every run. */
+static uint64_t next_random(uint64_t *state)
+{
+	uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+	return z ^ (z >> 31);
+}
+
+/* One generated observation. */
+struct row {
+	int film, character, annotator, emotion, role;
+	int64_t start_ms, end_ms;
+	bool has_intensity;
+	int intensity_percent;
+	int values[DB_KEY_COUNT];
+	char notes[64];
+};
+
+/* Generates row i (rows come in order, sharing state). */
+static void row_make(uint64_t *state, long i, struct row *row)
+{
+	long scene = i / OBSERVATIONS_PER_SCENE;
+	row->film = (int)(scene % FILMS);
+	row->character = (int)(scene / FILMS % CHARACTERS_PER_FILM);
+	long slot = scene / (FILMS * CHARACTERS_PER_FILM);
+	row->start_ms = slot * 3000;
+	row->end_ms = row->start_ms + 2000 + (slot % 5) * 100;
+	row->annotator = (int)(i % OBSERVATIONS_PER_SCENE + scene % 2 * 4);
+	row->emotion = (int)(next_random(state) % EMOTION_NAMES);
+	row->role = (int)(next_random(state) % DB_ROLE_COUNT);
+	row->has_intensity = next_random(state) % 2 == 0;
+	row->intensity_percent = (int)(next_random(state) % 101);
+	for (int k = 0; k < DB_KEY_COUNT; k++) {
+		const struct db_key_info *key = db_key_info((enum db_key)k);
+		uint64_t draw = next_random(state);
+		row->values[k] = draw % 4 == 0
+					 ? (int)(draw / 4 % (uint64_t)key->value_count)
+					 : 0;
+	}
+	if (i % 10 == 0)
+		snprintf(row->notes, sizeof row->notes,
+			 "scene %ld, \"quoted\" note", scene);
+	else if (i % 3 == 0)
+		snprintf(row->notes, sizeof row->notes, "scene %ld", scene);
+	else
+		row->notes[0] = '\0';
+}
+
+/* A random version 4 uuid, as olhar gives every imported row that has
+ * none: random, so the index of uuids grows at random places for the
+ * baseline as it does for olhar. */
+static void random_uuid(uint64_t *state, char uuid[37])
+{
+	uint64_t high = next_random(state), low = next_random(state);
+	snprintf(uuid, 37, "%08llx-%04llx-4%03llx-%04llx-%012llx",
+		 (unsigned long long)(high >> 32),
+		 (unsigned long long)(high >> 16 & 0xFFFF),
+		 (unsigned long long)(high & 0xFFF),
+		 (unsigned long long)(0x8000 | (low >> 48 & 0x3FFF)),
+		 (unsigned long long)(low & 0xFFFFFFFFFFFFull));
+}
+
+/* Writes ms as HH:MM:SS.mmm. */
+static void timecode(int64_t ms, char text[32])
+{
+	snprintf(text, 32, "%02lld:%02lld:%02lld.%03lld", (long long)(ms / 3600000),
+		 (long long)(ms / 60000 % 60), (long long)(ms / 1000 % 60),
+		 (long long)(ms % 1000));
+}
+
+/* Writes rows rows of CSV to path. */
+static void write_csv(const char *path, long rows)
+{
+	FILE *stream = fopen(path, "w");
+	if (stream == NULL) {
+		perror(path);
+		exit(1);
+	}
+	fputs("film,character,start,end,annotator,emotion,role,intensity", stream);
+	for (int k = 0; k < DB_KEY_COUNT; k++)
+		fprintf(stream, ",%s", db_key_info((enum db_key)k)->name);
+	fputs(",notes\n", stream);
+	uint64_t state = 42;
+	struct row row;
+	for (long i = 0; i < rows; i++) {
+		row_make(&state, i, &row);
+		char start[32], end[32];
+		timecode(row.start_ms, start);
+		timecode(row.end_ms, end);
+		fprintf(stream, "%s,character %d,%s,%s,annotator %d,%s,%s,",
+			film_titles[row.film], row.character, start, end,
+			row.annotator, emotion_names[row.emotion][0],
+			db_roles[row.role]);
+		if (row.has_intensity)
+			fprintf(stream, "%d.%02d", row.intensity_percent / 100,
+				row.intensity_percent % 100);
+		for (int k = 0; k < DB_KEY_COUNT; k++)
+			fprintf(stream, ",%s",
+				db_key_info((enum db_key)k)->values[row.values[k]]);
+		if (strchr(row.notes, '"')) {
+			fputs(",\"", stream);
+			for (const char *p = row.notes; *p; p++) {
+				if (*p == '"')
+					fputc('"', stream);
+				fputc(*p, stream);
+			}
+			fputs("\"\n", stream);
+		} else {
+			fprintf(stream, ",%s\n", row.notes);
+		}
+	}
+	if (fclose(stream) != 0) {
+		perror(path);
+		exit(1);
+	}
+}
+
+/* Seconds on the monotonic clock. */
+static double now_seconds(void)
+{
+	struct timespec time;
+	clock_gettime(CLOCK_MONOTONIC, &time);
+	return (double)time.tv_sec + (double)time.tv_nsec / 1e9;
+}
+
+/* Runs olhar with argv (NULL-terminated, argv[0] ignored); returns its
+ * exit status and its peak memory in KiB. Standard output is discarded. */
+static int run_child(const char *const *argv, long *peak_kb)
+{
+	pid_t child = fork();
+	if (child == 0) {
+		if (freopen("/dev/null", "w", stdout) == NULL)
+			_exit(127);
+		execv(argv[0], (char *const *)argv);
+		perror(argv[0]);
+		_exit(127);
+	}
+	int status = 0;
+	struct rusage usage;
+	if (wait4(child, &status, 0, &usage) != child) {
+		perror("wait4");
+		exit(1);
+	}
+	*peak_kb = usage.ru_maxrss;
+	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+/* Makes a fresh database with the four films at path, through olhar. */
+static void prepare_database(const char *olhar, const char *path)
+{
+	unlink(path);
+	char wal[512], shm[512];
+	snprintf(wal, sizeof wal, "%s-wal", path);
+	snprintf(shm, sizeof shm, "%s-shm", path);
+	unlink(wal);
+	unlink(shm);
+	long peak;
+	const char *init[] = { olhar, "--db", path, "db", "init", NULL };
+	if (run_child(init, &peak) != 0) {
+		fprintf(stderr, "bench_import: olhar db init failed\n");
+		exit(1);
+	}
+	for (int f = 0; f < FILMS; f++) {
+		const char *add[] = { olhar, "--db", path, "film", "add",
+				      film_titles[f], NULL };
+		if (run_child(add, &peak) != 0) {
+			fprintf(stderr, "bench_import: olhar film add failed\n");
+			exit(1);
+		}
+	}
+}
+
+/* Times one import; returns the seconds and sets *peak_kb. */
+static double time_import(const char *olhar, const char *database,
+			  const char *csv, long *peak_kb)
+{
+	prepare_database(olhar, database);
+	const char *import[] = { olhar, "--db", database, "annotate", "import",
+				 csv, NULL };
+	double start = now_seconds();
+	int status = run_child(import, peak_kb);
+	double seconds = now_seconds() - start;
+	if (status != 0) {
+		fprintf(stderr, "bench_import: olhar annotate import failed (%d)\n",
+			status);
+		exit(1);
+	}
+	return seconds;
+}
+
+/* Runs sql on handle or stops the bench. */
+static void exec_or_die(sqlite3 *handle, const char *sql)
+{
+	char *message = NULL;
+	if (sqlite3_exec(handle, sql, NULL, NULL, &message) != SQLITE_OK) {
+		fprintf(stderr, "bench_import: %s: %s\n", sql, message);
+		exit(1);
+	}
+}
+
+/* Prepares sql or stops the bench. */
+static sqlite3_stmt *prepare_or_die(sqlite3 *handle, const char *sql)
+{
+	sqlite3_stmt *statement = NULL;
+	if (sqlite3_prepare_v2(handle, sql, -1, &statement, NULL) != SQLITE_OK) {
+		fprintf(stderr, "bench_import: %s: %s\n", sql, sqlite3_errmsg(handle));
+		exit(1);
+	}
+	return statement;
+}
+
+/* Steps an INSERT and resets it, or stops the bench. */
+static void step_or_die(sqlite3 *handle, sqlite3_stmt *statement)
+{
+	if (sqlite3_step(statement) != SQLITE_DONE) {
+		fprintf(stderr, "bench_import: insert: %s\n", sqlite3_errmsg(handle));
+		exit(1);
+	}
+	sqlite3_reset(statement);
+}
+
+/* The ids the baseline's rows refer to, made before the timing. */
+struct baseline_ids {
+	int64_t characters[FILMS][CHARACTERS_PER_FILM];
+	int64_t annotators[2 * OBSERVATIONS_PER_SCENE];
+	int64_t emotions[EMOTION_NAMES];
+	int64_t first_scene;
+};
+
+/* Creates films, characters, annotators and every scene, and looks the
+ * emotions up. Scene ids are consecutive from ids->first_scene. */
+static void baseline_prepare(sqlite3 *handle, long rows,
+			     struct baseline_ids *ids)
+{
+	exec_or_die(handle, "BEGIN IMMEDIATE");
+	sqlite3_stmt *film = prepare_or_die(handle,
+		"INSERT INTO film (title) VALUES (?1)");
+	sqlite3_stmt *character = prepare_or_die(handle,
+		"INSERT INTO character (film_id, name) VALUES (?1, ?2)");
+	int64_t film_ids[FILMS];
+	for (int f = 0; f < FILMS; f++) {
+		sqlite3_bind_text(film, 1, film_titles[f], -1, SQLITE_STATIC);
+		step_or_die(handle, film);
+		film_ids[f] = sqlite3_last_insert_rowid(handle);
+		for (int c = 0; c < CHARACTERS_PER_FILM; c++) {
+			char name[32];
+			snprintf(name, sizeof name, "character %d", c);
+			sqlite3_bind_int64(character, 1, film_ids[f]);
+			sqlite3_bind_text(character, 2, name, -1, SQLITE_TRANSIENT);
+			step_or_die(handle, character);
+			ids->characters[f][c] = sqlite3_last_insert_rowid(handle);
+		}
+	}
+	sqlite3_stmt *annotator = prepare_or_die(handle,
+		"INSERT INTO annotator (name) VALUES (?1)");
+	for (int a = 0; a < 2 * OBSERVATIONS_PER_SCENE; a++) {
+		char name[32];
+		snprintf(name, sizeof name, "annotator %d", a);
+		sqlite3_bind_text(annotator, 1, name, -1, SQLITE_TRANSIENT);
+		step_or_die(handle, annotator);
+		ids->annotators[a] = sqlite3_last_insert_rowid(handle);
+	}
+	sqlite3_stmt *emotion = prepare_or_die(handle,
+		"SELECT id FROM emotion WHERE name = ?1");
+	for (size_t e = 0; e < EMOTION_NAMES; e++) {
+		sqlite3_bind_text(emotion, 1, emotion_names[e][1], -1, SQLITE_STATIC);
+		if (sqlite3_step(emotion) != SQLITE_ROW) {
+			fprintf(stderr, "bench_import: no emotion %s\n",
+				emotion_names[e][1]);
+			exit(1);
+		}
+		ids->emotions[e] = sqlite3_column_int64(emotion, 0);
+		sqlite3_reset(emotion);
+	}
+	sqlite3_stmt *scene = prepare_or_die(handle,
+		"INSERT INTO scene (film_id, character_id, start_ms, end_ms) "
+		"VALUES (?1, ?2, ?3, ?4)");
+	uint64_t state = 42;
+	struct row row;
+	for (long i = 0; i < rows; i += OBSERVATIONS_PER_SCENE) {
+		row_make(&state, i, &row);   /* the scene depends on i only */
+		sqlite3_bind_int64(scene, 1, film_ids[row.film]);
+		sqlite3_bind_int64(scene, 2, ids->characters[row.film][row.character]);
+		sqlite3_bind_int64(scene, 3, row.start_ms);
+		sqlite3_bind_int64(scene, 4, row.end_ms);
+		step_or_die(handle, scene);
+		if (i == 0)
+			ids->first_scene = sqlite3_last_insert_rowid(handle);
+	}
+	sqlite3_finalize(film);
+	sqlite3_finalize(character);
+	sqlite3_finalize(annotator);
+	sqlite3_finalize(emotion);
+	sqlite3_finalize(scene);
+	exec_or_die(handle, "COMMIT");
+}
+
+/* The bare loop: one prepared INSERT for every row, one transaction.
+ * Returns its seconds. */
+static double baseline_loop(sqlite3 *handle, long rows,
+			    const struct baseline_ids *ids)
+{
+	struct strbuf sql = {0};
+	strbuf_append(&sql, "INSERT INTO observation (uuid, scene_id, "
+			    "annotator_id, emotion_id, role, intensity");
+	for (int k = 0; k < DB_KEY_COUNT; k++)
+		strbuf_printf(&sql, ", %s", db_key_info((enum db_key)k)->column);
+	strbuf_append(&sql, ", notes, created_at, updated_at) VALUES (?1");
+	for (int p = 2; p <= 6 + DB_KEY_COUNT + 3; p++)
+		strbuf_printf(&sql, ", ?%d", p);
+	strbuf_append(&sql, ")");
+	sqlite3_stmt *insert = prepare_or_die(handle, sql.data);
+	strbuf_free(&sql);
+	const char *stamp = "2024-01-01T00:00:00.000Z";
+	uint64_t state = 42, uuid_state = 7;
+	struct row row;
+	double start = now_seconds();
+	exec_or_die(handle, "BEGIN IMMEDIATE");
+	for (long i = 0; i < rows; i++) {
+		row_make(&state, i, &row);
+		char uuid[37];
+		random_uuid(&uuid_state, uuid);
+		sqlite3_bind_text(insert, 1, uuid, -1, SQLITE_TRANSIENT);
+		sqlite3_bind_int64(insert, 2,
+				   ids->first_scene + i / OBSERVATIONS_PER_SCENE);
+		sqlite3_bind_int64(insert, 3, ids->annotators[row.annotator]);
+		sqlite3_bind_int64(insert, 4, ids->emotions[row.emotion]);
+		sqlite3_bind_text(insert, 5, db_roles[row.role], -1, SQLITE_STATIC);
+		if (row.has_intensity)
+			sqlite3_bind_double(insert, 6, row.intensity_percent / 100.0);
+		else
+			sqlite3_bind_null(insert, 6);
+		for (int k = 0; k < DB_KEY_COUNT; k++)
+			sqlite3_bind_text(insert, 7 + k,
+					  db_key_info((enum db_key)k)->values[row.values[k]],
+					  -1, SQLITE_STATIC);
+		sqlite3_bind_text(insert, 7 + DB_KEY_COUNT, row.notes, -1,
+				  SQLITE_TRANSIENT);
+		sqlite3_bind_text(insert, 8 + DB_KEY_COUNT, stamp, -1, SQLITE_STATIC);
+		sqlite3_bind_text(insert, 9 + DB_KEY_COUNT, stamp, -1, SQLITE_STATIC);
+		step_or_die(handle, insert);
+	}
+	exec_or_die(handle, "COMMIT");
+	double seconds = now_seconds() - start;
+	sqlite3_finalize(insert);
+	return seconds;
+}
+
+/* Times the baseline on a fresh database at path. */
+static double time_baseline(const char *path, long rows)
+{
+	unlink(path);
+	struct db *db;
+	struct olhar_error err = { OLHAR_OK, "" };
+	if (db_open(path, true, false, &db, &err) != OLHAR_OK) {
+		fprintf(stderr, "bench_import: %s\n", err.message);
+		exit(1);
+	}
+	struct baseline_ids ids;
+	baseline_prepare(db_handle(db), rows, &ids);
+	/* The loop gets a connection of its own, as if the films, scenes and
+	 * names had been made by another program: on the connection that
+	 * made them, the next large transaction ran here (SQLite 3.40) some
+	 * fifty times slower, each statement's start of transaction
+	 * dominating, which would flatter olhar. */
+	db_close(db);
+	if (db_open(path, false, false, &db, &err) != OLHAR_OK) {
+		fprintf(stderr, "bench_import: %s\n", err.message);
+		exit(1);
+	}
+	double seconds = baseline_loop(db_handle(db), rows, &ids);
+	db_close(db);
+	return seconds;
+}
+
+int main(int argc, char **argv)
+{
+	if (argc != 2) {
+		fprintf(stderr, "usage: bench_import WORK_DIR\n");
+		return 2;
+	}
+	const char *olhar = getenv("OLHAR_BIN");
+	if (olhar == NULL)
+		olhar = "build/olhar";
+	char big_csv[512], small_csv[512], import_db[512], baseline_db[512];
+	snprintf(big_csv, sizeof big_csv, "%s/rows-1m.csv", argv[1]);
+	snprintf(small_csv, sizeof small_csv, "%s/rows-100k.csv", argv[1]);
+	snprintf(import_db, sizeof import_db, "%s/import.db", argv[1]);
+	snprintf(baseline_db, sizeof baseline_db, "%s/baseline.db", argv[1]);
+	write_csv(big_csv, ROWS);
+	write_csv(small_csv, SMALL_ROWS);
+
+	long small_peak = 0, big_peak = 0;
+	double small_seconds = time_import(olhar, import_db, small_csv, &small_peak);
+	double import_seconds = time_import(olhar, import_db, big_csv, &big_peak);
+	double baseline_seconds = time_baseline(baseline_db, ROWS);
+
+	double import_rate = ROWS / import_seconds;
+	double baseline_rate = ROWS / baseline_seconds;
+	double ratio = import_rate / baseline_rate;
+	printf("import of %d rows: %.2f s (%.0f rows/s), peak %.1f MiB\n", ROWS,
+	       import_seconds, import_rate, big_peak / 1024.0);
+	printf("import of %d rows: %.2f s, peak %.1f MiB\n", SMALL_ROWS,
+	       small_seconds, small_peak / 1024.0);
+	printf("bare insert loop of %d rows: %.2f s (%.0f rows/s)\n", ROWS,
+	       baseline_seconds, baseline_rate);
+	printf("ROW\tannotate import, 1,000,000 CSV rows\t%.0f rows/s\t%.0f rows/s\t"
+	       "%.2f\t>= %.2f\t%s\n",
+	       import_rate, baseline_rate, ratio, TARGET_RATIO,
+	       ratio >= TARGET_RATIO ? "ok" : "MISSED");
+	bool flat = big_peak <= small_peak + FLAT_MARGIN_KB;
+	printf("ROW\timport peak memory, 1,000,000 vs 100,000 rows\t%.1f MiB\t"
+	       "%.1f MiB\t%.2f\tflat (within %d MiB)\t%s\n",
+	       big_peak / 1024.0, small_peak / 1024.0,
+	       (double)big_peak / (double)small_peak, FLAT_MARGIN_KB / 1024,
+	       flat ? "ok" : "MISSED");
+	unlink(big_csv);
+	unlink(small_csv);
+	return 0;
+}
