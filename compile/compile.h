@@ -184,7 +184,7 @@ void compile_derive(const struct compile_state *state,
 
 /* Appends the shortest text of number that reads back as the same double
  * ("0.83", "12", "20", "0.1"), with an exponent only beyond 1e15 or
- * below 1e-7, as gdl_emit writes numbers. */
+ * below 1e-7: gdl_format_number's text, without its ".0" for floats. */
 void compile_append_number(struct strbuf *buf, double number);
 
 /* Appends a behaviour tuple as gdl_emit writes it ({ "distress", 0.83 }). */

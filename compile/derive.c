@@ -5,8 +5,6 @@
  * no file, no GDL text.
  */
 #include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "compile/compile.h"
@@ -447,28 +445,8 @@ void compile_derive(const struct compile_state *state,
 
 void compile_append_number(struct strbuf *buf, double number)
 {
-	char text[64];
-	if (!isfinite(number)) {
-		snprintf(text, sizeof text, "%g", number);
-		strbuf_append(buf, text);
-		return;
-	}
-	/* The fewest significant digits that read back exactly... */
-	int precision = 1;
-	while (precision < 17) {
-		snprintf(text, sizeof text, "%.*e", precision - 1, number);
-		if (strtod(text, NULL) == number)
-			break;
-		precision++;
-	}
-	snprintf(text, sizeof text, "%.*e", precision - 1, number);
-	/* ...without an exponent unless the number is very large or small:
-	 * the same digits, so it reads back the same. */
-	int exponent = atoi(strchr(text, 'e') + 1);
-	if (exponent >= -7 && exponent <= 15) {
-		int decimals = precision - 1 - exponent;
-		snprintf(text, sizeof text, "%.*f", decimals > 0 ? decimals : 0, number);
-	}
+	char text[40];
+	gdl_format_number(number, false, text);
 	strbuf_append(buf, text);
 }
 

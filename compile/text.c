@@ -19,10 +19,9 @@ static const char *const look_to_directions[GDL_DIRECTION_COUNT] = {
  * always as a float (12.0, 0.83). */
 static void append_float(struct strbuf *buf, double number)
 {
-	size_t before = buf->length;
-	compile_append_number(buf, number);
-	if (strpbrk(buf->data + before, ".e") == NULL)
-		strbuf_append(buf, ".0");
+	char text[40];
+	gdl_format_number(number, true, text);
+	strbuf_append(buf, text);
 }
 
 /* Appends ", NUMBER". */
