@@ -187,10 +187,6 @@ void compile_derive(const struct compile_state *state,
  * below 1e-7: gdl_format_number's text, without its ".0" for floats. */
 void compile_append_number(struct strbuf *buf, double number);
 
-/* Appends a behaviour tuple as gdl_emit writes it ({ "distress", 0.83 }). */
-void compile_append_behaviour(struct strbuf *buf,
-			      const struct gdl_behaviour *behaviour);
-
 /* Appends the provenance comment (plain lines; gdl_emit adds "-- "). It
  * holds nothing but the observations' figures, so the same observations
  * give the same text. */

@@ -67,7 +67,7 @@ static void fill_from_tally(struct coverage_state *state,
 	state->rule = derivation.rule;
 	state->support = derivation.rule_support;
 	struct strbuf tuple = {0};
-	compile_append_behaviour(&tuple, &derivation.seed_behaviour);
+	gdl_emit_behaviour(&derivation.seed_behaviour, &tuple);
 	state->behaviour = strbuf_take(&tuple);
 	for (int key = 0; key < DB_KEY_COUNT; key++) {
 		classify_key(state, key, &derivation.keys[key]);

@@ -387,7 +387,7 @@ static void report_done(const struct compile_job *job, struct compile_report *re
 		done->rule = item->derivation.rule;
 		done->rule_support = item->derivation.rule_support;
 		struct strbuf tuple = {0};
-		compile_append_behaviour(&tuple, &item->derivation.expression.behaviour);
+		gdl_emit_behaviour(&item->derivation.expression.behaviour, &tuple);
 		done->behaviour = strbuf_take(&tuple);
 		done->path = item->path ? xstrdup(item->path) : NULL;
 	}

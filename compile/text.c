@@ -1,7 +1,8 @@
 /*
- * The texts of a compiled state: the behaviour tuple as GDL writes it, the
- * GDL file (provenance comment + canonical expression), the statistics
- * JSON kept with the expression, and the parameter set's row.
+ * The texts of a compiled state: the GDL file (provenance comment +
+ * canonical expression), the statistics JSON kept with the expression
+ * (its behaviour tuple as gdl_emit_behaviour writes it), and the
+ * parameter set's row.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -9,93 +10,6 @@
 #include <cjson/cJSON.h>
 
 #include "compile/compile.h"
-
-/* lookTo's own direction names (DESIGN.md §6), enum gdl_direction order. */
-static const char *const look_to_directions[GDL_DIRECTION_COUNT] = {
-	"left", "lup", "up", "rup", "right", "rdown", "down", "ldown",
-};
-
-/* Appends a number as the GDL emitter writes it: shortest exact digits,
- * always as a float (12.0, 0.83). */
-static void append_float(struct strbuf *buf, double number)
-{
-	char text[40];
-	gdl_format_number(number, true, text);
-	strbuf_append(buf, text);
-}
-
-/* Appends ", NUMBER". */
-static void append_argument(struct strbuf *buf, double number)
-{
-	strbuf_append(buf, ", ");
-	append_float(buf, number);
-}
-
-/* Appends the observed tuple's named fields. */
-static void append_observed(struct strbuf *buf,
-			    const struct gdl_behaviour *behaviour)
-{
-	strbuf_append(buf, ", directions = { ");
-	for (int i = 0; i < GDL_DIRECTION_COUNT; i++) {
-		if (i)
-			strbuf_append(buf, ", ");
-		append_float(buf, behaviour->directions[i]);
-	}
-	strbuf_append(buf, " }, magnitude = ");
-	append_float(buf, behaviour->magnitude_scale);
-	strbuf_append(buf, ", interval = ");
-	append_float(buf, behaviour->interval_scale);
-	strbuf_append(buf, ", mutual = ");
-	append_float(buf, behaviour->mutual);
-}
-
-void compile_append_behaviour(struct strbuf *buf,
-			      const struct gdl_behaviour *behaviour)
-{
-	strbuf_printf(buf, "{ \"%s\"", gdl_behaviour_name(behaviour->kind));
-	switch (behaviour->kind) {
-	case GDL_BEHAVIOUR_DEFAULT:
-		strbuf_append(buf, behaviour->mode == GDL_MODE_TALKING
-					   ? ", \"talking\""
-					   : ", \"listening\"");
-		break;
-	case GDL_BEHAVIOUR_PERLIN:
-		append_argument(buf, behaviour->amplitude);
-		break;
-	case GDL_BEHAVIOUR_LOOK_TO:
-		strbuf_printf(buf, ", \"%s\"", look_to_directions[behaviour->direction]);
-		append_argument(buf, behaviour->magnitude);
-		break;
-	case GDL_BEHAVIOUR_VISUAL_CONSTRUCT:
-	case GDL_BEHAVIOUR_VISUAL_RECALL:
-	case GDL_BEHAVIOUR_AUDIO_CONSTRUCT:
-	case GDL_BEHAVIOUR_AUDIO_RECALL:
-	case GDL_BEHAVIOUR_KINESTHETIC:
-	case GDL_BEHAVIOUR_INTERNAL_DIALOGUE:
-		append_argument(buf, behaviour->magnitude);
-		break;
-	case GDL_BEHAVIOUR_CONCENTRATION:
-		append_argument(buf, behaviour->range);
-		append_argument(buf, behaviour->interval_increase);
-		break;
-	case GDL_BEHAVIOUR_DISCOMFORT:
-		append_argument(buf, behaviour->frequency);
-		append_argument(buf, behaviour->magnitude_reduction);
-		break;
-	case GDL_BEHAVIOUR_DISTRESS:
-	case GDL_BEHAVIOUR_IRONY:
-		append_argument(buf, behaviour->bias);
-		break;
-	case GDL_BEHAVIOUR_OBSERVED:
-		append_observed(buf, behaviour);
-		break;
-	case GDL_BEHAVIOUR_STATIC:
-	case GDL_BEHAVIOUR_SLIDE_DOWN:
-	case GDL_BEHAVIOUR_TURN_EYES:
-		break;
-	}
-	strbuf_append(buf, " }");
-}
 
 void compile_gdl_text(const struct compile_state *state,
 		      const struct compile_derivation *derivation,
@@ -182,7 +96,7 @@ void compile_append_statistics(struct strbuf *buf,
 	cJSON_AddStringToObject(behaviour, "rule", compile_rule_name(derivation->rule));
 	cJSON_AddNumberToObject(behaviour, "support", derivation->rule_support);
 	struct strbuf tuple = {0};
-	compile_append_behaviour(&tuple, &derivation->expression.behaviour);
+	gdl_emit_behaviour(&derivation->expression.behaviour, &tuple);
 	cJSON_AddStringToObject(behaviour, "tuple", tuple.data);
 	strbuf_free(&tuple);
 	cJSON_AddItemToObject(root, "parameters", parameters_json(derivation));
@@ -201,7 +115,7 @@ void compile_behaviour_params(const struct compile_state *state,
 	memset(params, 0, sizeof *params);
 	params->emotion = xstrdup(state->emotion);
 	struct strbuf tuple = {0};
-	compile_append_behaviour(&tuple, &derivation->expression.behaviour);
+	gdl_emit_behaviour(&derivation->expression.behaviour, &tuple);
 	params->behaviour = strbuf_take(&tuple);
 	memcpy(params->directions, derivation->directions, sizeof params->directions);
 	params->magnitude_scale = derivation->magnitude_scale;

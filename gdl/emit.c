@@ -186,6 +186,14 @@ static void emit_behaviour(struct strbuf *buf,
 	strbuf_append(buf, " }");
 }
 
+/* The tuple of gdl.h's gdl_emit_behaviour: an action's without its
+ * frames. */
+void gdl_emit_behaviour(const struct gdl_behaviour *behaviour,
+			struct strbuf *buf)
+{
+	emit_behaviour(buf, behaviour, false, 0);
+}
+
 /* Appends the eyebrows section. */
 static void emit_eyebrows(struct strbuf *buf, const struct gdl_expression *e)
 {

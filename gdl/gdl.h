@@ -214,6 +214,12 @@ void gdl_document_free(struct gdl_document *document);
 void gdl_emit(const struct gdl_document *document, const char *comment,
 	      struct strbuf *buf);
 
+/* Appends one behaviour tuple as gdl_emit writes it in an expression's
+ * behavior line ({ "distress", 0.83 }, every parameter written out) to
+ * buf. The compiler keeps this text with the expressions it makes. */
+void gdl_emit_behaviour(const struct gdl_behaviour *behaviour,
+			struct strbuf *buf);
+
 /* The neutral expression (every part absent). */
 void gdl_expression_neutral(struct gdl_expression *expression);
 

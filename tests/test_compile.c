@@ -771,7 +771,7 @@ static void test_behaviour_text_matches_emitter(void **state)
 		document.expression.behaviour = behaviours[i];
 		struct strbuf emitted = {0}, tuple = {0};
 		gdl_emit(&document, NULL, &emitted);
-		compile_append_behaviour(&tuple, &behaviours[i]);
+		gdl_emit_behaviour(&behaviours[i], &tuple);
 		if (expected[i])
 			assert_string_equal(tuple.data, expected[i]);
 		struct strbuf line = {0};
