@@ -10,7 +10,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "compile/compile.h"
+#include "compile/internal.h"
 
 /* Keys of coverage_state: the 19 observation keys, then the role. */
 #define KEY_ROLE DB_KEY_COUNT
@@ -131,18 +131,6 @@ static void vocabulary_free(struct vocabulary *vocabulary)
 	free(vocabulary->seeded);
 }
 
-static int visit_film(const struct db_film *film, void *data)
-{
-	compile_tally_add_film(data, film->title, film->style);
-	return 0;
-}
-
-static int visit_observation(const struct db_observation *observation, void *data)
-{
-	compile_tally_add(data, observation);
-	return 0;
-}
-
 /* Marks the states that have an authored or compiled expression. */
 static int visit_expression(const struct db_expression *expression, void *data)
 {
@@ -164,16 +152,10 @@ int coverage_collect(struct db *db, long min_observations,
 	memset(report, 0, sizeof *report);
 	struct compile_tally *tally = compile_tally_new();
 	struct vocabulary vocabulary = { 0 };
-	struct db_observation_filter filter = { 0 };
-	filter.include_deleted = true;
-	filter.in_id_order = true;
-	int status = db_film_each(db, visit_film, tally, err);
-	if (status == OLHAR_OK)
-		status = db_observation_each(db, &filter, visit_observation, tally, err);
+	int status = compile_tally_read(db, tally, err);
 	if (status == OLHAR_OK)
 		status = db_emotion_each(db, visit_emotion, &vocabulary, err);
 	if (status == OLHAR_OK) {
-		compile_tally_finish(tally);
 		coverage_build(tally, (const char *const *)vocabulary.names,
 			       vocabulary.seeded, vocabulary.count, min_observations,
 			       report);

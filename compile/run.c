@@ -21,7 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "compile/compile.h"
+#include "compile/internal.h"
 
 /* One state being compiled, and what its installation replaced. */
 struct compile_item {
@@ -56,33 +56,6 @@ void compile_report_free(struct compile_report *report)
 		free(report->skipped[i].emotion);
 	free(report->skipped);
 	memset(report, 0, sizeof *report);
-}
-
-/* ---- reading ---- */
-
-static int visit_film(const struct db_film *film, void *data)
-{
-	compile_tally_add_film(data, film->title, film->style);
-	return 0;
-}
-
-static int visit_observation(const struct db_observation *observation, void *data)
-{
-	compile_tally_add(data, observation);
-	return 0;
-}
-
-/* Counts films and every observation (deleted ones as deleted). */
-static int read_observations(struct compile_job *job, struct olhar_error *err)
-{
-	struct db_observation_filter filter = { 0 };
-	filter.include_deleted = true;
-	filter.in_id_order = true;
-	if (db_film_each(job->db, visit_film, job->tally, err) ||
-	    db_observation_each(job->db, &filter, visit_observation, job->tally, err))
-		return err->status;
-	compile_tally_finish(job->tally);
-	return OLHAR_OK;
 }
 
 /* ---- choosing the states ---- */
@@ -397,7 +370,7 @@ static void report_done(const struct compile_job *job, struct compile_report *re
 static int run_steps(struct compile_job *job, struct compile_report *report,
 		     struct olhar_error *err)
 {
-	if (read_observations(job, err))
+	if (compile_tally_read(job->db, job->tally, err))
 		return err->status;
 	int status = job->options->emotion_count ? choose_named(job, err)
 						 : choose_all(job, report, err);

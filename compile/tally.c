@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "compile/compile.h"
+#include "compile/internal.h"
 
 /* ---- interned names ---- */
 
@@ -484,4 +484,33 @@ const struct compile_state *compile_tally_find(const struct compile_tally *tally
 			high = middle;
 	}
 	return NULL;
+}
+
+/* ---- reading the database ---- */
+
+/* db_film_each's visitor: tells the tally the film's style. */
+static int visit_film(const struct db_film *film, void *data)
+{
+	compile_tally_add_film(data, film->title, film->style);
+	return 0;
+}
+
+/* db_observation_each's visitor: counts one observation. */
+static int visit_observation(const struct db_observation *observation, void *data)
+{
+	compile_tally_add(data, observation);
+	return 0;
+}
+
+int compile_tally_read(struct db *db, struct compile_tally *tally,
+		       struct olhar_error *err)
+{
+	struct db_observation_filter filter = { 0 };
+	filter.include_deleted = true;
+	filter.in_id_order = true;
+	if (db_film_each(db, visit_film, tally, err) ||
+	    db_observation_each(db, &filter, visit_observation, tally, err))
+		return err->status;
+	compile_tally_finish(tally);
+	return OLHAR_OK;
 }
