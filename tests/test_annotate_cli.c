@@ -9,8 +9,12 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <poll.h>
+#include <pty.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "base/base.h"
 #include "tests/harness.h"
@@ -819,6 +823,71 @@ static void test_export_errors(void **state)
 	free(out);
 }
 
+/* Runs olhar --db DB annotate import FILE on a pseudo-terminal and
+ * returns all it wrote there (caller frees) and its exit status. */
+static char *import_on_a_terminal(const struct fixture *fixture,
+				  const char *file, int *status)
+{
+	int terminal;
+	pid_t child = forkpty(&terminal, NULL, NULL, NULL);
+	assert_true(child >= 0);
+	if (child == 0) {
+		unsetenv("OLHAR_DB");
+		setenv("NO_COLOR", "1", 1);
+		const char *argv[] = { olhar_binary(), "--db", fixture->db,
+				       "annotate", "import", file, NULL };
+		execv(argv[0], (char *const *)argv);
+		_exit(127);
+	}
+	struct strbuf seen = {0};
+	char chunk[4096];
+	struct pollfd poller = { terminal, POLLIN, 0 };
+	/* The timeout only guards against a hung test. */
+	while (poll(&poller, 1, 60000) > 0) {
+		ssize_t got = read(terminal, chunk, sizeof chunk);
+		if (got <= 0)
+			break;
+		strbuf_append_bytes(&seen, chunk, (size_t)got);
+	}
+	close(terminal);
+	int wait_status = 0;
+	assert_int_equal(waitpid(child, &wait_status, 0), child);
+	*status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : 128;
+	return strbuf_take(&seen);
+}
+
+static void test_import_progress_shows_on_a_terminal_only(void **state)
+{
+	struct fixture *fixture = *state;
+	char *file = path_join(fixture->dir, "many.csv");
+	struct strbuf rows = {0};
+	strbuf_append(&rows, "film,start,end,emotion,annotator\n");
+	for (int i = 0; i < 25000; i++)
+		strbuf_printf(&rows, "Ice Age,%d:%02d,%d:%02d,anger,a%d\n", i / 60 % 60,
+			      i % 60, i / 60 % 60, i % 60, i % 5);
+	file_write(file, rows.data);
+	strbuf_free(&rows);
+	int status = -1;
+	char *seen = import_on_a_terminal(fixture, file, &status);
+	assert_int_equal(status, 0);
+	assert_non_null(strstr(seen, "\rolhar: 10000 rows read..."));
+	assert_non_null(strstr(seen, "\rolhar: 20000 rows read..."));
+	assert_non_null(strstr(seen, "imported 25000 observations from "));
+	free(seen);
+	/* Piped, there is no progress. */
+	struct fixture second = { fixture->dir, path_join(fixture->dir, "b.db") };
+	free(olhar_ok(&second, "db", "init", NULL));
+	free(olhar_ok(&second, "film", "add", "Ice Age", NULL));
+	struct run_result result;
+	assert_int_equal(olhar(&result, &second, NULL, "annotate", "import", file,
+			       NULL), 0);
+	assert_string_equal(result.err, "");
+	run_result_free(&result);
+	free(second.db);
+	free(file);
+	expect_sql(fixture, "SELECT count(*) FROM observation", "25000\n");
+}
+
 static void test_a_missing_database(void **state)
 {
 	struct fixture *fixture = *state;
@@ -857,6 +926,7 @@ int main(void)
 		TEST(test_import_from_stdin_and_json),
 		TEST(test_export_import_export_round_trip),
 		TEST(test_export_errors),
+		TEST(test_import_progress_shows_on_a_terminal_only),
 		TEST(test_a_missing_database),
 	};
 #undef TEST
