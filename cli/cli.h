@@ -73,6 +73,15 @@ int cli_parse_double(const char *option_name, const char *text, double *value,
 		     struct olhar_error *err);
 
 /*
+ * Finds text among the count names an option accepts and sets *index to
+ * its place. Otherwise a usage error "OPTION: unknown WHAT 'TEXT'; allowed:
+ * a, b, c" with the nearest name suggested (what: "format", ...).
+ */
+int cli_parse_choice(const char *option_name, const char *what,
+		     const char *text, const char *const *names, size_t count,
+		     size_t *index, struct olhar_error *err);
+
+/*
  * Opens the database of context->database_path for a command (db_open
  * with the same create and read_only meaning); the caller closes it with
  * db_close.

@@ -28,21 +28,14 @@ static int find_format(const char *name, const struct agreement_format **format,
 		       struct olhar_error *err)
 {
 	const char *names[AGREEMENT_FORMAT_COUNT];
-	for (size_t i = 0; i < AGREEMENT_FORMAT_COUNT; i++) {
-		names[i] = agreement_formats[i].name;
-		if (strcmp(name, agreement_formats[i].name) == 0) {
-			*format = &agreement_formats[i];
-			return OLHAR_OK;
-		}
-	}
-	struct strbuf message = {0};
-	strbuf_printf(&message, "--format: unknown format '%s'; allowed:", name);
 	for (size_t i = 0; i < AGREEMENT_FORMAT_COUNT; i++)
-		strbuf_printf(&message, "%s %s", i ? "," : "", names[i]);
-	suggestion_append(&message, name, names, AGREEMENT_FORMAT_COUNT);
-	error_set(err, OLHAR_USAGE, "%s", message.data);
-	strbuf_free(&message);
-	return OLHAR_USAGE;
+		names[i] = agreement_formats[i].name;
+	size_t index;
+	if (cli_parse_choice("--format", "format", name, names,
+			     AGREEMENT_FORMAT_COUNT, &index, err))
+		return err->status;
+	*format = &agreement_formats[index];
+	return OLHAR_OK;
 }
 
 static int agreement_exec(struct cli_context *context, struct olhar_error *err)

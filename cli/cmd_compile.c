@@ -24,19 +24,15 @@ static int parse_behaviour(const char *text, enum compile_behaviour_choice *choi
 			   struct olhar_error *err)
 {
 	static const char *const names[] = { "seed", "observed" };
-	for (int i = 0; i < 2; i++) {
-		if (strcmp(text, names[i]) == 0) {
-			*choice = i == 0 ? COMPILE_BEHAVIOUR_SEED : COMPILE_BEHAVIOUR_OBSERVED;
-			return OLHAR_OK;
-		}
-	}
-	struct strbuf message = {0};
-	strbuf_printf(&message, "--behaviour: unknown behaviour source '%s'; allowed: "
-		      "seed, observed", text);
-	suggestion_append(&message, text, names, 2);
-	error_set(err, OLHAR_USAGE, "%s", message.data);
-	strbuf_free(&message);
-	return OLHAR_USAGE;
+	static const enum compile_behaviour_choice choices[] = {
+		COMPILE_BEHAVIOUR_SEED, COMPILE_BEHAVIOUR_OBSERVED,
+	};
+	size_t index;
+	if (cli_parse_choice("--behaviour", "behaviour source", text, names, 2,
+			     &index, err))
+		return err->status;
+	*choice = choices[index];
+	return OLHAR_OK;
 }
 
 /* Parses --min-obs: a whole number, at least 1. */

@@ -162,6 +162,27 @@ int cli_parse_double(const char *option_name, const char *text, double *value,
 	return OLHAR_OK;
 }
 
+int cli_parse_choice(const char *option_name, const char *what,
+		     const char *text, const char *const *names, size_t count,
+		     size_t *index, struct olhar_error *err)
+{
+	for (size_t i = 0; i < count; i++) {
+		if (strcmp(text, names[i]) == 0) {
+			*index = i;
+			return OLHAR_OK;
+		}
+	}
+	struct strbuf message = {0};
+	strbuf_printf(&message, "%s: unknown %s '%s'; allowed:", option_name,
+		      what, text);
+	for (size_t i = 0; i < count; i++)
+		strbuf_printf(&message, "%s %s", i ? "," : "", names[i]);
+	suggestion_append(&message, text, names, count);
+	error_set(err, OLHAR_USAGE, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_USAGE;
+}
+
 void cli_print_help(const struct cmd_entry *entry, FILE *stream)
 {
 	fprintf(stream, "usage: olhar %s\n\n%s\n", entry->usage, entry->summary);
