@@ -104,6 +104,12 @@ int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
 			 struct generator **generator, char **name,
 			 struct olhar_error *err);
 
+/* Parses --min-obs: a whole number of live observations, at least 1;
+ * a usage error otherwise (cli/cmd_compile.c). compile and coverage
+ * share it. */
+int cli_parse_min_observations(const char *text, long *value,
+			       struct olhar_error *err);
+
 /* What a picture command makes, and the steps plot and preview share:
  * options, reading the input, drawing, the atomic write
  * (cli/cmd_preview.c). */

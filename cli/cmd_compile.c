@@ -35,9 +35,9 @@ static int parse_behaviour(const char *text, enum compile_behaviour_choice *choi
 	return OLHAR_OK;
 }
 
-/* Parses --min-obs: a whole number, at least 1. */
-static int parse_min_observations(const char *text, long *value,
-				  struct olhar_error *err)
+/* Parses --min-obs (cli.h): a whole number, at least 1. */
+int cli_parse_min_observations(const char *text, long *value,
+			       struct olhar_error *err)
 {
 	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
 		return err->status;
@@ -68,9 +68,9 @@ static int parse_arguments(struct cli_context *context,
 			arguments->options.out_dir = optarg;
 			break;
 		case 'm':
-			status = parse_min_observations(optarg,
-							&arguments->options.min_observations,
-							err);
+			status = cli_parse_min_observations(optarg,
+							    &arguments->options.min_observations,
+							    err);
 			break;
 		case 'e':
 			arguments->emotions = xrealloc(arguments->emotions,

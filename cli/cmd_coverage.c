@@ -47,19 +47,6 @@ static int find_format(const char *name, const struct coverage_format **format,
 	return OLHAR_OK;
 }
 
-/* Parses --min-obs: a whole number, at least 1. */
-static int parse_min_observations(const char *text, long *value,
-				  struct olhar_error *err)
-{
-	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
-		return err->status;
-	if (*value < 1)
-		return error_set(err, OLHAR_USAGE,
-				 "--min-obs: %ld is too small; a state needs at least 1 "
-				 "live observation (allowed: 1 or more)", *value);
-	return OLHAR_OK;
-}
-
 /* The required names, split from the --require lists as written. */
 struct name_list {
 	char **names;
@@ -160,7 +147,7 @@ static int coverage_exec(struct cli_context *context, struct olhar_error *err)
 		if (option == 'f')
 			status = find_format(optarg, &format, err);
 		else if (option == 'm')
-			status = parse_min_observations(optarg, &min_observations, err);
+			status = cli_parse_min_observations(optarg, &min_observations, err);
 		else if (option == 'r')
 			status = add_required(&required, optarg, err);
 	}
