@@ -110,6 +110,12 @@ int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
 int cli_parse_min_observations(const char *text, long *value,
 			       struct olhar_error *err);
 
+/* Parses --blink-jitter: seconds in [0, GENERATOR_MAX_BLINK_JITTER]; a
+ * usage error otherwise (cli/cmd_generate.c). generate, preview and plot
+ * share it. */
+int cli_parse_blink_jitter(const char *text, double *value,
+			   struct olhar_error *err);
+
 /* What a picture command makes, and the steps plot and preview share:
  * options, reading the input, drawing, the atomic write
  * (cli/cmd_preview.c). */

@@ -474,6 +474,21 @@ static int write_frames(struct generator *generator, struct outputs *outputs,
 
 /* ---- the command ---- */
 
+/* Parses --blink-jitter (cli.h): a number of seconds, 0 to
+ * GENERATOR_MAX_BLINK_JITTER. */
+int cli_parse_blink_jitter(const char *text, double *value,
+			   struct olhar_error *err)
+{
+	if (cli_parse_double("--blink-jitter", text, value, err))
+		return err->status;
+	if (!(*value >= 0.0 && *value <= GENERATOR_MAX_BLINK_JITTER))
+		return error_set(err, OLHAR_USAGE,
+				 "option '--blink-jitter': %s seconds is out "
+				 "of [0, %g]",
+				 text, GENERATOR_MAX_BLINK_JITTER);
+	return OLHAR_OK;
+}
+
 /* What the command line asked for. */
 struct generate_arguments {
 	const char *output, *gdl_dir, *trace, *events, *face;
@@ -519,15 +534,8 @@ static int parse_arguments(struct cli_context *context,
 						&arguments->seed, err);
 			break;
 		case 'j':
-			status = cli_parse_double("--blink-jitter", optarg,
-						  &arguments->blink_jitter, err);
-			if (status == OLHAR_OK &&
-			    !(arguments->blink_jitter >= 0.0 &&
-			      arguments->blink_jitter <= GENERATOR_MAX_BLINK_JITTER))
-				status = error_set(err, OLHAR_USAGE,
-						   "option '--blink-jitter': %s "
-						   "seconds is out of [0, %g]",
-						   optarg, GENERATOR_MAX_BLINK_JITTER);
+			status = cli_parse_blink_jitter(optarg,
+							&arguments->blink_jitter, err);
 			break;
 		}
 		if (status != OLHAR_OK)

@@ -47,16 +47,7 @@ static int read_storyboard_option(int option, struct picture_options *options,
 				      err);
 	default:
 		options->storyboard_option = "--blink-jitter";
-		if (cli_parse_double("--blink-jitter", optarg, &options->blink_jitter,
-				     err))
-			return err->status;
-		if (!(options->blink_jitter >= 0.0 &&
-		      options->blink_jitter <= GENERATOR_MAX_BLINK_JITTER))
-			return error_set(err, OLHAR_USAGE,
-					 "option '--blink-jitter': %s seconds is out "
-					 "of [0, %g]",
-					 optarg, GENERATOR_MAX_BLINK_JITTER);
-		return OLHAR_OK;
+		return cli_parse_blink_jitter(optarg, &options->blink_jitter, err);
 	}
 }
 
