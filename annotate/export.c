@@ -81,6 +81,7 @@ static void texts_fill(struct observation_texts *texts,
 	strbuf_free(&text);
 }
 
+/* Frees the texts of texts_fill. */
 static void texts_free(struct observation_texts *texts)
 {
 	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
@@ -162,14 +163,12 @@ static void json_write_object(FILE *stream,
 	cJSON *object = cJSON_CreateObject();
 	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++) {
 		const char *name = annotate_column_name(c);
+		/* Numbers are written as the CSV writes them: the fewest
+		 * digits that read back exactly. */
 		if (c == ANNOTATE_COLUMN_INTENSITY && !observation->has_intensity)
 			cJSON_AddNullToObject(object, name);
-		else if (c == ANNOTATE_COLUMN_INTENSITY)
-			cJSON_AddNumberToObject(object, name,
-						observation->intensity);
 		else if (json_numeric(c))
-			cJSON_AddNumberToObject(object, name,
-						strtod(texts.values[c], NULL));
+			cJSON_AddRawToObject(object, name, texts.values[c]);
 		else
 			cJSON_AddStringToObject(object, name, texts.values[c]);
 	}
@@ -262,6 +261,7 @@ static void list_cells(const struct db_observation *observation,
 	texts_free(&texts);
 }
 
+/* Frees the cells of list_cells. */
 static void list_cells_free(char *cells[LIST_COLUMNS])
 {
 	for (int i = 0; i < LIST_COLUMNS; i++)
@@ -402,6 +402,7 @@ static void history_changes(FILE *stream, const struct observation_texts *before
 	}
 }
 
+/* Frees the versions history_keep kept. */
 static void history_free(struct history_state *state)
 {
 	for (size_t i = 0; i < state->count; i++) {

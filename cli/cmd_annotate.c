@@ -149,6 +149,7 @@ static int add_arguments(struct cli_context *context,
 	return 0;
 }
 
+/* olhar annotate add: checks the fields, inserts, prints the id. */
 static int annotate_add_exec(struct cli_context *context,
 			     struct olhar_error *err)
 {
@@ -258,6 +259,7 @@ static int edit_observation(struct db *db, int64_t id,
 	return status;
 }
 
+/* olhar annotate edit: applies KEY=VALUE words to one observation. */
 static int annotate_edit_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {
@@ -312,6 +314,7 @@ static int set_deleted(struct cli_context *context, bool deleted,
 	return status;
 }
 
+/* olhar annotate rm: soft-deletes one observation. */
 static int annotate_rm_exec(struct cli_context *context, struct olhar_error *err)
 {
 	return set_deleted(context, true, err);
@@ -326,6 +329,7 @@ const struct cmd_entry cmd_annotate_rm_entry = {
 	annotate_rm_exec,
 };
 
+/* olhar annotate restore: undoes annotate rm. */
 static int annotate_restore_exec(struct cli_context *context,
 				 struct olhar_error *err)
 {
@@ -350,6 +354,7 @@ static int read_id(struct cli_context *context, int64_t *id,
 	return parse_id(cli_operands(context)[0], id, err);
 }
 
+/* olhar annotate history: every version of one observation. */
 static int annotate_history_exec(struct cli_context *context,
 				 struct olhar_error *err)
 {
@@ -373,6 +378,7 @@ const struct cmd_entry cmd_annotate_history_entry = {
 	annotate_history_exec,
 };
 
+/* olhar annotate show: every field of one observation. */
 static int annotate_show_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {
@@ -471,6 +477,8 @@ static int check_filter(struct db *db, struct db_observation_filter *filter,
 	return OLHAR_OK;
 }
 
+/* olhar annotate list: the filtered observations as a table, CSV or
+ * JSON. */
 static int annotate_list_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {

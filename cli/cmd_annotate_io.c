@@ -77,6 +77,8 @@ static int import_arguments(struct cli_context *context,
 	return 0;
 }
 
+/* olhar annotate import: the file in one transaction, bad rows on
+ * stderr, the count on stdout. */
 static int annotate_import_exec(struct cli_context *context,
 				struct olhar_error *err)
 {
@@ -135,6 +137,8 @@ const struct cmd_entry cmd_annotate_import_entry = {
 	annotate_import_exec,
 };
 
+/* olhar annotate export: every live observation, in id order, to a
+ * file written atomically or to stdout. */
 static int annotate_export_exec(struct cli_context *context,
 				struct olhar_error *err)
 {
@@ -194,6 +198,7 @@ const struct cmd_entry cmd_annotate_export_entry = {
 	annotate_export_exec,
 };
 
+/* olhar annotate form: the interactive form on stdin and stdout. */
 static int annotate_form_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {

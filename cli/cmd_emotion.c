@@ -38,6 +38,7 @@ static int emotion_list_one(const struct db_emotion *emotion,
 	return OLHAR_OK;
 }
 
+/* olhar emotion list: the table of states, in two passes. */
 static int emotion_list_exec(struct cli_context *context,
 			     struct olhar_error *err)
 {
@@ -71,6 +72,7 @@ const struct cmd_entry cmd_emotion_list_entry = {
 	emotion_list_exec,
 };
 
+/* olhar emotion add: a new state with its group and valence. */
 static int emotion_add_exec(struct cli_context *context,
 			    struct olhar_error *err)
 {
@@ -114,6 +116,7 @@ const struct cmd_entry cmd_emotion_add_entry = {
 	emotion_add_exec,
 };
 
+/* olhar emotion alias: another name for a state. */
 static int emotion_alias_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {

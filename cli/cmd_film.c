@@ -65,6 +65,7 @@ static char *trimmed(const char *text)
 	return copy;
 }
 
+/* olhar film add: adds the film and prints its id. */
 static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 {
 	struct db_film film = { 0 };
@@ -132,6 +133,7 @@ static void film_cells(const struct db_film *film, char *cells[6])
 	cells[5] = xstrdup(fps);
 }
 
+/* Frees the cells of film_cells. */
 static void film_cells_free(char *cells[6])
 {
 	for (int i = 0; i < 6; i++)
@@ -159,6 +161,7 @@ static int film_list_one(const struct db_film *film, void *data)
 	return OLHAR_OK;
 }
 
+/* olhar film list: the table of films, in two passes. */
 static int film_list_exec(struct cli_context *context, struct olhar_error *err)
 {
 	static const struct option options[] = { { 0, 0, 0, 0 } };
