@@ -84,6 +84,19 @@ static void write_decimal(FILE *stream, double value, int decimals)
 	fprintf(stream, ",%.*f", decimals, value);
 }
 
+/* Writes the columns a trace row and an events row both begin with:
+ * "frame,time_s,action,behaviour". */
+static void write_row_start(FILE *stream, long long frame, double time_s,
+			    const char *action, const char *behaviour)
+{
+	fprintf(stream, "%lld", frame);
+	write_decimal(stream, time_s, 6);
+	fputc(',', stream);
+	write_csv_field(stream, action);
+	fputc(',', stream);
+	write_csv_field(stream, behaviour);
+}
+
 void trace_write_header(FILE *stream)
 {
 	fputs("frame,time_s,action,behaviour,gaze_x_deg,gaze_y_deg,head_pitch,"
@@ -96,12 +109,8 @@ void trace_write_header(FILE *stream)
 
 void trace_write_frame(FILE *stream, const struct generator_frame *frame)
 {
-	fprintf(stream, "%lld", frame->index);
-	write_decimal(stream, frame->time_s, 6);
-	fputc(',', stream);
-	write_csv_field(stream, frame->action);
-	fputc(',', stream);
-	write_csv_field(stream, frame->behaviour);
+	write_row_start(stream, frame->index, frame->time_s, frame->action,
+			frame->behaviour);
 	write_decimal(stream, frame->gaze_x_deg, 6);
 	write_decimal(stream, frame->gaze_y_deg, 6);
 	write_decimal(stream, frame->head_pitch_deg, 6);
@@ -127,12 +136,8 @@ void events_write_header(FILE *stream)
 
 void events_write_row(FILE *stream, const struct generator_event *event)
 {
-	fprintf(stream, "%lld", event->frame);
-	write_decimal(stream, event->time_s, 6);
-	fputc(',', stream);
-	write_csv_field(stream, event->action);
-	fputc(',', stream);
-	write_csv_field(stream, event->behaviour);
+	write_row_start(stream, event->frame, event->time_s, event->action,
+			event->behaviour);
 	bool away = event->target == GAZE_TARGET_AWAY;
 	fprintf(stream, ",%s,%s", away ? "away" : "mutual",
 		away ? gdl_direction_name(event->direction) : "none");
