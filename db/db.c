@@ -46,6 +46,7 @@ static const char *const statement_sql[STATEMENT_COUNT] = {
 		"head_pitch, head_yaw, head_roll, notes, created_at, updated_at) "
 		"VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
 		"?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?27)",
+	[STATEMENT_OBSERVATION_BY_UUID] = "SELECT id FROM observation WHERE uuid = ?1",
 };
 
 int db_prepare(struct db *db, const char *sql, sqlite3_stmt **statement,

@@ -263,10 +263,45 @@ static int insert_failed(struct db *db, const struct db_observation *observation
 	return db_fail(db, "adding the observation", err);
 }
 
+/* Refuses a given uuid that is malformed or already stored, before the
+ * insert creates anything it would leave behind. */
+static int uuid_check(struct db *db, const struct db_observation *observation,
+		      struct olhar_error *err)
+{
+	const char *uuid = observation->uuid;
+	bool shaped = strlen(uuid) == 36;
+	for (int i = 0; shaped && i < 36; i++) {
+		bool hyphen = i == 8 || i == 13 || i == 18 || i == 23;
+		shaped = hyphen ? uuid[i] == '-'
+				: (uuid[i] >= '0' && uuid[i] <= '9') ||
+					  (uuid[i] >= 'a' && uuid[i] <= 'f');
+	}
+	if (!shaped)
+		return error_set(err, OLHAR_INVALID,
+				 "uuid: '%s' is not a uuid (8-4-4-4-12 lower-case "
+				 "hex digits)",
+				 uuid);
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_OBSERVATION_BY_UUID, &statement, err))
+		return err->status;
+	db_bind_text(statement, 1, uuid);
+	int result = sqlite3_step(statement);
+	sqlite3_reset(statement);
+	if (result == SQLITE_ROW)
+		return error_set(err, OLHAR_INVALID,
+				 "uuid: an observation with uuid %s is already in "
+				 "the database",
+				 uuid);
+	return result == SQLITE_DONE ? OLHAR_OK
+				     : db_fail(db, "looking the uuid up", err);
+}
+
 /* The body of db_observation_insert, inside a transaction. */
 static int observation_insert(struct db *db, struct db_observation *observation,
 			      bool create_film, struct olhar_error *err)
 {
+	if (observation->uuid[0] != '\0' && uuid_check(db, observation, err))
+		return err->status;
 	struct resolved ids;
 	if (observation_resolve(db, observation, create_film, &ids, err))
 		return err->status;

@@ -290,6 +290,23 @@ static void test_observation_refused(void **state)
 	snprintf(expected, sizeof expected,
 		 "uuid: an observation with uuid %s is already in the database", uuid);
 	assert_string_equal(err.message, expected);
+	/* Inside an import's transaction, a refused row leaves no scene. */
+	assert_int_equal(db_begin(fixture->db, &err), OLHAR_OK);
+	observation = sample("shame", 9000);
+	memcpy(observation.uuid, uuid, sizeof uuid);
+	assert_int_equal(db_observation_insert(fixture->db, &observation, false, &err),
+			 OLHAR_INVALID);
+	assert_string_equal(err.message, expected);
+	observation = sample("nosuchstate", 12000);
+	assert_int_equal(db_observation_insert(fixture->db, &observation, false, &err),
+			 OLHAR_INVALID);
+	assert_int_equal(db_commit(fixture->db, &err), OLHAR_OK);
+	char *scenes = NULL;
+	assert_int_equal(shell(&scenes, "sqlite3 '%s' 'SELECT count(*) FROM scene'",
+			       fixture->path),
+			 0);
+	assert_string_equal(scenes, "1\n");
+	free(scenes);
 	struct db_stats stats;
 	assert_int_equal(db_stats(fixture->db, &stats, &err), OLHAR_OK);
 	assert_int_equal(stats.observations, 1);
