@@ -1,2 +1,0 @@
-build/obj/base/base.o: base/base.c base/base.h
-base/base.h:

@@ -1,3 +1,0 @@
-build/obj/cli/commands.o: cli/commands.c cli/cli.h base/base.h
-cli/cli.h:
-base/base.h:
