@@ -56,6 +56,11 @@ extern const struct cmd_entry *const cli_commands[];
 int cli_next_option(struct cli_context *context, const struct option *options,
 		    int *option, struct olhar_error *err);
 
+/* Reads the options of a command that takes none but --help. Returns 0
+ * to go on, or -1 when the command must return err->status (OLHAR_OK
+ * after --help was printed, OLHAR_USAGE for a wrong option). */
+int cli_no_options(struct cli_context *context, struct olhar_error *err);
+
 /* The operands left after cli_next_option returned 0. */
 int cli_operand_count(const struct cli_context *context);
 char **cli_operands(const struct cli_context *context);

@@ -218,16 +218,6 @@ const struct cmd_entry cmd_annotate_add_entry = {
 	annotate_add_exec,
 };
 
-/* Reads a command's options when it has none but --help. */
-static int no_options(struct cli_context *context, struct olhar_error *err)
-{
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	int got, option;
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	return got < 0 ? -1 : 0;
-}
-
 /* Applies the assignments to observation id and stores the result. */
 static int edit_observation(struct db *db, int64_t id,
 			    const struct annotate_fields *fields,
@@ -263,7 +253,7 @@ static int edit_observation(struct db *db, int64_t id,
 static int annotate_edit_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {
-	if (no_options(context, err) || cli_require_operands(context, 2, -1, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 2, -1, err))
 		return err->status;
 	int64_t id = 0;
 	struct annotate_fields fields = { { NULL } };
@@ -294,7 +284,7 @@ const struct cmd_entry cmd_annotate_edit_entry = {
 static int set_deleted(struct cli_context *context, bool deleted,
 		       struct olhar_error *err)
 {
-	if (no_options(context, err) || cli_require_operands(context, 1, 1, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 1, 1, err))
 		return err->status;
 	int64_t id = 0;
 	if (parse_id(cli_operands(context)[0], &id, err))
@@ -349,7 +339,7 @@ static int read_id(struct cli_context *context, int64_t *id,
 		   struct olhar_error *err)
 {
 	*id = 0;
-	if (no_options(context, err) || cli_require_operands(context, 1, 1, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 1, 1, err))
 		return err->status;
 	return parse_id(cli_operands(context)[0], id, err);
 }

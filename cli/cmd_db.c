@@ -7,19 +7,9 @@
 #include "cli/cli.h"
 #include "db/db.h"
 
-/* Reads a command's options when it has none but --help. */
-static int no_options(struct cli_context *context, struct olhar_error *err)
-{
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	int got, option;
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	return got < 0 ? -1 : 0;
-}
-
 static int db_init_exec(struct cli_context *context, struct olhar_error *err)
 {
-	if (no_options(context, err))
+	if (cli_no_options(context, err))
 		return err->status;
 	if (cli_require_operands(context, 0, 0, err))
 		return err->status;
@@ -51,7 +41,7 @@ static void report_problem(const char *problem, void *data)
 
 static int db_check_exec(struct cli_context *context, struct olhar_error *err)
 {
-	if (no_options(context, err))
+	if (cli_no_options(context, err))
 		return err->status;
 	if (cli_require_operands(context, 0, 0, err))
 		return err->status;
@@ -84,7 +74,7 @@ const struct cmd_entry cmd_db_check_entry = {
 
 static int db_backup_exec(struct cli_context *context, struct olhar_error *err)
 {
-	if (no_options(context, err))
+	if (cli_no_options(context, err))
 		return err->status;
 	if (cli_require_operands(context, 1, 1, err))
 		return err->status;
@@ -110,7 +100,7 @@ const struct cmd_entry cmd_db_backup_entry = {
 
 static int db_stats_exec(struct cli_context *context, struct olhar_error *err)
 {
-	if (no_options(context, err))
+	if (cli_no_options(context, err))
 		return err->status;
 	if (cli_require_operands(context, 0, 0, err))
 		return err->status;

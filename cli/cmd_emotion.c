@@ -8,16 +8,6 @@
 #include "cli/cli.h"
 #include "db/db.h"
 
-/* Reads a command's options when it has none but --help. */
-static int no_options(struct cli_context *context, struct olhar_error *err)
-{
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	int got, option;
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	return got < 0 ? -1 : 0;
-}
-
 /* The two passes of emotion list. */
 struct emotion_list {
 	struct annotate_table table;
@@ -44,7 +34,7 @@ static int emotion_list_exec(struct cli_context *context,
 {
 	static const char *const headers[] = { "NAME", "GROUP", "VALENCE",
 					       "ALIASES" };
-	if (no_options(context, err) || cli_require_operands(context, 0, 0, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 0, 0, err))
 		return err->status;
 	struct db *db;
 	if (cli_open_database(context, false, true, &db, err))
@@ -120,7 +110,7 @@ const struct cmd_entry cmd_emotion_add_entry = {
 static int emotion_alias_exec(struct cli_context *context,
 			      struct olhar_error *err)
 {
-	if (no_options(context, err) || cli_require_operands(context, 2, 2, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 2, 2, err))
 		return err->status;
 	struct db *db;
 	if (cli_open_database(context, false, false, &db, err))

@@ -164,13 +164,9 @@ static int film_list_one(const struct db_film *film, void *data)
 /* olhar film list: the table of films, in two passes. */
 static int film_list_exec(struct cli_context *context, struct olhar_error *err)
 {
-	static const struct option options[] = { { 0, 0, 0, 0 } };
 	static const char *const headers[] = { "ID", "TITLE", "YEAR", "STUDIO",
 					       "STYLE", "FPS" };
-	int got, option;
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	if (got < 0 || cli_require_operands(context, 0, 0, err))
+	if (cli_no_options(context, err) || cli_require_operands(context, 0, 0, err))
 		return err->status;
 	struct db *db;
 	if (cli_open_database(context, false, true, &db, err))

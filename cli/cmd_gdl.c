@@ -19,17 +19,6 @@ static void print_problems(const struct gdl_problems *problems)
 		fprintf(stderr, "%s\n", problems->messages[i]);
 }
 
-/* Reads the command's options when it takes none but --help. Returns
- * OLHAR_OK to go on, or -1 when the command must return err->status. */
-static int no_options(struct cli_context *context, struct olhar_error *err)
-{
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	int got, option;
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	return got < 0 ? -1 : OLHAR_OK;
-}
-
 /* The word for a document kind in `gdl check`'s report. */
 static const char *kind_word(enum gdl_document_kind kind)
 {
@@ -69,7 +58,7 @@ static int check_one(const char *path)
 /* olhar gdl check FILE...: checks every file, reporting each problem. */
 static int gdl_check_exec(struct cli_context *context, struct olhar_error *err)
 {
-	if (no_options(context, err) < 0)
+	if (cli_no_options(context, err) < 0)
 		return err->status;
 	if (cli_require_operands(context, 1, -1, err))
 		return err->status;

@@ -49,11 +49,7 @@ static bool print_group(const char *group)
 
 static int help_exec(struct cli_context *context, struct olhar_error *err)
 {
-	int got, option;
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	if (got < 0)
+	if (cli_no_options(context, err))
 		return err->status;
 	int count = cli_operand_count(context);
 	char **words = cli_operands(context);
@@ -98,11 +94,7 @@ const struct cmd_entry cmd_help_entry = {
 
 static int version_exec(struct cli_context *context, struct olhar_error *err)
 {
-	int got, option;
-	static const struct option options[] = { { 0, 0, 0, 0 } };
-	while ((got = cli_next_option(context, options, &option, err)) == 1)
-		;
-	if (got < 0)
+	if (cli_no_options(context, err))
 		return err->status;
 	if (cli_require_operands(context, 0, 0, err))
 		return err->status;

@@ -106,6 +106,15 @@ int cli_next_option(struct cli_context *context, const struct option *options,
 	return 1;
 }
 
+int cli_no_options(struct cli_context *context, struct olhar_error *err)
+{
+	static const struct option options[] = { { 0, 0, 0, 0 } };
+	int got, option;
+	while ((got = cli_next_option(context, options, &option, err)) == 1)
+		;
+	return got < 0 ? -1 : 0;
+}
+
 int cli_operand_count(const struct cli_context *context)
 {
 	return context->argc - optind;
