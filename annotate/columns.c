@@ -39,21 +39,6 @@ bool annotate_column_is_settable(enum annotate_column column)
 	       column != ANNOTATE_COLUMN_END_FRAME;
 }
 
-/* Copies the text between the surrounding spaces of text into a new
- * string the caller frees. */
-static char *trimmed_copy(const char *text, size_t length)
-{
-	size_t start = 0, end = length;
-	while (start < end && (text[start] == ' ' || text[start] == '\t'))
-		start++;
-	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
-		end--;
-	char *copy = xmalloc(end - start + 1);
-	memcpy(copy, text + start, end - start);
-	copy[end - start] = '\0';
-	return copy;
-}
-
 /* Finds a column by name without messages; true when found. */
 static bool column_match(const char *name, enum annotate_column *column)
 {
@@ -74,7 +59,7 @@ static bool column_match(const char *name, enum annotate_column *column)
 int annotate_column_find(const char *name, enum annotate_column *column,
 			 struct olhar_error *err)
 {
-	char *trimmed = trimmed_copy(name, strlen(name));
+	char *trimmed = text_trimmed(name, strlen(name));
 	bool found = column_match(trimmed, column);
 	if (!found) {
 		const char *names[ANNOTATE_COLUMN_COUNT];
@@ -139,7 +124,7 @@ int annotate_assignment_apply(struct annotate_fields *fields, const char *word,
 				 "'%s' is not KEY=VALUE (for example "
 				 "eyes.direction=up or brows.inner=down)",
 				 word);
-	char *key = trimmed_copy(word, (size_t)(equals - word));
+	char *key = text_trimmed(word, (size_t)(equals - word));
 	const char *value = equals + 1;
 	int status = OLHAR_OK;
 	enum annotate_column column;
@@ -161,7 +146,7 @@ static int vocabulary_match(const char *kind, const char *text,
 			    const char *const *names, int count, int *index,
 			    struct olhar_error *err)
 {
-	char *trimmed = trimmed_copy(text, strlen(text));
+	char *trimmed = text_trimmed(text, strlen(text));
 	int found = trimmed[0] == '\0' ? 0 : -1;
 	for (int i = 0; found < 0 && i < count; i++)
 		if (strcasecmp(trimmed, names[i]) == 0)
@@ -200,7 +185,7 @@ int annotate_role_parse(const char *text, int *role, struct olhar_error *err)
 int annotate_intensity_parse(const char *text, bool *has, double *value,
 			     struct olhar_error *err)
 {
-	char *trimmed = trimmed_copy(text, strlen(text));
+	char *trimmed = text_trimmed(text, strlen(text));
 	int status = OLHAR_OK;
 	if (trimmed[0] == '\0') {
 		*has = false;

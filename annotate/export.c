@@ -101,28 +101,6 @@ static bool texts_neutral(const struct observation_texts *texts, int column)
 	return value[0] == '\0';
 }
 
-/* Writes one CSV field, quoted when it holds a separator, a quote, a line
- * break or surrounding spaces (RFC 4180). */
-static void csv_write_field(FILE *stream, const char *text)
-{
-	size_t length = strlen(text);
-	bool quote = strpbrk(text, ",\"\r\n") != NULL ||
-		     (length > 0 && (text[0] == ' ' || text[0] == '\t' ||
-				     text[length - 1] == ' ' ||
-				     text[length - 1] == '\t'));
-	if (!quote) {
-		fputs(text, stream);
-		return;
-	}
-	fputc('"', stream);
-	for (const char *p = text; *p; p++) {
-		if (*p == '"')
-			fputc('"', stream);
-		fputc(*p, stream);
-	}
-	fputc('"', stream);
-}
-
 /* The state of an export. */
 struct export_state {
 	FILE *stream;

@@ -161,20 +161,6 @@ static void replace_text(char **slot, const char *text)
 	*slot = copy;
 }
 
-/* A copy of text without surrounding spaces and tabs; the caller frees. */
-static char *trim(const char *text)
-{
-	size_t start = 0, end = strlen(text);
-	while (start < end && (text[start] == ' ' || text[start] == '\t'))
-		start++;
-	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
-		end--;
-	char *copy = xmalloc(end - start + 1);
-	memcpy(copy, text + start, end - start);
-	copy[end - start] = '\0';
-	return copy;
-}
-
 /* True when text holds a control character (a name must fit on a line). */
 static bool has_control(const char *text)
 {
@@ -208,7 +194,7 @@ static void report(struct apply_state *state, enum annotate_column column,
  * "" for a new one. */
 static void apply_uuid(struct apply_state *state, const char *text)
 {
-	char *value = trim(text);
+	char *value = text_trimmed(text, strlen(text));
 	size_t length = strlen(value);
 	bool good = length == 0 || length == 36;
 	for (size_t i = 0; good && i < length; i++) {
@@ -232,7 +218,7 @@ static void apply_uuid(struct apply_state *state, const char *text)
 /* Checks and sets the film, copying its stored title and fps. */
 static void apply_film(struct apply_state *state, const char *text)
 {
-	char *title = trim(text);
+	char *title = text_trimmed(text, strlen(text));
 	struct olhar_error local;
 	error_clear(&local);
 	if (title[0] == '\0') {
@@ -261,7 +247,7 @@ static void apply_film(struct apply_state *state, const char *text)
 static void apply_name(struct apply_state *state, enum annotate_column column,
 		       char **slot, const char *text)
 {
-	char *name = trim(text);
+	char *name = text_trimmed(text, strlen(text));
 	if (has_control(name))
 		report(state, column, "contains a control character");
 	else
@@ -272,7 +258,7 @@ static void apply_name(struct apply_state *state, enum annotate_column column,
 /* Checks and sets the emotion, resolved through the aliases. */
 static void apply_emotion(struct apply_state *state, const char *text)
 {
-	char *name = trim(text);
+	char *name = text_trimmed(text, strlen(text));
 	struct olhar_error local;
 	error_clear(&local);
 	if (name[0] == '\0') {

@@ -273,6 +273,39 @@ void suggestion_append(struct strbuf *buf, const char *word,
 		strbuf_printf(buf, "; did you mean '%s'?", nearest);
 }
 
+char *text_trimmed(const char *text, size_t length)
+{
+	size_t start = 0, end = length;
+	while (start < end && (text[start] == ' ' || text[start] == '\t'))
+		start++;
+	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
+		end--;
+	char *copy = xmalloc(end - start + 1);
+	memcpy(copy, text + start, end - start);
+	copy[end - start] = '\0';
+	return copy;
+}
+
+void csv_write_field(FILE *stream, const char *text)
+{
+	size_t length = strlen(text);
+	bool quote = strpbrk(text, ",\"\r\n") != NULL ||
+		     (length > 0 && (text[0] == ' ' || text[0] == '\t' ||
+				     text[length - 1] == ' ' ||
+				     text[length - 1] == '\t'));
+	if (!quote) {
+		fputs(text, stream);
+		return;
+	}
+	fputc('"', stream);
+	for (const char *p = text; *p; p++) {
+		if (*p == '"')
+			fputc('"', stream);
+		fputc(*p, stream);
+	}
+	fputc('"', stream);
+}
+
 bool utf8_valid(const char *text, size_t count)
 {
 	const unsigned char *p = (const unsigned char *)text;

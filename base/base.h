@@ -93,6 +93,14 @@ const char *name_suggest(const char *word, const char *const *candidates,
 void suggestion_append(struct strbuf *buf, const char *word,
 		       const char *const *candidates, size_t count);
 
+/* A copy of the length bytes at text without surrounding spaces and
+ * tabs, NUL-terminated; the caller frees it. */
+char *text_trimmed(const char *text, size_t length);
+
+/* Writes text as one CSV field (RFC 4180): quoted, with quotes doubled,
+ * when it holds a comma, a quote, a line break or surrounding spaces. */
+void csv_write_field(FILE *stream, const char *text);
+
 /* True when the count bytes at text are valid UTF-8 (no overlongs, no
  * surrogates, nothing above U+10FFFF). */
 bool utf8_valid(const char *text, size_t count);

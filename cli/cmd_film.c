@@ -52,19 +52,6 @@ static int film_add_options(struct cli_context *context, struct db_film *film,
 	return got < 0 ? -1 : 0;
 }
 
-/* A copy of text without surrounding spaces; the caller frees. */
-static char *trimmed(const char *text)
-{
-	size_t start = strspn(text, " \t");
-	size_t end = strlen(text);
-	while (end > start && (text[end - 1] == ' ' || text[end - 1] == '\t'))
-		end--;
-	char *copy = xmalloc(end - start + 1);
-	memcpy(copy, text + start, end - start);
-	copy[end - start] = '\0';
-	return copy;
-}
-
 /* olhar film add: adds the film and prints its id. */
 static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 {
@@ -73,8 +60,10 @@ static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 		return err->status;
 	if (cli_require_operands(context, 1, 1, err))
 		return err->status;
-	char *title = trimmed(cli_operands(context)[0]);
-	char *studio = film.studio ? trimmed(film.studio) : NULL;
+	const char *title_written = cli_operands(context)[0];
+	char *title = text_trimmed(title_written, strlen(title_written));
+	char *studio =
+		film.studio ? text_trimmed(film.studio, strlen(film.studio)) : NULL;
 	film.title = title;
 	film.studio = studio && studio[0] ? studio : NULL;
 	int status = OLHAR_OK;

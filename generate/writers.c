@@ -59,22 +59,6 @@ void fap_write_frame(FILE *stream, const struct generator_frame *frame)
 	fwrite(line, 1, (size_t)(p - line), stream);
 }
 
-/* Writes a CSV field, quoted when it holds a comma, quote or line end. */
-static void write_csv_field(FILE *stream, const char *text)
-{
-	if (strpbrk(text, ",\"\r\n") == NULL) {
-		fputs(text, stream);
-		return;
-	}
-	fputc('"', stream);
-	for (const char *p = text; *p; p++) {
-		if (*p == '"')
-			fputc('"', stream);
-		fputc(*p, stream);
-	}
-	fputc('"', stream);
-}
-
 /* Writes ",value" with six decimals, never "-0.000000". */
 static void write_decimal(FILE *stream, double value, int decimals)
 {
@@ -92,9 +76,9 @@ static void write_row_start(FILE *stream, long long frame, double time_s,
 	fprintf(stream, "%lld", frame);
 	write_decimal(stream, time_s, 6);
 	fputc(',', stream);
-	write_csv_field(stream, action);
+	csv_write_field(stream, action);
 	fputc(',', stream);
-	write_csv_field(stream, behaviour);
+	csv_write_field(stream, behaviour);
 }
 
 void trace_write_header(FILE *stream)

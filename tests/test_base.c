@@ -164,6 +164,31 @@ static void test_file_read_all(void **state)
 	free(dir);
 }
 
+/* Trimming keeps inner spaces; a CSV field is quoted only when it must be. */
+static void test_trim_and_csv_field(void **state)
+{
+	(void)state;
+	char *trimmed = text_trimmed(" \tIce Age \t", 12);
+	assert_string_equal(trimmed, "Ice Age");
+	free(trimmed);
+	trimmed = text_trimmed("key=value", 3);
+	assert_string_equal(trimmed, "key");
+	free(trimmed);
+	char *buffer = NULL;
+	size_t size = 0;
+	FILE *stream = open_memstream(&buffer, &size);
+	const char *fields[] = { "plain", "a,b", "say \"hi\"", "two\nlines", " padded",
+				 "" };
+	for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
+		csv_write_field(stream, fields[i]);
+		fputc('|', stream);
+	}
+	fclose(stream);
+	assert_string_equal(buffer, "plain|\"a,b\"|\"say \"\"hi\"\"\"|\"two\nlines\"|"
+				    "\" padded\"||");
+	free(buffer);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -171,6 +196,7 @@ int main(void)
 		cmocka_unit_test(test_suggest),      cmocka_unit_test(test_utf8),
 		cmocka_unit_test(test_strbuf),       cmocka_unit_test(test_atomic_file),
 		cmocka_unit_test(test_file_read_all),
+		cmocka_unit_test(test_trim_and_csv_field),
 	};
 	return cmocka_run_group_tests_name("base", tests, NULL, NULL);
 }
