@@ -168,7 +168,7 @@ static void test_file_read_all(void **state)
 static void test_trim_and_csv_field(void **state)
 {
 	(void)state;
-	char *trimmed = text_trimmed(" \tIce Age \t", 12);
+	char *trimmed = text_trimmed(" \tIce Age \t", strlen(" \tIce Age \t"));
 	assert_string_equal(trimmed, "Ice Age");
 	free(trimmed);
 	trimmed = text_trimmed("key=value", 3);
