@@ -329,6 +329,39 @@ static int set_pragmas(struct db *db, struct olhar_error *err)
 		       err);
 }
 
+/* The file: URI that opens path as immutable, its bytes percent-encoded
+ * where a URI needs it; the caller frees it. */
+static char *immutable_uri(const char *path)
+{
+	struct strbuf uri = {0};
+	strbuf_append(&uri, "file:");
+	for (const unsigned char *p = (const unsigned char *)path; *p; p++) {
+		bool plain = (*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') ||
+			     (*p >= '0' && *p <= '9') || strchr("/-._~", *p) != NULL;
+		if (plain)
+			strbuf_append_char(&uri, (char)*p);
+		else
+			strbuf_printf(&uri, "%%%02X", *p);
+	}
+	strbuf_append(&uri, "?immutable=1");
+	return strbuf_take(&uri);
+}
+
+/* Opens the connection of db; a read-only file is opened read-only. */
+static int connect(struct db *db, const char *name, int flags,
+		   struct olhar_error *err)
+{
+	if (sqlite3_open_v2(name, &db->handle, flags, NULL) != SQLITE_OK) {
+		error_set(err, OLHAR_IO, "%s: cannot open the database: %s", db->path,
+			  db->handle ? sqlite3_errmsg(db->handle) : "out of memory");
+		return OLHAR_IO;
+	}
+	sqlite3_extended_result_codes(db->handle, 1);
+	if (sqlite3_db_readonly(db->handle, "main") == 1)
+		db->read_only = true;
+	return OLHAR_OK;
+}
+
 int db_open(const char *path, bool create, bool read_only, struct db **result,
 	    struct olhar_error *err)
 {
@@ -349,18 +382,30 @@ int db_open(const char *path, bool create, bool read_only, struct db **result,
 	db->random_used = sizeof db->random;
 	int flags = read_only ? SQLITE_OPEN_READONLY
 			      : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-	if (sqlite3_open_v2(path, &db->handle, flags, NULL) != SQLITE_OK) {
-		error_set(err, OLHAR_IO, "%s: cannot open the database: %s", path,
-			  db->handle ? sqlite3_errmsg(db->handle) : "out of memory");
-		db_close(db);
-		return OLHAR_IO;
+	int status = connect(db, path, flags, err);
+	if (status == OLHAR_OK)
+		status = set_pragmas(db, err);
+	if (status == OLHAR_OK)
+		status = check_identity(db, create, err);
+	/* A WAL database whose folder the reader may not write has no -shm
+	 * to share; SQLite then reads it only as an immutable file. */
+	int code = db->handle ? sqlite3_errcode(db->handle) & 0xFF : SQLITE_OK;
+	if (status != OLHAR_OK && db->read_only &&
+	    (code == SQLITE_READONLY || code == SQLITE_CANTOPEN)) {
+		sqlite3_close(db->handle);
+		db->handle = NULL;
+		char *uri = immutable_uri(path);
+		error_clear(err);
+		status = connect(db, uri, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, err);
+		free(uri);
+		if (status == OLHAR_OK)
+			status = set_pragmas(db, err);
+		if (status == OLHAR_OK)
+			status = check_identity(db, create, err);
 	}
-	sqlite3_extended_result_codes(db->handle, 1);
-	if (!read_only && sqlite3_db_readonly(db->handle, "main") == 1)
-		db->read_only = true;
-	if (set_pragmas(db, err) || check_identity(db, create, err)) {
+	if (status != OLHAR_OK) {
 		db_close(db);
-		return err->status;
+		return status;
 	}
 	*result = db;
 	return OLHAR_OK;

@@ -190,11 +190,8 @@ static void test_import_killed(void **state)
 static void test_read_only_database(void **state)
 {
 	struct fixture *fixture = *state;
-	/* A file olhar may not write must not need its -wal and -shm. */
-	assert_int_equal(shell(NULL, "sqlite3 '%s' 'PRAGMA journal_mode = DELETE' "
-				     ">/dev/null",
-			       fixture->db),
-			 0);
+	/* The file stays in the WAL mode olhar leaves it in, and the folder
+	 * is read-only too, so no -shm can be made beside it. */
 	assert_int_equal(chmod(fixture->db, 0444), 0);
 	assert_int_equal(chmod(fixture->dir, 0555), 0);
 	/* root may write any file, so run olhar as nobody then. */
@@ -221,6 +218,14 @@ static void test_read_only_database(void **state)
 			 0);
 	assert_non_null(strstr(out, "Ice Age"));
 	assert_non_null(strstr(out, "status 0\n"));
+	free(out);
+	assert_int_equal(shell(&out, "%s'%s' --db '%s' db check 2>&1; echo \"status "
+				     "$?\"",
+			       as_user, olhar_binary(), fixture->db),
+			 0);
+	snprintf(expected, sizeof expected,
+		 "%s: healthy (0 observations, 0 deleted)\nstatus 0\n", fixture->db);
+	assert_string_equal(out, expected);
 	free(out);
 	assert_int_equal(chmod(fixture->dir, 0755), 0);
 	assert_int_equal(live_observations(fixture->db), 0);
