@@ -204,6 +204,176 @@ CREATE TABLE behaviour_params (
 	support REAL NOT NULL CHECK (support BETWEEN 0 AND 1)
 ) STRICT;
 
+-- References hold even for a connection with foreign_keys off (the sqlite3
+-- shell's default): each child row must name parents that exist, and a
+-- parent that is referred to keeps its row and its id.
+
+CREATE TRIGGER character_references_insert BEFORE INSERT ON character
+WHEN NOT EXISTS (SELECT 1 FROM film WHERE id = NEW.film_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: character refers to a row that does not exist');
+END;
+
+CREATE TRIGGER character_references_update BEFORE UPDATE OF film_id ON character
+WHEN NOT EXISTS (SELECT 1 FROM film WHERE id = NEW.film_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: character refers to a row that does not exist');
+END;
+
+CREATE TRIGGER scene_references_insert BEFORE INSERT ON scene
+WHEN NOT EXISTS (SELECT 1 FROM film WHERE id = NEW.film_id)
+	OR NOT EXISTS (SELECT 1 FROM character WHERE id = NEW.character_id AND film_id = NEW.film_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: scene refers to a row that does not exist');
+END;
+
+CREATE TRIGGER scene_references_update BEFORE UPDATE OF film_id, character_id ON scene
+WHEN NOT EXISTS (SELECT 1 FROM film WHERE id = NEW.film_id)
+	OR NOT EXISTS (SELECT 1 FROM character WHERE id = NEW.character_id AND film_id = NEW.film_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: scene refers to a row that does not exist');
+END;
+
+CREATE TRIGGER observation_references_insert BEFORE INSERT ON observation
+WHEN NOT EXISTS (SELECT 1 FROM scene WHERE id = NEW.scene_id)
+	OR NOT EXISTS (SELECT 1 FROM annotator WHERE id = NEW.annotator_id)
+	OR NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: observation refers to a row that does not exist');
+END;
+
+CREATE TRIGGER observation_references_update BEFORE UPDATE OF scene_id, annotator_id, emotion_id ON observation
+WHEN NOT EXISTS (SELECT 1 FROM scene WHERE id = NEW.scene_id)
+	OR NOT EXISTS (SELECT 1 FROM annotator WHERE id = NEW.annotator_id)
+	OR NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: observation refers to a row that does not exist');
+END;
+
+CREATE TRIGGER observation_history_references_insert BEFORE INSERT ON observation_history
+WHEN NOT EXISTS (SELECT 1 FROM observation WHERE id = NEW.observation_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: observation_history refers to a row that does not exist');
+END;
+
+CREATE TRIGGER observation_history_references_update BEFORE UPDATE OF observation_id ON observation_history
+WHEN NOT EXISTS (SELECT 1 FROM observation WHERE id = NEW.observation_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: observation_history refers to a row that does not exist');
+END;
+
+CREATE TRIGGER emotion_alias_references_insert BEFORE INSERT ON emotion_alias
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: emotion_alias refers to a row that does not exist');
+END;
+
+CREATE TRIGGER emotion_alias_references_update BEFORE UPDATE OF emotion_id ON emotion_alias
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: emotion_alias refers to a row that does not exist');
+END;
+
+CREATE TRIGGER expression_references_insert BEFORE INSERT ON expression
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: expression refers to a row that does not exist');
+END;
+
+CREATE TRIGGER expression_references_update BEFORE UPDATE OF emotion_id ON expression
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: expression refers to a row that does not exist');
+END;
+
+CREATE TRIGGER behaviour_params_references_insert BEFORE INSERT ON behaviour_params
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: behaviour_params refers to a row that does not exist');
+END;
+
+CREATE TRIGGER behaviour_params_references_update BEFORE UPDATE OF emotion_id ON behaviour_params
+WHEN NOT EXISTS (SELECT 1 FROM emotion WHERE id = NEW.emotion_id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: behaviour_params refers to a row that does not exist');
+END;
+
+CREATE TRIGGER film_kept_while_referred_to BEFORE DELETE ON film
+WHEN EXISTS (SELECT 1 FROM character WHERE film_id = OLD.id)
+	OR EXISTS (SELECT 1 FROM scene WHERE film_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this film');
+END;
+
+CREATE TRIGGER film_id_fixed BEFORE UPDATE OF id ON film
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a film keeps its id');
+END;
+
+CREATE TRIGGER character_kept_while_referred_to BEFORE DELETE ON character
+WHEN EXISTS (SELECT 1 FROM scene WHERE character_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this character');
+END;
+
+CREATE TRIGGER character_id_fixed BEFORE UPDATE OF id ON character
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a character keeps its id');
+END;
+
+CREATE TRIGGER scene_kept_while_referred_to BEFORE DELETE ON scene
+WHEN EXISTS (SELECT 1 FROM observation WHERE scene_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this scene');
+END;
+
+CREATE TRIGGER scene_id_fixed BEFORE UPDATE OF id ON scene
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a scene keeps its id');
+END;
+
+CREATE TRIGGER annotator_kept_while_referred_to BEFORE DELETE ON annotator
+WHEN EXISTS (SELECT 1 FROM observation WHERE annotator_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this annotator');
+END;
+
+CREATE TRIGGER annotator_id_fixed BEFORE UPDATE OF id ON annotator
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a annotator keeps its id');
+END;
+
+CREATE TRIGGER emotion_kept_while_referred_to BEFORE DELETE ON emotion
+WHEN EXISTS (SELECT 1 FROM observation WHERE emotion_id = OLD.id)
+	OR EXISTS (SELECT 1 FROM emotion_alias WHERE emotion_id = OLD.id)
+	OR EXISTS (SELECT 1 FROM expression WHERE emotion_id = OLD.id)
+	OR EXISTS (SELECT 1 FROM behaviour_params WHERE emotion_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this emotion');
+END;
+
+CREATE TRIGGER emotion_id_fixed BEFORE UPDATE OF id ON emotion
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a emotion keeps its id');
+END;
+
+CREATE TRIGGER observation_kept_while_referred_to BEFORE DELETE ON observation
+WHEN EXISTS (SELECT 1 FROM observation_history WHERE observation_id = OLD.id)
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: other rows refer to this observation');
+END;
+
+CREATE TRIGGER observation_id_fixed BEFORE UPDATE OF id ON observation
+WHEN NEW.id <> OLD.id
+BEGIN
+	SELECT RAISE(ABORT, 'FOREIGN KEY constraint failed: a observation keeps its id');
+END;
+
 -- The seeded states: Elliott's OCC table (thesis Table 2.4), Ekman's basic
 -- emotions not already there, the other states the thesis logged, neutral.
 INSERT INTO emotion (name, folded, occ_group, valence, seeded) VALUES

@@ -84,6 +84,8 @@ static int raw_sql(const char *path, const char *sql)
 	return result;
 }
 
+static void collect_problem(const char *problem, void *data);
+
 /* Every value of the C vocabulary is accepted by the schema, and a value
  * outside it is refused, key by key. */
 static void test_vocabulary_matches_schema(void **state)
@@ -130,6 +132,34 @@ static void test_vocabulary_matches_schema(void **state)
 				 "INSERT INTO observation_history (observation_id) "
 				 "VALUES (999)") & 0xFF,
 			 SQLITE_CONSTRAINT);
+	/* raw_sql's connection has foreign_keys off, as the sqlite3 shell's
+	 * has: references hold all the same. */
+	const char *broken_references[] = {
+		"UPDATE observation SET emotion_id = 9999",
+		"UPDATE observation SET scene_id = 9999",
+		"UPDATE observation SET annotator_id = 9999",
+		"DELETE FROM emotion WHERE name = 'joy'",
+		"UPDATE emotion SET id = 999 WHERE name = 'joy'",
+		"DELETE FROM film",
+		"DELETE FROM scene",
+		"DELETE FROM annotator",
+		"UPDATE emotion_alias SET emotion_id = 9999",
+		"INSERT INTO film (title) VALUES ('Other'); INSERT INTO scene "
+		"(film_id, character_id, start_ms, end_ms) VALUES ((SELECT id FROM "
+		"film WHERE title = 'Other'), (SELECT id FROM character LIMIT 1), 0, 1)",
+		"INSERT INTO expression (emotion_id, source, gdl, updated_at) VALUES "
+		"(9999, 'authored', 'Animation = {}', 'now')",
+	};
+	for (size_t i = 0; i < sizeof broken_references / sizeof *broken_references;
+	     i++)
+		if ((raw_sql(fixture->path, broken_references[i]) & 0xFF) !=
+		    SQLITE_CONSTRAINT)
+			fail_msg("accepted: %s", broken_references[i]);
+	struct strbuf problems = {0};
+	struct olhar_error err2 = {0};
+	assert_int_equal(db_check(fixture->db, collect_problem, &problems, &err2),
+			 OLHAR_OK);
+	strbuf_free(&problems);
 }
 
 /* Names resolve whatever their case and accents, through aliases, and an
@@ -314,9 +344,10 @@ static void test_observation_refused(void **state)
 }
 
 /* Collects the problems db_check reports, one per line. */
-static void collect(const char *problem, void *data)
+static void collect_problem(const char *problem, void *data)
 {
-	strbuf_printf(data, "%s\n", problem);
+	if (data)
+		strbuf_printf(data, "%s\n", problem);
 }
 
 /* db check passes on a healthy database and names each kind of damage. */
@@ -329,7 +360,7 @@ static void test_check_finds_damage(void **state)
 	assert_int_equal(db_observation_insert(fixture->db, &observation, false, &err),
 			 OLHAR_OK);
 	struct strbuf problems = {0};
-	assert_int_equal(db_check(fixture->db, collect, &problems, &err), OLHAR_OK);
+	assert_int_equal(db_check(fixture->db, collect_problem, &problems, &err), OLHAR_OK);
 	assert_int_equal(problems.length, 0);
 
 	/* A constraint stripped through writable_schema lets a bad value in. */
@@ -347,7 +378,7 @@ static void test_check_finds_damage(void **state)
 	db_close(fixture->db);
 	assert_int_equal(db_open(fixture->path, false, false, &fixture->db, &err),
 			 OLHAR_OK);
-	assert_int_equal(db_check(fixture->db, collect, &problems, &err),
+	assert_int_equal(db_check(fixture->db, collect_problem, &problems, &err),
 			 OLHAR_INVALID);
 	assert_string_equal(problems.data,
 			    "schema: table observation differs from olhar's "
@@ -388,7 +419,7 @@ static void test_check_finds_corruption(void **state)
 	int status = db_open(fixture->path, false, false, &fixture->db, &err);
 	if (status == OLHAR_OK) {
 		struct strbuf problems = {0};
-		status = db_check(fixture->db, collect, &problems, &err);
+		status = db_check(fixture->db, collect_problem, &problems, &err);
 		assert_non_null(strstr(problems.data, "integrity_check"));
 		strbuf_free(&problems);
 		assert_int_equal(status, OLHAR_INVALID);
@@ -414,7 +445,7 @@ static void test_backup(void **state)
 	struct db_stats stats;
 	assert_int_equal(db_stats(copy, &stats, &err), OLHAR_OK);
 	assert_int_equal(stats.observations, 1);
-	assert_int_equal(db_check(copy, collect, NULL, &err), OLHAR_OK);
+	assert_int_equal(db_check(copy, collect_problem, NULL, &err), OLHAR_OK);
 	db_close(copy);
 	char *missing = path_join(fixture->dir, "no/such/dir/copy.db");
 	assert_int_equal(db_backup(fixture->db, missing, &err), OLHAR_IO);
@@ -469,7 +500,7 @@ static void test_concurrent_writers(void **state)
 	assert_int_equal(db_stats(fixture->db, &stats, &err), OLHAR_OK);
 	assert_int_equal(stats.observations, 1000);
 	assert_int_equal(stats.annotators, 4);
-	assert_int_equal(db_check(fixture->db, collect, NULL, &err), OLHAR_OK);
+	assert_int_equal(db_check(fixture->db, collect_problem, NULL, &err), OLHAR_OK);
 }
 
 /* A bulk insert killed mid-way leaves none or all of its rows. */
@@ -508,7 +539,7 @@ static void test_killed_bulk_insert(void **state)
 	db_close(fixture->db);
 	assert_int_equal(db_open(fixture->path, false, false, &fixture->db, &err),
 			 OLHAR_OK);
-	assert_int_equal(db_check(fixture->db, collect, NULL, &err), OLHAR_OK);
+	assert_int_equal(db_check(fixture->db, collect_problem, NULL, &err), OLHAR_OK);
 	assert_int_equal(db_stats(fixture->db, &stats, &err), OLHAR_OK);
 	assert_int_equal(stats.observations, 0);
 }
