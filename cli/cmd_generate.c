@@ -331,9 +331,16 @@ int cli_generate_prepare(const char *storyboard_path, const char *gdl_dir,
 				      &options, generator, err);
 	struct name_lookup lookup = { gdl_dir, database_path, NULL, false, false };
 	struct generator_resolver resolver = { resolve_state, &lookup };
-	if (status == OLHAR_OK)
+	if (status == OLHAR_OK) {
 		status = generator_push_storyboard(*generator, &storyboard.storyboard,
 						   &resolver, err);
+		/* Name the file, as the storyboard's other errors do. */
+		if (status != OLHAR_OK) {
+			struct olhar_error action = *err;
+			error_set(err, action.status, "%s: %s", storyboard_path,
+				  action.message);
+		}
+	}
 	if (lookup.db)
 		db_close(lookup.db);
 	gdl_document_free(&storyboard);

@@ -324,8 +324,8 @@ static void test_unknown_states(void **state)
 	const char *with_dir[] = { "--gdl-dir", gdl_dir, NULL };
 	expect_refused(dir, "Storyboard = { { \"static\", 5 }, { \"sadd\", 25 } }\n",
 		       1,
-		       "olhar: Storyboard[2]: unknown state 'sadd'; did you mean "
-		       "'sad'? (looked in --gdl-dir ",
+		       "story.gdl: Storyboard[2]: unknown state 'sadd'; did you "
+		       "mean 'sad'? (looked in --gdl-dir ",
 		       with_dir);
 	expect_refused(dir, "Storyboard = { { \"sadd\", 25 } }\n", 1,
 		       "does not exist)", with_dir);
@@ -349,7 +349,7 @@ static void test_unknown_states(void **state)
 	/* A state the vocabulary knows but nobody described. */
 	char *joy = write_in(dir, "joy.gdl", "Storyboard = { { \"joy\", 25 } }\n");
 	const char *joyless[] = { "--db", db, "generate", joy, "-o", out, NULL };
-	expect(1, "Storyboard[1]: unknown state 'joy'", joyless);
+	expect(1, "joy.gdl: Storyboard[1]: unknown state 'joy'", joyless);
 	free(joy);
 	free(out);
 	free(storyboard);
