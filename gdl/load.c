@@ -209,9 +209,9 @@ static int check_globals(struct gdl_report *report, const struct gdl_run *run,
 			strbuf_append(&which, names[i]);
 		}
 		gdl_report_line(report, 0,
-				"assigns both %s; a GDL file is one expression, "
+				"assigns %s %s; a GDL file is one expression, "
 				"one storyboard or one face profile",
-				which.data);
+				count == 2 ? "both" : "all of", which.data);
 		strbuf_free(&which);
 		return -1;
 	}

@@ -361,7 +361,7 @@ static void test_expression_and_storyboard(void **state)
 		       "h.gdl: assigns both Animation and Storyboard; a GDL file "
 		       "is one expression, one storyboard or one face profile");
 	assert_refused("Animation = {}\nStoryboard = {}\nFace = {}\n",
-		       "h.gdl: assigns both Animation, Storyboard and Face; a GDL "
+		       "h.gdl: assigns all of Animation, Storyboard and Face; a GDL "
 		       "file is one expression, one storyboard or one face profile");
 }
 
