@@ -341,6 +341,26 @@ bool utf8_valid(const char *text, size_t count)
 	return true;
 }
 
+int temporary_beside(const char *path, char **temporary, struct olhar_error *err)
+{
+	struct strbuf name = {0};
+	/* mkstemp replaces the six X with random characters. */
+	strbuf_printf(&name, "%s.tmp-XXXXXX", path);
+	int descriptor = mkstemp(name.data);
+	if (descriptor < 0) {
+		int saved = errno;
+		strbuf_free(&name);
+		error_set(err, OLHAR_IO, "%s: cannot write: %s", path, strerror(saved));
+		return -1;
+	}
+	/* mkstemp makes 0600; an output file should follow the umask. */
+	mode_t mask = umask(0);
+	umask(mask);
+	fchmod(descriptor, 0666 & ~mask);
+	*temporary = strbuf_take(&name);
+	return descriptor;
+}
+
 int atomic_file_open(struct atomic_file *file, const char *path,
 		     struct olhar_error *err)
 {
@@ -350,30 +370,21 @@ int atomic_file_open(struct atomic_file *file, const char *path,
 		file->path = xstrdup(path);
 		return OLHAR_OK;
 	}
-	struct strbuf temporary = {0};
-	strbuf_printf(&temporary, "%s.tmp-XXXXXX", path);
-	int descriptor = mkstemp(temporary.data);
-	if (descriptor < 0) {
-		int saved = errno;
-		strbuf_free(&temporary);
-		return error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
-				 strerror(saved));
-	}
-	/* mkstemp makes 0600; an output file should follow the umask. */
-	mode_t mask = umask(0);
-	umask(mask);
-	fchmod(descriptor, 0666 & ~mask);
+	char *temporary = NULL;
+	int descriptor = temporary_beside(path, &temporary, err);
+	if (descriptor < 0)
+		return err->status;
 	file->stream = fdopen(descriptor, "w");
 	if (file->stream == NULL) {
 		int saved = errno;
 		close(descriptor);
-		unlink(temporary.data);
-		strbuf_free(&temporary);
+		unlink(temporary);
+		free(temporary);
 		return error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
 				 strerror(saved));
 	}
 	file->path = xstrdup(path);
-	file->temporary = strbuf_take(&temporary);
+	file->temporary = temporary;
 	return OLHAR_OK;
 }
 

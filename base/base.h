@@ -116,6 +116,12 @@ struct atomic_file {
 	char *temporary;     /* NULL when writing stdout */
 };
 
+/* Creates a new empty file beside path, named path.tmp-<random>, with
+ * the permissions the umask gives; sets *temporary to its name (the
+ * caller frees it) and returns its open descriptor, or -1 with err
+ * (OLHAR_IO) naming path. */
+int temporary_beside(const char *path, char **temporary, struct olhar_error *err);
+
 /* Opens the temporary file; on failure fills err (OLHAR_IO) naming path. */
 int atomic_file_open(struct atomic_file *file, const char *path,
 		     struct olhar_error *err);

@@ -278,19 +278,14 @@ int db_check(struct db *db, void (*report)(const char *problem, void *data),
 
 int db_backup(struct db *db, const char *path, struct olhar_error *err)
 {
-	struct strbuf temporary = {0};
-	strbuf_printf(&temporary, "%s.tmp-XXXXXX", path);
-	int descriptor = mkstemp(temporary.data);
-	if (descriptor < 0) {
-		int saved = errno;
-		strbuf_free(&temporary);
-		return error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
-				 strerror(saved));
-	}
+	char *temporary = NULL;
+	int descriptor = temporary_beside(path, &temporary, err);
+	if (descriptor < 0)
+		return err->status;
 	close(descriptor);
 	sqlite3 *copy = NULL;
 	int status = OLHAR_OK;
-	if (sqlite3_open(temporary.data, &copy) != SQLITE_OK) {
+	if (sqlite3_open(temporary, &copy) != SQLITE_OK) {
 		status = error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
 				   sqlite3_errmsg(copy));
 	} else {
@@ -321,11 +316,11 @@ int db_backup(struct db *db, const char *path, struct olhar_error *err)
 	if (sqlite3_close(copy) != SQLITE_OK && status == OLHAR_OK)
 		status = error_set(err, OLHAR_IO, "%s: closing the backup failed",
 				   path);
-	if (status == OLHAR_OK && rename(temporary.data, path) != 0)
+	if (status == OLHAR_OK && rename(temporary, path) != 0)
 		status = error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
 				   strerror(errno));
 	if (status != OLHAR_OK)
-		unlink(temporary.data);
-	strbuf_free(&temporary);
+		unlink(temporary);
+	free(temporary);
 	return status;
 }
