@@ -171,6 +171,19 @@ void scratch_remove(const char *path)
 	shell(NULL, "rm -rf '%s'", path);
 }
 
+int scratch_setup(void **state)
+{
+	*state = scratch_dir();
+	return 0;
+}
+
+int scratch_teardown(void **state)
+{
+	scratch_remove(*state);
+	free(*state);
+	return 0;
+}
+
 void file_write(const char *path, const char *content)
 {
 	FILE *stream = fopen(path, "wb");

@@ -34,6 +34,11 @@ char *source_path(const char *relative);
 char *scratch_dir(void);
 void scratch_remove(const char *path);
 
+/* cmocka setup and teardown giving each test a scratch folder in *state
+ * (its path), removed afterwards. */
+int scratch_setup(void **state);
+int scratch_teardown(void **state);
+
 /* dir/name as a new string. */
 char *path_join(const char *dir, const char *name);
 

@@ -15,23 +15,7 @@
 
 #include "annotate/annotate.h"
 #include "tests/harness.h"
-
-/* Appends a readable line for each record: its line, its number, each
- * column given as name=[value], and each problem as !problem. */
-static int dump_record(const struct annotate_record *record, void *data)
-{
-	struct strbuf *dump = data;
-	strbuf_printf(dump, "L%llu #%llu", (unsigned long long)record->line,
-		      (unsigned long long)record->item);
-	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
-		if (record->fields.values[c])
-			strbuf_printf(dump, " %s=[%s]", annotate_column_name(c),
-				      record->fields.values[c]);
-	for (size_t i = 0; i < record->problem_count; i++)
-		strbuf_printf(dump, " !%s", record->problems[i]);
-	strbuf_append(dump, "\n");
-	return OLHAR_OK;
-}
+#include "tests/record_dump.h"
 
 /* Reads length bytes of CSV; returns the status, the dump in *dump (the
  * caller frees) and the error message in err. */
@@ -42,7 +26,7 @@ static int read_csv(const char *text, size_t length, char **dump,
 	assert_non_null(stream);
 	struct strbuf records = {0};
 	error_clear(err);
-	int status = annotate_csv_read(stream, "in.csv", dump_record, &records, err);
+	int status = annotate_csv_read(stream, "in.csv", record_dump, &records, err);
 	fclose(stream);
 	*dump = strbuf_take(&records);
 	return status;

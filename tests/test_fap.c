@@ -22,20 +22,6 @@
 
 #define PI 3.14159265358979323846
 
-/* A scratch folder per test. */
-static int setup_scratch(void **state)
-{
-	*state = scratch_dir();
-	return 0;
-}
-
-static int remove_scratch(void **state)
-{
-	scratch_remove(*state);
-	free(*state);
-	return 0;
-}
-
 /* ---- the reader itself ---- */
 
 /* A valid two-frame file masking FAPs 3 and 48. */
@@ -489,18 +475,18 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_reader_accepts_a_valid_file),
 		cmocka_unit_test(test_reader_refuses_each_broken_rule),
-		cmocka_unit_test_setup_teardown(test_thesis_storyboard, setup_scratch,
-						remove_scratch),
+		cmocka_unit_test_setup_teardown(test_thesis_storyboard, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_appendix_c_storyboards,
-						setup_scratch, remove_scratch),
+						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_every_behaviour_at_several_rates,
-						setup_scratch, remove_scratch),
-		cmocka_unit_test_setup_teardown(test_face_profile_file, setup_scratch,
-						remove_scratch),
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_face_profile_file, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_signs_follow_the_table,
-						setup_scratch, remove_scratch),
-		cmocka_unit_test_setup_teardown(test_standard_output, setup_scratch,
-						remove_scratch),
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_standard_output, scratch_setup,
+						scratch_teardown),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -23,19 +23,6 @@
 
 /* ---- helpers ---- */
 
-static int setup_scratch(void **state)
-{
-	*state = scratch_dir();
-	return 0;
-}
-
-static int remove_scratch(void **state)
-{
-	scratch_remove(*state);
-	free(*state);
-	return 0;
-}
-
 /* Writes content to dir/name; returns the path (caller frees). */
 static char *write_in(const char *dir, const char *name, const char *content)
 {
@@ -739,28 +726,28 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_help),
-		cmocka_unit_test_setup_teardown(test_lookup_order, setup_scratch,
-						remove_scratch),
+		cmocka_unit_test_setup_teardown(test_lookup_order, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_aliases_and_explicit_states,
-						setup_scratch, remove_scratch),
+						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_compiled_examples_generate,
-						setup_scratch, remove_scratch),
-		cmocka_unit_test_setup_teardown(test_unknown_states, setup_scratch,
-						remove_scratch),
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_unknown_states, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_bad_lengths_and_storyboards,
-						setup_scratch, remove_scratch),
-		cmocka_unit_test_setup_teardown(test_bad_face_profiles, setup_scratch,
-						remove_scratch),
-		cmocka_unit_test_setup_teardown(test_bad_options, setup_scratch,
-						remove_scratch),
-		cmocka_unit_test_setup_teardown(test_unwritable_outputs, setup_scratch,
-						remove_scratch),
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_bad_face_profiles, scratch_setup,
+						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_bad_options, scratch_setup,
+						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_unwritable_outputs, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_reproducible_and_rate_independent,
-						setup_scratch, remove_scratch),
-		cmocka_unit_test_setup_teardown(test_events_file, setup_scratch,
-						remove_scratch),
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_events_file, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_summary_and_trace_quoting,
-						setup_scratch, remove_scratch),
+						scratch_setup, scratch_teardown),
 		cmocka_unit_test(test_model_check_command),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,22 +16,8 @@
 
 #include "annotate/annotate.h"
 #include "tests/harness.h"
+#include "tests/record_dump.h"
 
-/* Appends one line per record: line, number, name=[value]..., !problem. */
-static int dump_record(const struct annotate_record *record, void *data)
-{
-	struct strbuf *dump = data;
-	strbuf_printf(dump, "L%llu #%llu", (unsigned long long)record->line,
-		      (unsigned long long)record->item);
-	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
-		if (record->fields.values[c])
-			strbuf_printf(dump, " %s=[%s]", annotate_column_name(c),
-				      record->fields.values[c]);
-	for (size_t i = 0; i < record->problem_count; i++)
-		strbuf_printf(dump, " !%s", record->problems[i]);
-	strbuf_append(dump, "\n");
-	return OLHAR_OK;
-}
 
 /* Reads length bytes of JSON: the status, the dump (caller frees), err. */
 static int read_json(const char *text, size_t length, char **dump,
@@ -41,7 +27,7 @@ static int read_json(const char *text, size_t length, char **dump,
 	assert_non_null(stream);
 	struct strbuf records = {0};
 	error_clear(err);
-	int status = annotate_json_read(stream, "in.json", dump_record, &records,
+	int status = annotate_json_read(stream, "in.json", record_dump, &records,
 					err);
 	fclose(stream);
 	*dump = strbuf_take(&records);
