@@ -11,6 +11,7 @@
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdio.h>
 
 /* Exit statuses of DESIGN.md §4; library functions return them too. */
@@ -251,5 +252,23 @@ void atomic_files_abandon(void);
  * or OLHAR_INVALID when the file exceeds limit bytes (0: no limit). */
 int file_read_all(const char *path, size_t limit, char **content,
 		  size_t *length, struct olhar_error *err);
+
+/*
+ * SHA-256 (FIPS 180-4), for fingerprints and checksums (a study's
+ * fingerprint, the checksum of a participant's answers): init, update with
+ * any number of byte runs, then finish into 64 lower-case hexadecimal
+ * digits and a NUL. sha256_hex hashes one run of bytes.
+ */
+#define SHA256_HEX_SIZE 65
+struct sha256 {
+	uint32_t state[8];
+	uint64_t length;          /* bytes hashed so far */
+	unsigned char block[64];
+	size_t used;              /* bytes waiting in block */
+};
+void sha256_init(struct sha256 *hash);
+void sha256_update(struct sha256 *hash, const void *bytes, size_t count);
+void sha256_finish_hex(struct sha256 *hash, char out[SHA256_HEX_SIZE]);
+void sha256_hex(const void *bytes, size_t count, char out[SHA256_HEX_SIZE]);
 
 #endif

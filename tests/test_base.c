@@ -385,6 +385,36 @@ static void test_running_out_of_memory(void **state)
 	free(dir);
 }
 
+/* SHA-256 gives the digests of FIPS 180-2's examples (Appendix B: "abc",
+ * the 448-bit message, a million 'a's) and of the empty message, whether
+ * the bytes come in one run or in pieces that straddle blocks. */
+static void test_sha256(void **state)
+{
+	(void)state;
+	char hex[SHA256_HEX_SIZE];
+	sha256_hex("", 0, hex);
+	assert_string_equal(hex, "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+	sha256_hex("abc", 3, hex);
+	assert_string_equal(hex, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+	const char *two_blocks = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+	sha256_hex(two_blocks, strlen(two_blocks), hex);
+	assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+	struct sha256 hash;
+	sha256_init(&hash);
+	for (size_t i = 0; i < strlen(two_blocks); i += 5)
+		sha256_update(&hash, two_blocks + i,
+			      strlen(two_blocks) - i < 5 ? strlen(two_blocks) - i : 5);
+	sha256_finish_hex(&hash, hex);
+	assert_string_equal(hex, "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+	char thousand[1000];
+	memset(thousand, 'a', sizeof thousand);
+	sha256_init(&hash);
+	for (int i = 0; i < 1000; i++)
+		sha256_update(&hash, thousand, sizeof thousand);
+	sha256_finish_hex(&hash, hex);
+	assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -397,6 +427,7 @@ int main(void)
 		cmocka_unit_test(test_output_resolve),
 		cmocka_unit_test(test_running_out_of_memory),
 		cmocka_unit_test(test_trim_and_csv_field),
+		cmocka_unit_test(test_sha256),
 	};
 	return cmocka_run_group_tests_name("base", tests, NULL, NULL);
 }
