@@ -29,6 +29,8 @@ static const char *kind_word(enum gdl_document_kind kind)
 		return "storyboard";
 	case GDL_DOCUMENT_FACE:
 		return "face profile";
+	case GDL_DOCUMENT_STUDY:
+		return "study";
 	}
 	return "document";
 }

@@ -49,17 +49,16 @@ void gdl_format_number(double value, bool as_float, char out[40])
 		strcat(out, ".0");
 }
 
-/* Appends a float in the canonical style. */
-static void emit_number(struct strbuf *buf, double value)
+void gdl_emit_number(struct strbuf *buf, double value)
 {
 	char text[40];
 	gdl_format_number(value, true, text);
 	strbuf_append(buf, text);
 }
 
-/* Appends a Lua string literal in double quotes, escaping what must be
- * escaped; UTF-8 text is kept as it is. */
-static void emit_string(struct strbuf *buf, const char *text)
+/* UTF-8 text is kept as it is; quotes, backslashes and control
+ * characters are escaped. */
+void gdl_emit_string(struct strbuf *buf, const char *text)
 {
 	strbuf_append_char(buf, '"');
 	for (const unsigned char *p = (const unsigned char *)text; *p; p++) {
@@ -82,11 +81,11 @@ static void emit_move(struct strbuf *buf, const struct gdl_move *move,
 		      const char *const *movements)
 {
 	strbuf_append(buf, "{ ");
-	emit_string(buf, gdl_side_names[move->side]);
+	gdl_emit_string(buf, gdl_side_names[move->side]);
 	strbuf_append(buf, ", ");
-	emit_string(buf, movements[move->movement]);
+	gdl_emit_string(buf, movements[move->movement]);
 	strbuf_append(buf, ", ");
-	emit_number(buf, move->intensity);
+	gdl_emit_number(buf, move->intensity);
 	strbuf_append(buf, " }");
 }
 
@@ -120,17 +119,17 @@ static void emit_behaviour_parameters(struct strbuf *buf,
 	switch (behaviour->kind) {
 	case GDL_BEHAVIOUR_DEFAULT:
 		strbuf_append(buf, ", ");
-		emit_string(buf, gdl_mode_names[behaviour->mode]);
+		gdl_emit_string(buf, gdl_mode_names[behaviour->mode]);
 		break;
 	case GDL_BEHAVIOUR_PERLIN:
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->amplitude);
+		gdl_emit_number(buf, behaviour->amplitude);
 		break;
 	case GDL_BEHAVIOUR_LOOK_TO:
 		strbuf_append(buf, ", ");
-		emit_string(buf, gdl_look_direction_name(behaviour->direction));
+		gdl_emit_string(buf, gdl_look_direction_name(behaviour->direction));
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->magnitude);
+		gdl_emit_number(buf, behaviour->magnitude);
 		break;
 	case GDL_BEHAVIOUR_VISUAL_CONSTRUCT:
 	case GDL_BEHAVIOUR_VISUAL_RECALL:
@@ -139,38 +138,38 @@ static void emit_behaviour_parameters(struct strbuf *buf,
 	case GDL_BEHAVIOUR_KINESTHETIC:
 	case GDL_BEHAVIOUR_INTERNAL_DIALOGUE:
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->magnitude);
+		gdl_emit_number(buf, behaviour->magnitude);
 		break;
 	case GDL_BEHAVIOUR_CONCENTRATION:
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->range);
+		gdl_emit_number(buf, behaviour->range);
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->interval_increase);
+		gdl_emit_number(buf, behaviour->interval_increase);
 		break;
 	case GDL_BEHAVIOUR_DISCOMFORT:
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->frequency);
+		gdl_emit_number(buf, behaviour->frequency);
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->magnitude_reduction);
+		gdl_emit_number(buf, behaviour->magnitude_reduction);
 		break;
 	case GDL_BEHAVIOUR_DISTRESS:
 	case GDL_BEHAVIOUR_IRONY:
 		strbuf_append(buf, ", ");
-		emit_number(buf, behaviour->bias);
+		gdl_emit_number(buf, behaviour->bias);
 		break;
 	case GDL_BEHAVIOUR_OBSERVED:
 		strbuf_append(buf, ", directions = { ");
 		for (int i = 0; i < GDL_DIRECTION_COUNT; i++) {
 			if (i > 0)
 				strbuf_append(buf, ", ");
-			emit_number(buf, behaviour->directions[i]);
+			gdl_emit_number(buf, behaviour->directions[i]);
 		}
 		strbuf_append(buf, " }, magnitude = ");
-		emit_number(buf, behaviour->magnitude_scale);
+		gdl_emit_number(buf, behaviour->magnitude_scale);
 		strbuf_append(buf, ", interval = ");
-		emit_number(buf, behaviour->interval_scale);
+		gdl_emit_number(buf, behaviour->interval_scale);
 		strbuf_append(buf, ", mutual = ");
-		emit_number(buf, behaviour->mutual);
+		gdl_emit_number(buf, behaviour->mutual);
 		break;
 	default:
 		break;
@@ -184,7 +183,7 @@ static void emit_behaviour(struct strbuf *buf,
 			   bool with_frames, long frames)
 {
 	strbuf_append(buf, "{ ");
-	emit_string(buf, gdl_behaviour_name(behaviour->kind));
+	gdl_emit_string(buf, gdl_behaviour_name(behaviour->kind));
 	emit_behaviour_parameters(buf, behaviour);
 	if (with_frames)
 		strbuf_printf(buf, ", %ld", frames);
@@ -227,7 +226,7 @@ static void emit_eyelids(struct strbuf *buf, const struct gdl_expression *e)
 	emit_moves(buf, "lower", &e->lids_lower, gdl_lid_movement_names, true);
 	if (e->has_blink) {
 		strbuf_append(buf, "    blink = ");
-		emit_string(buf, gdl_blink_names[e->blink]);
+		gdl_emit_string(buf, gdl_blink_names[e->blink]);
 		strbuf_append(buf, ",\n");
 	}
 	strbuf_append(buf, "  },\n");
@@ -243,12 +242,12 @@ static void emit_eyeballs(struct strbuf *buf, const struct gdl_expression *e)
 	strbuf_append(buf, "  eyeballs = {\n");
 	if (e->has_humidity) {
 		strbuf_append(buf, "    humidity = ");
-		emit_string(buf, gdl_humidity_names[e->humidity]);
+		gdl_emit_string(buf, gdl_humidity_names[e->humidity]);
 		strbuf_append(buf, ",\n");
 	}
 	if (e->has_pupil) {
 		strbuf_append(buf, "    pupil = ");
-		emit_string(buf, gdl_pupil_names[e->pupil]);
+		gdl_emit_string(buf, gdl_pupil_names[e->pupil]);
 		strbuf_append(buf, ",\n");
 	}
 	if (e->has_behaviour) {
@@ -276,16 +275,16 @@ static void emit_expression(struct strbuf *buf, const struct gdl_expression *e)
 		emit_eyeballs(buf, e);
 	if (e->has_head) {
 		strbuf_append(buf, "  head = { pitch = ");
-		emit_number(buf, e->head_pitch);
+		gdl_emit_number(buf, e->head_pitch);
 		strbuf_append(buf, ", yaw = ");
-		emit_number(buf, e->head_yaw);
+		gdl_emit_number(buf, e->head_yaw);
 		strbuf_append(buf, ", roll = ");
-		emit_number(buf, e->head_roll);
+		gdl_emit_number(buf, e->head_roll);
 		strbuf_append(buf, " },\n");
 	}
 	if (e->has_mouth) {
 		strbuf_append(buf, "  mouth = ");
-		emit_string(buf, gdl_mouth_names[e->mouth]);
+		gdl_emit_string(buf, gdl_mouth_names[e->mouth]);
 		strbuf_append(buf, ",\n");
 	}
 	strbuf_append(buf, "}\n");
@@ -311,7 +310,7 @@ static void emit_storyboard(struct strbuf *buf,
 				action->explicit_state ||
 				gdl_behaviour_from_name(name, &ignored);
 			strbuf_append(buf, explicit_form ? "{ state = " : "{ ");
-			emit_string(buf, name);
+			gdl_emit_string(buf, name);
 			strbuf_printf(buf, ", %ld }", action->frames);
 		}
 		strbuf_append(buf, ",\n");
@@ -323,13 +322,13 @@ static void emit_storyboard(struct strbuf *buf,
 static void emit_face(struct strbuf *buf, const struct gdl_face *face)
 {
 	strbuf_append(buf, "Face = {\n  name = ");
-	emit_string(buf, face->name ? face->name : "default");
+	gdl_emit_string(buf, face->name ? face->name : "default");
 	strbuf_append(buf, ",\n");
 	for (size_t i = 0; i < GDL_FACE_FIELD_COUNT; i++) {
 		const double *value = (const double *)((const char *)face +
 						       gdl_face_fields[i].offset);
 		strbuf_printf(buf, "  %s = ", gdl_face_fields[i].name);
-		emit_number(buf, *value);
+		gdl_emit_number(buf, *value);
 		strbuf_append(buf, ",\n");
 	}
 	strbuf_append(buf, "}\n");
@@ -369,6 +368,9 @@ void gdl_emit(const struct gdl_document *document, const char *comment,
 		break;
 	case GDL_DOCUMENT_FACE:
 		emit_face(buf, &document->face);
+		break;
+	case GDL_DOCUMENT_STUDY:
+		gdl_emit_study(buf, &document->study);
 		break;
 	}
 }

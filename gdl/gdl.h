@@ -2,7 +2,8 @@
  * gdl: the Gaze Description Language (DESIGN.md §6, docs/gdl.md).
  *
  * A GDL file is a Lua chunk assigning one global: Animation (an
- * expression), Storyboard (a list of actions) or Face (a face profile).
+ * expression), Storyboard (a list of actions), Face (a face profile) or
+ * Study (a perception study).
  * gdl_load runs it in a sandbox, validates every value and copies the
  * result into the plain C structs below; gdl_emit writes the canonical
  * text back. Nothing here knows about databases or animation.
@@ -158,10 +159,115 @@ struct gdl_face {
 	double jaw_talking, mouth_corners_smile, mouth_stretch_smile;
 };
 
+/*
+ * A perception study (Study = {...}, docs/study.md): scenes to show,
+ * conditions to compare on each, questions to ask, and the design. The
+ * loader checks the values, names and cross-references (a target names a
+ * condition, a scene's wording names a scene question); paths are kept as
+ * written (study/ resolves them against the study file). Every string is
+ * owned by the study; gdl_document_free frees them.
+ */
+
+/* The most of each part a study may have, and the limits of its values. */
+#define GDL_STUDY_MAX_SCENES 64
+#define GDL_STUDY_MAX_CONDITIONS 8      /* labels A to H */
+#define GDL_STUDY_MAX_QUESTIONS 64
+#define GDL_STUDY_MAX_PARAGRAPHS 32
+#define GDL_STUDY_MAX_NAME 64           /* bytes of a name or an id */
+#define GDL_STUDY_MAX_SESSIONS 1000
+#define GDL_STUDY_MAX_REPETITIONS 10
+#define GDL_STUDY_MAX_POINTS 11
+
+/* What a condition does to the eyes of every action of a scene. */
+enum gdl_study_gaze {
+	GDL_GAZE_BEHAVIOUR,   /* as the storyboard and its expressions say */
+	GDL_GAZE_DEFAULT,     /* Lee's model, in the expression's mode */
+	GDL_GAZE_STATIC,      /* still at the primary position */
+	GDL_GAZE_PERLIN,      /* smooth noise */
+};
+
+/* The two gaze models (generate/'s enum generator_model, by name). */
+enum gdl_gaze_model { GDL_MODEL_CALIBRATED, GDL_MODEL_THESIS };
+
+enum gdl_question_kind { GDL_QUESTION_LIKERT, GDL_QUESTION_CHOICE,
+			 GDL_QUESTION_TEXT };
+/* What a question is asked of: each animation of a scene, each scene (a
+ * choice among its animations), or the session once, at its end. */
+enum gdl_question_scope { GDL_SCOPE_ANIMATION, GDL_SCOPE_SCENE,
+			  GDL_SCOPE_SESSION };
+/* How the scenes are ordered within each repetition of a session. */
+enum gdl_scene_order { GDL_ORDER_BALANCED, GDL_ORDER_FIXED };
+
+/* A text shown to participants: one string or a list of paragraphs. */
+struct gdl_paragraphs {
+	size_t count;
+	char **texts;
+};
+
+struct gdl_study_scene {
+	char *name;                 /* an id: lower-case letters, digits, '-' */
+	char *title;                /* shown; NULL: none */
+	char *storyboard;           /* a path, as written */
+	char *clip;                 /* a reference clip's path; NULL: none */
+	size_t wording_count;       /* the scene's own text for scene */
+	char **wording_ids;         /* questions: wording_texts[i] asks */
+	char **wording_texts;       /* question wording_ids[i] here */
+};
+
+struct gdl_study_condition {
+	char *name;                 /* an id; never shown to participants */
+	enum gdl_study_gaze gaze;
+	enum gdl_gaze_model model;  /* the study's model when not given */
+	bool has_model;
+	double amplitude;           /* perlin: degrees, 5 by default */
+	char *expressions;          /* a folder of NAME.gdl expressions
+	                               searched first; NULL: none */
+};
+
+struct gdl_study_question {
+	char *id;
+	enum gdl_question_kind kind;
+	enum gdl_question_scope scope;
+	char *text;
+	int points;                 /* likert: 2..11 */
+	size_t anchor_count;        /* likert: 2 (the ends) or points */
+	char **anchors;
+	int target;                 /* choice: the condition that is the
+	                               right answer, -1: none */
+	char *none;                 /* choice: the text of "none of them";
+	                               NULL: a forced choice */
+	bool required;
+};
+
+struct gdl_study {
+	char *name;                 /* an id; NULL: not given */
+	char *title;
+	struct gdl_paragraphs introduction, closing;
+	char *gdl_dir;              /* NULL: none */
+	char *face;                 /* NULL: the default face */
+	int fps;                    /* 25 */
+	enum gdl_gaze_model model;  /* calibrated */
+	size_t scene_count;
+	struct gdl_study_scene *scenes;
+	size_t condition_count;
+	struct gdl_study_condition *conditions;
+	size_t question_count;
+	struct gdl_study_question *questions;
+	/* design */
+	int sessions;
+	int repetitions;            /* 1 */
+	double seed;                /* a whole number in [0, 2^53] */
+	enum gdl_scene_order order; /* balanced */
+	int compare[2];             /* the paired comparison, first minus
+	                               second; -1 -1 when fewer than two
+	                               conditions */
+};
+
 enum gdl_document_kind {
 	GDL_DOCUMENT_EXPRESSION,
 	GDL_DOCUMENT_STORYBOARD,
 	GDL_DOCUMENT_FACE,
+	GDL_DOCUMENT_STUDY,
 };
 
 /* What a GDL file held. */
@@ -170,7 +276,14 @@ struct gdl_document {
 	struct gdl_expression expression;
 	struct gdl_storyboard storyboard;
 	struct gdl_face face;
+	struct gdl_study study;
 };
+
+/* Names of the study's enums, as GDL writes them. */
+const char *gdl_study_gaze_name(enum gdl_study_gaze gaze);
+const char *gdl_gaze_model_name(enum gdl_gaze_model model);
+const char *gdl_question_kind_name(enum gdl_question_kind kind);
+const char *gdl_question_scope_name(enum gdl_question_scope scope);
 
 /* The sandbox's limits (DESIGN.md §6). */
 #define GDL_MEMORY_LIMIT (16u * 1024u * 1024u)

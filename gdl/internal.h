@@ -64,13 +64,15 @@ const struct gdl_value *gdl_table_field(const struct gdl_value *table,
 
 /* ---- the sandbox ---- */
 
-/* The globals a GDL file may assign, in this order. */
+/* The globals a GDL file may assign, in this order (that of enum
+ * gdl_document_kind). */
 enum gdl_global {
 	GDL_GLOBAL_ANIMATION,
 	GDL_GLOBAL_STORYBOARD,
 	GDL_GLOBAL_FACE,
+	GDL_GLOBAL_STUDY,
 };
-#define GDL_GLOBAL_COUNT 3
+#define GDL_GLOBAL_COUNT 4
 #define GDL_UNKNOWN_GLOBALS_KEPT 8
 
 /*
@@ -171,7 +173,58 @@ void gdl_describe_value(const struct gdl_value *value, struct strbuf *buf);
 void gdl_scan_duplicate_keys(const char *text, size_t length,
 			     struct gdl_report *report);
 
-/* ---- validation ---- */
+/* ---- validation (validate.c; the study's in study.c) ---- */
+
+/* Key paths: "parent.key" and "parent[index]" (new strings the caller
+ * frees). */
+char *gdl_path_key(const char *parent, const char *key);
+char *gdl_path_index(const char *parent, size_t index);
+
+/* Appends "; did you mean 'X'?" for word among names, knowing the OCR
+ * slips of printed scripts ("1" for "l", "0" for "o"). */
+void gdl_suggest(struct strbuf *buf, const char *word,
+		 const char *const *names, size_t count);
+
+/* Appends the names as "a", "b" or "c" (quoted). */
+void gdl_append_quoted_names(struct strbuf *buf, const char *const *names,
+			     size_t count);
+
+/* Reports that value is not what was expected ("a number", ...). */
+void gdl_report_type(struct gdl_report *report, const char *path,
+		     const char *expected, const struct gdl_value *value);
+
+/* Typed reads: each returns true and fills its output when value is what
+ * is wanted, else reports why at path and returns false. `what` names the
+ * value in messages. A name is one of names[0..count); a number is finite
+ * and in [minimum, maximum] (`unit` follows the range in messages); a
+ * text is a non-empty string (pointing into the value). */
+bool gdl_expect_table(struct gdl_report *report, const char *path,
+		      const struct gdl_value *value, const char *what);
+bool gdl_read_name(struct gdl_report *report, const char *path,
+		   const struct gdl_value *value, const char *what,
+		   const char *const *names, size_t count, int *index);
+bool gdl_read_number(struct gdl_report *report, const char *path,
+		     const struct gdl_value *value, const char *what,
+		     double minimum, double maximum, const char *unit,
+		     double *number);
+bool gdl_read_text(struct gdl_report *report, const char *path,
+		   const struct gdl_value *value, const char *what,
+		   const char **text);
+
+/* Reports every entry of table whose key is not among allowed (and every
+ * positional value, unless sequence_allowed); gdl_check_keys allows no
+ * positional value. gdl_check_no_keys reports every keyed entry of a table
+ * that should be a plain list described by shape. */
+void gdl_check_keys_of(struct gdl_report *report, const char *path,
+		       const struct gdl_value *table,
+		       const char *const *allowed, size_t count,
+		       bool sequence_allowed);
+void gdl_check_keys(struct gdl_report *report, const char *path,
+		    const struct gdl_value *table, const char *const *allowed,
+		    size_t count);
+void gdl_check_no_keys(struct gdl_report *report, const char *path,
+		       const struct gdl_value *table, const char *shape);
+
 
 void gdl_validate_expression(const struct gdl_value *value,
 			     struct gdl_report *report,
@@ -181,6 +234,21 @@ void gdl_validate_storyboard(const struct gdl_value *value,
 			     struct gdl_storyboard *storyboard);
 void gdl_validate_face(const struct gdl_value *value,
 		       struct gdl_report *report, struct gdl_face *face);
+void gdl_validate_study(const struct gdl_value *value,
+			struct gdl_report *report, struct gdl_study *study);
+
+/* ---- emission (emit.c; the study's in study.c) ---- */
+
+/* Appends a float in the canonical style (gdl_format_number, as_float),
+ * and a Lua string literal in double quotes. */
+void gdl_emit_number(struct strbuf *buf, double value);
+void gdl_emit_string(struct strbuf *buf, const char *text);
+
+/* Frees what a study owns and zeroes it. */
+void gdl_study_free(struct gdl_study *study);
+
+/* Appends Study = { ... } in the canonical form. */
+void gdl_emit_study(struct strbuf *buf, const struct gdl_study *study);
 
 /* ---- names (names.c) ---- */
 

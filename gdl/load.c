@@ -143,7 +143,8 @@ static bool check_raw_text(struct gdl_report *report, const char *text,
 static int check_globals(struct gdl_report *report, const struct gdl_run *run,
 			 unsigned expected)
 {
-	static const char *const names[] = { "Animation", "Storyboard", "Face" };
+	static const char *const names[] = { "Animation", "Storyboard", "Face",
+					      "Study" };
 	for (int i = 0; i < GDL_GLOBAL_COUNT; i++)
 		if (run->assignments[i] > 1)
 			gdl_report_line(report, run->second_line[i],
@@ -156,12 +157,12 @@ static int check_globals(struct gdl_report *report, const struct gdl_run *run,
 		struct strbuf message = {0};
 		strbuf_printf(&message,
 			      "assigns the global %s; a GDL file assigns only "
-			      "Animation, Storyboard or Face",
+			      "Animation, Storyboard, Face or Study",
 			      run->unknown_shown[i]);
 		if (name[0] != '\0') {
 			strbuf_printf(&message, " (write 'local %s' for a helper)",
 				      name);
-			suggestion_append(&message, name, names, 3);
+			suggestion_append(&message, name, names, GDL_GLOBAL_COUNT);
 		}
 		gdl_report_line(report, run->unknown_lines[i], "%s", message.data);
 		strbuf_free(&message);
@@ -191,7 +192,7 @@ static int check_globals(struct gdl_report *report, const struct gdl_run *run,
 		}
 		gdl_report_line(report, 0,
 				"assigns %s %s; a GDL file is one expression, "
-				"one storyboard or one face profile",
+				"one storyboard, one face profile or one study",
 				count == 2 ? "both" : "all of", which.data);
 		strbuf_free(&which);
 		return -1;
@@ -209,10 +210,15 @@ static int check_globals(struct gdl_report *report, const struct gdl_run *run,
 			gdl_report_line(report, 0,
 					"assigns no Face; a face profile is "
 					"Face = { ... }");
+		else if (expected == (1u << GDL_DOCUMENT_STUDY))
+			gdl_report_line(report, 0,
+					"assigns no Study; a study file is "
+					"Study = { ... }");
 		else
 			gdl_report_line(report, 0,
-					"assigns none of Animation, Storyboard or "
-					"Face; a GDL file assigns one of them");
+					"assigns none of Animation, Storyboard, "
+					"Face or Study; a GDL file assigns one "
+					"of them");
 		return -1;
 	}
 	return assigned;
@@ -225,7 +231,8 @@ static void validate_document(struct gdl_report *report,
 {
 	static const char *const shapes[] = { "Animation = { ... }",
 					      "Storyboard = { ... }",
-					      "Face = { ... }" };
+					      "Face = { ... }",
+					      "Study = { ... }" };
 	enum gdl_document_kind kind = (enum gdl_document_kind)global;
 	if (expected != 0 && (expected & (1u << kind)) == 0) {
 		struct strbuf wanted = {0};
@@ -251,8 +258,10 @@ static void validate_document(struct gdl_report *report,
 		gdl_validate_expression(value, report, &document->expression);
 	else if (kind == GDL_DOCUMENT_STORYBOARD)
 		gdl_validate_storyboard(value, report, &document->storyboard);
-	else
+	else if (kind == GDL_DOCUMENT_FACE)
 		gdl_validate_face(value, report, &document->face);
+	else
+		gdl_validate_study(value, report, &document->study);
 }
 
 int gdl_load(const char *name, const char *text, size_t length,
@@ -413,5 +422,6 @@ void gdl_document_free(struct gdl_document *document)
 		free(document->storyboard.actions[i].state);
 	free(document->storyboard.actions);
 	free(document->face.name);
+	gdl_study_free(&document->study);
 	memset(document, 0, sizeof *document);
 }

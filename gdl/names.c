@@ -111,6 +111,8 @@ const char *gdl_document_kind_name(enum gdl_document_kind kind)
 		return "a storyboard";
 	case GDL_DOCUMENT_FACE:
 		return "a face profile";
+	case GDL_DOCUMENT_STUDY:
+		return "a study";
 	}
 	return "a document";
 }

@@ -30,7 +30,7 @@
 #include "gdl/internal.h"
 
 static const char *const global_names[GDL_GLOBAL_COUNT] = {
-	"Animation", "Storyboard", "Face",
+	"Animation", "Storyboard", "Face", "Study",
 };
 
 /* Returns the global's name. */
@@ -385,7 +385,7 @@ static int undefined_global(lua_State *L)
 
 /*
  * _ENV's __index(proxy, key): reads the private store (upvalue 1). A name
- * the chunk has not assigned is an error; Animation, Storyboard or Face
+ * the chunk has not assigned is an error; Animation, Storyboard, Face or Study
  * assigned nil reads as nil.
  */
 static int environment_read(lua_State *L)
@@ -588,7 +588,7 @@ static void copy_value(lua_State *L, int index, struct gdl_value *out,
 	}
 }
 
-/* Copies Animation, Storyboard and Face out of the store (stack index
+/* Copies Animation, Storyboard, Face and Study out of the store (stack index
  * store). */
 static void copy_globals(lua_State *L, int store, struct sandbox *box)
 {

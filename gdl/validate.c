@@ -38,13 +38,13 @@ static char *path_join3(const char *parent, const char *separator,
 }
 
 /* Returns "parent.key" (a new string the caller frees). */
-static char *path_key(const char *parent, const char *key)
+char *gdl_path_key(const char *parent, const char *key)
 {
 	return path_join3(parent, ".", key, "");
 }
 
 /* Returns "parent[index]" (a new string the caller frees). */
-static char *path_index(const char *parent, size_t index)
+char *gdl_path_index(const char *parent, size_t index)
 {
 	char number[24];
 	snprintf(number, sizeof number, "%zu", index);
@@ -56,7 +56,7 @@ static char *path_index(const char *parent, size_t index)
  * near misses it knows the OCR slips of printed scripts: "1" for "l" and
  * "0" for "o". Single characters get no guess otherwise.
  */
-static void suggest(struct strbuf *buf, const char *word,
+void gdl_suggest(struct strbuf *buf, const char *word,
 		    const char *const *names, size_t count)
 {
 	char *repaired = xstrdup(word);
@@ -79,7 +79,7 @@ static void suggest(struct strbuf *buf, const char *word,
 }
 
 /* Appends the names as "a", "b" or "c" (quoted) to buf. */
-static void append_quoted_names(struct strbuf *buf, const char *const *names,
+void gdl_append_quoted_names(struct strbuf *buf, const char *const *names,
 				size_t count)
 {
 	for (size_t i = 0; i < count; i++) {
@@ -91,7 +91,7 @@ static void append_quoted_names(struct strbuf *buf, const char *const *names,
 
 /* Reports that value is not what was expected ("a number", ...). A refused
  * value (a function, bad UTF-8, ...) is named as such. */
-static void report_type(struct gdl_report *report, const char *path,
+void gdl_report_type(struct gdl_report *report, const char *path,
 			const char *expected, const struct gdl_value *value)
 {
 	if (value->type == GDL_VALUE_REFUSED && strcmp(value->string, "nil") != 0) {
@@ -112,27 +112,27 @@ static void report_type(struct gdl_report *report, const char *path,
 /* ---- typed reads ---- */
 
 /* True when value is a table; reports otherwise. */
-static bool expect_table(struct gdl_report *report, const char *path,
+bool gdl_expect_table(struct gdl_report *report, const char *path,
 			 const struct gdl_value *value, const char *what)
 {
 	if (value->type == GDL_VALUE_TABLE)
 		return true;
-	report_type(report, path, what, value);
+	gdl_report_type(report, path, what, value);
 	return false;
 }
 
 /* Reads a name among names[0..count) into *index; `what` names the
  * value in messages ("side"). */
-static bool read_name(struct gdl_report *report, const char *path,
+bool gdl_read_name(struct gdl_report *report, const char *path,
 		      const struct gdl_value *value, const char *what,
 		      const char *const *names, size_t count, int *index)
 {
 	if (value->type != GDL_VALUE_STRING) {
 		struct strbuf expected = {0};
 		strbuf_printf(&expected, "a %s (", what);
-		append_quoted_names(&expected, names, count);
+		gdl_append_quoted_names(&expected, names, count);
 		strbuf_append(&expected, ")");
-		report_type(report, path, expected.data, value);
+		gdl_report_type(report, path, expected.data, value);
 		strbuf_free(&expected);
 		return false;
 	}
@@ -146,8 +146,8 @@ static bool read_name(struct gdl_report *report, const char *path,
 	strbuf_printf(&message, "unknown %s ", what);
 	gdl_describe_value(value, &message);
 	strbuf_append(&message, "; allowed: ");
-	append_quoted_names(&message, names, count);
-	suggest(&message, value->string, names, count);
+	gdl_append_quoted_names(&message, names, count);
+	gdl_suggest(&message, value->string, names, count);
 	gdl_report_path(report, path, "%s", message.data);
 	strbuf_free(&message);
 	return false;
@@ -155,7 +155,7 @@ static bool read_name(struct gdl_report *report, const char *path,
 
 /* Reads a finite number in [minimum, maximum]; `unit` ("degrees", or
  * "") follows the range in messages. */
-static bool read_number(struct gdl_report *report, const char *path,
+bool gdl_read_number(struct gdl_report *report, const char *path,
 			const struct gdl_value *value, const char *what,
 			double minimum, double maximum, const char *unit,
 			double *number)
@@ -163,7 +163,7 @@ static bool read_number(struct gdl_report *report, const char *path,
 	if (value->type != GDL_VALUE_NUMBER) {
 		struct strbuf expected = {0};
 		strbuf_printf(&expected, "%s (a number)", what);
-		report_type(report, path, expected.data, value);
+		gdl_report_type(report, path, expected.data, value);
 		strbuf_free(&expected);
 		return false;
 	}
@@ -191,14 +191,14 @@ static bool read_number(struct gdl_report *report, const char *path,
 }
 
 /* Reads a non-empty string; *text points into the value. */
-static bool read_text(struct gdl_report *report, const char *path,
+bool gdl_read_text(struct gdl_report *report, const char *path,
 		      const struct gdl_value *value, const char *what,
 		      const char **text)
 {
 	if (value->type != GDL_VALUE_STRING) {
 		struct strbuf expected = {0};
 		strbuf_printf(&expected, "%s (a string)", what);
-		report_type(report, path, expected.data, value);
+		gdl_report_type(report, path, expected.data, value);
 		strbuf_free(&expected);
 		return false;
 	}
@@ -212,7 +212,7 @@ static bool read_text(struct gdl_report *report, const char *path,
 
 /* Checks that table holds only keys among allowed[0..count), reporting
  * each other entry; positional values too, unless sequence_allowed. */
-static void check_keys_of(struct gdl_report *report, const char *path,
+void gdl_check_keys_of(struct gdl_report *report, const char *path,
 			  const struct gdl_value *table,
 			  const char *const *allowed, size_t count,
 			  bool sequence_allowed)
@@ -244,23 +244,23 @@ static void check_keys_of(struct gdl_report *report, const char *path,
 		for (size_t k = 0; k < count; k++)
 			strbuf_printf(&message, "%s%s", k ? ", " : "", allowed[k]);
 		if (entry->key.type == GDL_VALUE_STRING)
-			suggest(&message, entry->key.string, allowed, count);
+			gdl_suggest(&message, entry->key.string, allowed, count);
 		gdl_report_path(report, path, "%s", message.data);
 		strbuf_free(&message);
 	}
 }
 
 /* check_keys_of for a table of keys only. */
-static void check_keys(struct gdl_report *report, const char *path,
+void gdl_check_keys(struct gdl_report *report, const char *path,
 		       const struct gdl_value *table,
 		       const char *const *allowed, size_t count)
 {
-	check_keys_of(report, path, table, allowed, count, false);
+	gdl_check_keys_of(report, path, table, allowed, count, false);
 }
 
 /* Reports every keyed entry of a table that should be a plain list
  * (or tuple) described by shape. */
-static void check_no_keys(struct gdl_report *report, const char *path,
+void gdl_check_no_keys(struct gdl_report *report, const char *path,
 			  const struct gdl_value *table, const char *shape)
 {
 	for (size_t i = table->sequence_length; i < table->count; i++) {
@@ -280,10 +280,10 @@ static void read_move(struct gdl_report *report, const char *path,
 		      const char *const *movements, struct gdl_move *move)
 {
 	static const char shape[] = "{ side, movement, intensity }";
-	if (!expect_table(report, path, value,
+	if (!gdl_expect_table(report, path, value,
 			  "a { side, movement, intensity } tuple"))
 		return;
-	check_no_keys(report, path, value, shape);
+	gdl_check_no_keys(report, path, value, shape);
 	if (value->sequence_length != 3) {
 		gdl_report_path(report, path,
 				"expected %s, found %zu value%s", shape,
@@ -292,13 +292,13 @@ static void read_move(struct gdl_report *report, const char *path,
 		return;
 	}
 	int side = 0, movement = 0;
-	if (read_name(report, path, &value->entries[0].value, "side",
+	if (gdl_read_name(report, path, &value->entries[0].value, "side",
 		      gdl_side_names, 3, &side))
 		move->side = (enum gdl_side)side;
-	if (read_name(report, path, &value->entries[1].value, "movement",
+	if (gdl_read_name(report, path, &value->entries[1].value, "movement",
 		      movements, 2, &movement))
 		move->movement = movement;
-	read_number(report, path, &value->entries[2].value, "intensity", 0, 1,
+	gdl_read_number(report, path, &value->entries[2].value, "intensity", 0, 1,
 		    "", &move->intensity);
 }
 
@@ -318,7 +318,7 @@ static void read_moves(struct gdl_report *report, const char *path,
 		       const char *const *movements, struct gdl_moves *moves)
 {
 	moves->count = 0;
-	if (!expect_table(report, path, value,
+	if (!gdl_expect_table(report, path, value,
 			  "a { side, movement, intensity } tuple or a list "
 			  "of them"))
 		return;
@@ -327,7 +327,7 @@ static void read_moves(struct gdl_report *report, const char *path,
 		moves->count = 1;
 		return;
 	}
-	check_no_keys(report, path, value,
+	gdl_check_no_keys(report, path, value,
 		      "a list of { side, movement, intensity } tuples");
 	if (value->sequence_length > GDL_MAX_MOVES) {
 		gdl_report_path(report, path,
@@ -336,7 +336,7 @@ static void read_moves(struct gdl_report *report, const char *path,
 		return;
 	}
 	for (size_t i = 0; i < value->sequence_length; i++) {
-		char *item = path_index(path, i + 1);
+		char *item = gdl_path_index(path, i + 1);
 		read_move(report, item, &value->entries[i].value, movements,
 			  &moves->moves[i]);
 		free(item);
@@ -350,10 +350,10 @@ static void read_eyebrows(struct gdl_report *report, const char *path,
 			  struct gdl_expression *expression)
 {
 	static const char *const keys[] = { "inner", "medial", "outer" };
-	if (!expect_table(report, path, value, "a table of brow parts"))
+	if (!gdl_expect_table(report, path, value, "a table of brow parts"))
 		return;
 	expression->has_eyebrows = true;
-	check_keys(report, path, value, keys, 3);
+	gdl_check_keys(report, path, value, keys, 3);
 	struct gdl_moves *parts[] = { &expression->brows_inner,
 				      &expression->brows_medial,
 				      &expression->brows_outer };
@@ -361,7 +361,7 @@ static void read_eyebrows(struct gdl_report *report, const char *path,
 		const struct gdl_value *part = gdl_table_field(value, keys[i]);
 		if (part == NULL)
 			continue;
-		char *part_path = path_key(path, keys[i]);
+		char *part_path = gdl_path_key(path, keys[i]);
 		read_moves(report, part_path, part, gdl_brow_movement_names,
 			   parts[i]);
 		free(part_path);
@@ -376,17 +376,17 @@ static void read_eyelids(struct gdl_report *report, const char *path,
 	static const char *const keys[] = { "upper", "lower", "blink" };
 	static const char *const blinks[] = { "default", "slow", "quick",
 					      "fast" };
-	if (!expect_table(report, path, value, "a table of lid parts"))
+	if (!gdl_expect_table(report, path, value, "a table of lid parts"))
 		return;
 	expression->has_eyelids = true;
-	check_keys(report, path, value, keys, 3);
+	gdl_check_keys(report, path, value, keys, 3);
 	struct gdl_moves *parts[] = { &expression->lids_upper,
 				      &expression->lids_lower };
 	for (int i = 0; i < 2; i++) {
 		const struct gdl_value *part = gdl_table_field(value, keys[i]);
 		if (part == NULL)
 			continue;
-		char *part_path = path_key(path, keys[i]);
+		char *part_path = gdl_path_key(path, keys[i]);
 		read_moves(report, part_path, part, gdl_lid_movement_names,
 			   parts[i]);
 		free(part_path);
@@ -394,8 +394,8 @@ static void read_eyelids(struct gdl_report *report, const char *path,
 	const struct gdl_value *blink = gdl_table_field(value, "blink");
 	int index = 0;
 	if (blink) {
-		char *blink_path = path_key(path, "blink");
-		if (read_name(report, blink_path, blink, "blink rate", blinks, 4,
+		char *blink_path = gdl_path_key(path, "blink");
+		if (gdl_read_name(report, blink_path, blink, "blink rate", blinks, 4,
 			      &index)) {
 			expression->has_blink = true;
 			/* "fast" is accepted for "quick". */
@@ -480,7 +480,7 @@ static void read_parameter(struct gdl_report *report, const char *path,
 {
 	if (spec->type == PARAM_MODE) {
 		int mode = 0;
-		if (read_name(report, path, value, "mode", gdl_mode_names, 2,
+		if (gdl_read_name(report, path, value, "mode", gdl_mode_names, 2,
 			      &mode))
 			behaviour->mode = (enum gdl_mode)mode;
 	} else if (spec->type == PARAM_DIRECTION) {
@@ -491,11 +491,11 @@ static void read_parameter(struct gdl_report *report, const char *path,
 			return;
 		}
 		int ignored = 0;
-		read_name(report, path, value, "direction", look_directions, 8,
+		gdl_read_name(report, path, value, "direction", look_directions, 8,
 			  &ignored);
 	} else {
 		double *field = (double *)((char *)behaviour + spec->offset);
-		read_number(report, path, value, spec->name, spec->minimum,
+		gdl_read_number(report, path, value, spec->name, spec->minimum,
 			    spec->maximum, spec->unit, field);
 	}
 }
@@ -507,7 +507,7 @@ static void read_observed(struct gdl_report *report, const char *path,
 {
 	static const char *const keys[] = { "directions", "magnitude",
 					    "interval", "mutual" };
-	check_keys_of(report, path, tuple, keys, 4, true);
+	gdl_check_keys_of(report, path, tuple, keys, 4, true);
 	const struct gdl_value *field[4];
 	for (int i = 0; i < 4; i++) {
 		field[i] = gdl_table_field(tuple, keys[i]);
@@ -518,10 +518,10 @@ static void read_observed(struct gdl_report *report, const char *path,
 					behaviour_specs[GDL_BEHAVIOUR_OBSERVED].usage);
 	}
 	if (field[0] != NULL) {
-		char *weights_path = path_key(path, "directions");
-		if (expect_table(report, weights_path, field[0],
+		char *weights_path = gdl_path_key(path, "directions");
+		if (gdl_expect_table(report, weights_path, field[0],
 				 "a list of 8 direction weights")) {
-			check_no_keys(report, weights_path, field[0],
+			gdl_check_no_keys(report, weights_path, field[0],
 				      "a list of 8 direction weights");
 			if (field[0]->sequence_length != GDL_DIRECTION_COUNT) {
 				gdl_report_path(report, weights_path,
@@ -535,8 +535,8 @@ static void read_observed(struct gdl_report *report, const char *path,
 				bool all = true;
 				for (size_t i = 0; i < GDL_DIRECTION_COUNT; i++) {
 					char *weight_path =
-						path_index(weights_path, i + 1);
-					all &= read_number(
+						gdl_path_index(weights_path, i + 1);
+					all &= gdl_read_number(
 						report, weight_path,
 						&field[0]->entries[i].value,
 						"weight", 0, 1, "",
@@ -559,8 +559,8 @@ static void read_observed(struct gdl_report *report, const char *path,
 	for (int i = 1; i < 4; i++) {
 		if (field[i] == NULL)
 			continue;
-		char *field_path = path_key(path, keys[i]);
-		if (read_number(report, field_path, field[i], keys[i],
+		char *field_path = gdl_path_key(path, keys[i]);
+		if (gdl_read_number(report, field_path, field[i], keys[i],
 				limits[i - 1][0], limits[i - 1][1], "",
 				targets[i - 1]) &&
 		    i == 2 && *targets[1] <= 0)
@@ -585,7 +585,7 @@ static void read_behaviour(struct gdl_report *report, const char *path,
 	if (kind == GDL_BEHAVIOUR_OBSERVED)
 		read_observed(report, path, tuple, behaviour);
 	else
-		check_no_keys(report, path, tuple, spec->usage);
+		gdl_check_no_keys(report, path, tuple, spec->usage);
 	if (count > spec->count) {
 		gdl_report_path(report, path,
 				"too many values for \"%s\"; it is %s",
@@ -613,7 +613,7 @@ static bool read_expression_behaviour(struct gdl_report *report,
 				      const struct gdl_value *value,
 				      struct gdl_behaviour *behaviour)
 {
-	if (!expect_table(report, path, value,
+	if (!gdl_expect_table(report, path, value,
 			  "a behaviour tuple such as { \"distress\", 0.8 }"))
 		return false;
 	if (value->sequence_length == 0 ||
@@ -627,7 +627,7 @@ static bool read_expression_behaviour(struct gdl_report *report,
 	enum gdl_behaviour_kind kind;
 	if (!gdl_behaviour_from_name(name, &kind)) {
 		int ignored = 0;
-		read_name(report, path, &value->entries[0].value, "behaviour",
+		gdl_read_name(report, path, &value->entries[0].value, "behaviour",
 			  gdl_behaviour_names, GDL_BEHAVIOUR_KIND_COUNT,
 			  &ignored);
 		return false;
@@ -643,15 +643,15 @@ static void read_eyeballs(struct gdl_report *report, const char *path,
 			  struct gdl_expression *expression)
 {
 	static const char *const keys[] = { "humidity", "pupil", "behavior" };
-	if (!expect_table(report, path, value, "a table of eyeball parts"))
+	if (!gdl_expect_table(report, path, value, "a table of eyeball parts"))
 		return;
 	expression->has_eyeballs = true;
-	check_keys(report, path, value, keys, 3);
+	gdl_check_keys(report, path, value, keys, 3);
 	const struct gdl_value *field;
 	int index = 0;
 	if ((field = gdl_table_field(value, "humidity")) != NULL) {
-		char *field_path = path_key(path, "humidity");
-		if (read_name(report, field_path, field, "humidity",
+		char *field_path = gdl_path_key(path, "humidity");
+		if (gdl_read_name(report, field_path, field, "humidity",
 			      gdl_humidity_names, 3, &index)) {
 			expression->has_humidity = true;
 			expression->humidity = (enum gdl_humidity)index;
@@ -659,8 +659,8 @@ static void read_eyeballs(struct gdl_report *report, const char *path,
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "pupil")) != NULL) {
-		char *field_path = path_key(path, "pupil");
-		if (read_name(report, field_path, field, "pupil",
+		char *field_path = gdl_path_key(path, "pupil");
+		if (gdl_read_name(report, field_path, field, "pupil",
 			      gdl_pupil_names, 3, &index)) {
 			expression->has_pupil = true;
 			expression->pupil = (enum gdl_pupil)index;
@@ -668,7 +668,7 @@ static void read_eyeballs(struct gdl_report *report, const char *path,
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "behavior")) != NULL) {
-		char *field_path = path_key(path, "behavior");
+		char *field_path = gdl_path_key(path, "behavior");
 		if (read_expression_behaviour(report, field_path, field,
 					      &expression->behaviour))
 			expression->has_behaviour = true;
@@ -682,19 +682,19 @@ static void read_head(struct gdl_report *report, const char *path,
 		      struct gdl_expression *expression)
 {
 	static const char *const keys[] = { "pitch", "yaw", "roll" };
-	if (!expect_table(report, path, value,
+	if (!gdl_expect_table(report, path, value,
 			  "{ pitch = ..., yaw = ..., roll = ... }"))
 		return;
 	expression->has_head = true;
-	check_keys(report, path, value, keys, 3);
+	gdl_check_keys(report, path, value, keys, 3);
 	double *targets[] = { &expression->head_pitch, &expression->head_yaw,
 			      &expression->head_roll };
 	for (int i = 0; i < 3; i++) {
 		const struct gdl_value *field = gdl_table_field(value, keys[i]);
 		if (field == NULL)
 			continue;
-		char *field_path = path_key(path, keys[i]);
-		read_number(report, field_path, field, "intensity", -1, 1, "",
+		char *field_path = gdl_path_key(path, keys[i]);
+		gdl_read_number(report, field_path, field, "intensity", -1, 1, "",
 			    targets[i]);
 		free(field_path);
 	}
@@ -708,35 +708,35 @@ void gdl_validate_expression(const struct gdl_value *value,
 					    "head", "mouth" };
 	const char *path = "Animation";
 	gdl_expression_neutral(expression);
-	if (!expect_table(report, path, value, "a table"))
+	if (!gdl_expect_table(report, path, value, "a table"))
 		return;
-	check_keys(report, path, value, keys, 5);
+	gdl_check_keys(report, path, value, keys, 5);
 	const struct gdl_value *field;
 	char *field_path;
 	if ((field = gdl_table_field(value, "eyebrows")) != NULL) {
-		field_path = path_key(path, "eyebrows");
+		field_path = gdl_path_key(path, "eyebrows");
 		read_eyebrows(report, field_path, field, expression);
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "eyelids")) != NULL) {
-		field_path = path_key(path, "eyelids");
+		field_path = gdl_path_key(path, "eyelids");
 		read_eyelids(report, field_path, field, expression);
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "eyeballs")) != NULL) {
-		field_path = path_key(path, "eyeballs");
+		field_path = gdl_path_key(path, "eyeballs");
 		read_eyeballs(report, field_path, field, expression);
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "head")) != NULL) {
-		field_path = path_key(path, "head");
+		field_path = gdl_path_key(path, "head");
 		read_head(report, field_path, field, expression);
 		free(field_path);
 	}
 	if ((field = gdl_table_field(value, "mouth")) != NULL) {
 		int index = 0;
-		field_path = path_key(path, "mouth");
-		if (read_name(report, field_path, field, "mouth", gdl_mouth_names,
+		field_path = gdl_path_key(path, "mouth");
+		if (gdl_read_name(report, field_path, field, "mouth", gdl_mouth_names,
 			      3, &index)) {
 			expression->has_mouth = true;
 			expression->mouth = (enum gdl_mouth)index;
@@ -752,7 +752,7 @@ static void read_frames(struct gdl_report *report, const char *path,
 			const struct gdl_value *value, long *frames)
 {
 	double number = 0;
-	if (!read_number(report, path, value, "length", 1, GDL_MAX_FRAMES,
+	if (!gdl_read_number(report, path, value, "length", 1, GDL_MAX_FRAMES,
 			 "frames", &number))
 		return;
 	if (number != floor(number)) {
@@ -775,10 +775,10 @@ static void read_explicit_state(struct gdl_report *report, const char *path,
 	static const char shape[] = "{ state = \"name\", frames }";
 	action->kind = GDL_ACTION_STATE;
 	action->explicit_state = true;
-	check_keys_of(report, path, value, keys, 1, true);
+	gdl_check_keys_of(report, path, value, keys, 1, true);
 	const char *name = NULL;
-	char *state_path = path_key(path, "state");
-	if (read_text(report, state_path, gdl_table_field(value, "state"),
+	char *state_path = gdl_path_key(path, "state");
+	if (gdl_read_text(report, state_path, gdl_table_field(value, "state"),
 		      "the state's name", &name))
 		action->state = xstrdup(name);
 	free(state_path);
@@ -796,7 +796,7 @@ static void read_action(struct gdl_report *report, const char *path,
 			const struct gdl_value *value,
 			struct gdl_action *action)
 {
-	if (!expect_table(report, path, value,
+	if (!gdl_expect_table(report, path, value,
 			  "an action such as { \"sad\", 1000 } or "
 			  "{ \"lookTo\", \"up\", 17.0, 200 }"))
 		return;
@@ -838,7 +838,7 @@ static void read_action(struct gdl_report *report, const char *path,
 		return;
 	}
 	action->state = xstrdup(name->string);
-	check_no_keys(report, path, value, "{ \"state name\", frames }");
+	gdl_check_no_keys(report, path, value, "{ \"state name\", frames }");
 	if (n != 2) {
 		struct strbuf shown = {0}, message = {0};
 		strbuf_append_quoted(&shown, name->string, name->string_length,
@@ -849,7 +849,7 @@ static void read_action(struct gdl_report *report, const char *path,
 			      "{ %s, frames }",
 			      shown.data, shown.data);
 		strbuf_free(&shown);
-		suggest(&message, name->string, gdl_behaviour_names,
+		gdl_suggest(&message, name->string, gdl_behaviour_names,
 			GDL_BEHAVIOUR_KIND_COUNT);
 		gdl_report_path(report, path, "%s", message.data);
 		strbuf_free(&message);
@@ -863,9 +863,9 @@ void gdl_validate_storyboard(const struct gdl_value *value,
 	const char *path = "Storyboard";
 	storyboard->count = 0;
 	storyboard->actions = NULL;
-	if (!expect_table(report, path, value, "a list of actions"))
+	if (!gdl_expect_table(report, path, value, "a list of actions"))
 		return;
-	check_no_keys(report, path, value, "a list of actions");
+	gdl_check_no_keys(report, path, value, "a list of actions");
 	if (value->sequence_length == 0) {
 		gdl_report_path(report, path,
 				"a storyboard needs at least one action");
@@ -875,7 +875,7 @@ void gdl_validate_storyboard(const struct gdl_value *value,
 	storyboard->actions = xcalloc(storyboard->count,
 				      sizeof *storyboard->actions);
 	for (size_t i = 0; i < storyboard->count; i++) {
-		char *action_path = path_index(path, i + 1);
+		char *action_path = gdl_path_index(path, i + 1);
 		read_action(report, action_path, &value->entries[i].value,
 			    &storyboard->actions[i]);
 		free(action_path);
@@ -889,18 +889,18 @@ void gdl_validate_face(const struct gdl_value *value,
 {
 	const char *path = "Face";
 	gdl_face_default(face);
-	if (!expect_table(report, path, value, "a table of FAP values"))
+	if (!gdl_expect_table(report, path, value, "a table of FAP values"))
 		return;
 	const char *keys[GDL_FACE_FIELD_COUNT + 1];
 	keys[0] = "name";
 	for (size_t i = 0; i < GDL_FACE_FIELD_COUNT; i++)
 		keys[i + 1] = gdl_face_fields[i].name;
-	check_keys(report, path, value, keys, GDL_FACE_FIELD_COUNT + 1);
+	gdl_check_keys(report, path, value, keys, GDL_FACE_FIELD_COUNT + 1);
 	const struct gdl_value *name_value = gdl_table_field(value, "name");
 	const char *name = NULL;
 	if (name_value) {
-		char *name_path = path_key(path, "name");
-		if (read_text(report, name_path, name_value,
+		char *name_path = gdl_path_key(path, "name");
+		if (gdl_read_text(report, name_path, name_value,
 			      "the profile's name", &name)) {
 			free(face->name);
 			face->name = xstrdup(name);
@@ -914,8 +914,8 @@ void gdl_validate_face(const struct gdl_value *value,
 			continue;
 		double *target =
 			(double *)((char *)face + gdl_face_fields[i].offset);
-		char *field_path = path_key(path, gdl_face_fields[i].name);
-		read_number(report, field_path, field, "FAP value", -1e6, 1e6,
+		char *field_path = gdl_path_key(path, gdl_face_fields[i].name);
+		gdl_read_number(report, field_path, field, "FAP value", -1e6, 1e6,
 			    "", target);
 		free(field_path);
 	}

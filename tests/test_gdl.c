@@ -439,10 +439,10 @@ static void test_unknown_globals_are_reported(void **state)
 	(void)state;
 	assert_problems("Animaton = {}\n",
 			"t.gdl:1: assigns the global 'Animaton'; a GDL file "
-			"assigns only Animation, Storyboard or Face (write 'local "
+			"assigns only Animation, Storyboard, Face or Study (write 'local "
 			"Animaton' for a helper); did you mean 'Animation'?",
-			"t.gdl: assigns none of Animation, Storyboard or Face; a "
-			"GDL file assigns one of them",
+			"t.gdl: assigns none of Animation, Storyboard, Face or Study; "
+			"a GDL file assigns one of them",
 			NULL);
 }
 

@@ -363,7 +363,7 @@ static void test_bare_words_are_not_defined(void **state)
 	 * escaped. */
 	assert_refused("_ENV[\"a\\27[2Jb\"] = 1\nAnimation = {}\n",
 		       "h.gdl:1: assigns the global 'a\\x1b[2Jb'; a GDL file "
-		       "assigns only Animation, Storyboard or Face");
+		       "assigns only Animation, Storyboard, Face or Study");
 }
 
 static void test_assigned_globals_read_back(void **state)
@@ -618,10 +618,10 @@ static void test_animation_twice_or_never(void **state)
 		       "h.gdl:2: Animation is assigned again (first at line 2); "
 		       "a GDL file assigns it once");
 	assert_refused("local Animation = {}\n",
-		       "h.gdl: assigns none of Animation, Storyboard or Face; a "
-		       "GDL file assigns one of them");
-	assert_refused("", "h.gdl: assigns none of Animation, Storyboard or "
-			   "Face; a GDL file assigns one of them");
+		       "h.gdl: assigns none of Animation, Storyboard, Face or "
+		       "Study; a GDL file assigns one of them");
+	assert_refused("", "h.gdl: assigns none of Animation, Storyboard, Face "
+			   "or Study; a GDL file assigns one of them");
 	assert_refused("Animation = nil",
 		       "h.gdl: Animation: expected a table, found nil");
 }
@@ -631,10 +631,12 @@ static void test_expression_and_storyboard(void **state)
 	(void)state;
 	assert_refused("Animation = {}\nStoryboard = { { \"sad\", 10 } }\n",
 		       "h.gdl: assigns both Animation and Storyboard; a GDL file "
-		       "is one expression, one storyboard or one face profile");
+		       "is one expression, one storyboard, one face profile or "
+		       "one study");
 	assert_refused("Animation = {}\nStoryboard = {}\nFace = {}\n",
 		       "h.gdl: assigns all of Animation, Storyboard and Face; a GDL "
-		       "file is one expression, one storyboard or one face profile");
+		       "file is one expression, one storyboard, one face profile "
+		       "or one study");
 }
 
 static void test_values_beyond_the_limit(void **state)
