@@ -13,7 +13,7 @@
 VERSION  := 0.1.0
 PREFIX   ?= /usr/local
 CC       ?= cc
-MODULES  := base db annotate gdl compile generate view play
+MODULES  := base db annotate gdl compile generate view play study
 
 # BUILD may be set to keep several builds apart (make BUILD=build/mine).
 ifeq ($(SANITIZE),1)
