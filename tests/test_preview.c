@@ -171,7 +171,7 @@ static void test_preview_writes_the_file_atomically(void **state)
 	assert_string_equal(result.err, "");
 	run_result_free(&result);
 	char *text = file_read(html);
-	assert_non_null(strstr(text, "window.olharPreview = {"));
+	assert_non_null(strstr(text, "window.olharPreview = window.olharPlayer("));
 	free(text);
 	char *names = NULL;
 	shell(&names, "ls -A '%s' | sort", fixture->dir);

@@ -17,24 +17,6 @@ static const unsigned char scale_stops[3][3] = {
 	{ 0xf7, 0xfb, 0xff }, { 0x6b, 0xae, 0xd6 }, { 0x08, 0x30, 0x6b },
 };
 
-/* Appends text escaped for XML (in content or a quoted attribute). */
-static void append_escaped(struct strbuf *html, const char *text)
-{
-	for (const char *c = text ? text : ""; *c; c++) {
-		switch (*c) {
-		case '&': strbuf_append(html, "&amp;"); break;
-		case '<': strbuf_append(html, "&lt;"); break;
-		case '>': strbuf_append(html, "&gt;"); break;
-		case '"': strbuf_append(html, "&quot;"); break;
-		default:
-			if ((unsigned char)*c < 0x20 && *c != '\n')
-				strbuf_append_char(html, '?');
-			else
-				strbuf_append_char(html, *c);
-		}
-	}
-}
-
 /* Appends the colour of share as "#rrggbb". */
 static void append_colour(struct strbuf *html, double share)
 {
@@ -87,7 +69,7 @@ static void append_header_row(const struct view_heatmap *heatmap,
 	strbuf_append(html, "<thead><tr><th></th>");
 	for (size_t column = 0; column < heatmap->column_count; column++) {
 		strbuf_append(html, "<th class=\"column\" scope=\"col\"><span>");
-		append_escaped(html, heatmap->column_names[column]);
+		view_append_escaped(html, heatmap->column_names[column]);
 		strbuf_append(html, "</span></th>");
 	}
 	strbuf_append(html, "</tr></thead>\n");
@@ -99,11 +81,11 @@ static void append_cell(const struct view_heat_cell *cell, const char *row,
 {
 	if (cell->share < 0) {
 		strbuf_append(html, "<td class=\"none\" title=\"");
-		append_escaped(html, row);
+		view_append_escaped(html, row);
 		strbuf_append(html, ", ");
-		append_escaped(html, column);
+		view_append_escaped(html, column);
 		strbuf_append(html, ": ");
-		append_escaped(html, cell->detail ? cell->detail : "no data");
+		view_append_escaped(html, cell->detail ? cell->detail : "no data");
 		strbuf_append(html, "\">\xE2\x80\x93</td>");
 		return;
 	}
@@ -112,11 +94,11 @@ static void append_cell(const struct view_heat_cell *cell, const char *row,
 		      cell->muted ? " muted" : "");
 	append_colour(html, cell->share);
 	strbuf_append(html, "\" title=\"");
-	append_escaped(html, row);
+	view_append_escaped(html, row);
 	strbuf_append(html, ", ");
-	append_escaped(html, column);
+	view_append_escaped(html, column);
 	strbuf_append(html, ": ");
-	append_escaped(html, cell->detail ? cell->detail : "");
+	view_append_escaped(html, cell->detail ? cell->detail : "");
 	strbuf_printf(html, "\">%ld</td>", lround(cell->share * 100.0));
 }
 
@@ -129,13 +111,13 @@ void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html)
 		      "<meta http-equiv=\"Content-Security-Policy\" "
 		      "content=\"default-src 'none'; style-src 'unsafe-inline'\"/>\n"
 		      "<title>");
-	append_escaped(html, heatmap->title);
+	view_append_escaped(html, heatmap->title);
 	strbuf_append(html, "</title>\n");
 	strbuf_append(html, heatmap_style);
 	strbuf_append(html, "</head>\n<body>\n<h1>");
-	append_escaped(html, heatmap->title);
+	view_append_escaped(html, heatmap->title);
 	strbuf_append(html, "</h1>\n<p class=\"subtitle\">");
-	append_escaped(html, heatmap->subtitle);
+	view_append_escaped(html, heatmap->subtitle);
 	strbuf_append(html, "</p>\n<div class=\"legend\">0 %<span class=\"bar\" "
 			    "style=\"background: linear-gradient(to right, ");
 	append_colour(html, 0.0);
@@ -152,11 +134,11 @@ void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html)
 		strbuf_append(html, "<tr><th class=\"row\" scope=\"row\"");
 		if (heatmap->row_details && heatmap->row_details[row]) {
 			strbuf_append(html, " title=\"");
-			append_escaped(html, heatmap->row_details[row]);
+			view_append_escaped(html, heatmap->row_details[row]);
 			strbuf_append(html, "\"");
 		}
 		strbuf_append(html, ">");
-		append_escaped(html, heatmap->row_names[row]);
+		view_append_escaped(html, heatmap->row_names[row]);
 		strbuf_append(html, "</th>");
 		for (size_t column = 0; column < heatmap->column_count; column++)
 			append_cell(&heatmap->cells[row * heatmap->column_count +
@@ -168,7 +150,7 @@ void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html)
 	strbuf_append(html, "</tbody>\n</table>\n");
 	if (heatmap->notes_title) {
 		strbuf_append(html, "<h2>");
-		append_escaped(html, heatmap->notes_title);
+		view_append_escaped(html, heatmap->notes_title);
 		strbuf_printf(html, " (%zu)</h2>\n", heatmap->note_count);
 		if (heatmap->note_count == 0) {
 			strbuf_append(html, "<p>none</p>\n");
@@ -176,7 +158,7 @@ void view_heatmap_html(const struct view_heatmap *heatmap, struct strbuf *html)
 			strbuf_append(html, "<ul class=\"notes\">\n");
 			for (size_t i = 0; i < heatmap->note_count; i++) {
 				strbuf_append(html, "<li>");
-				append_escaped(html, heatmap->notes[i]);
+				view_append_escaped(html, heatmap->notes[i]);
 				strbuf_append(html, "</li>\n");
 			}
 			strbuf_append(html, "</ul>\n");

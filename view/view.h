@@ -275,6 +275,33 @@ void view_plot_svg(const struct view_timeline *timeline, struct strbuf *svg);
 void view_preview_html(const struct view_timeline *timeline,
 		       struct strbuf *html);
 
+/*
+ * The preview's player on its own, for other pages that play animations
+ * with the same face (a study's session pages): view_player_style appends
+ * the style rules of the face and its controls (inside a <style>),
+ * view_player_markup the face and its controls (with the action readout
+ * or not: a blinded page must not name what plays), view_player_script the
+ * script that defines window.olharPlayer(data) (inside a <script>; its API
+ * is docs/view.md's), and view_player_data the data of one animation as a
+ * JavaScript object literal (with_actions false leaves out its name and
+ * its actions). The page must have one face and one player.
+ */
+void view_player_style(struct strbuf *html);
+void view_player_markup(struct strbuf *html, bool with_action);
+void view_player_script(struct strbuf *html);
+void view_player_data(const struct view_timeline *timeline, bool with_actions,
+		      struct strbuf *html);
+
+/* Appends text escaped for XML and HTML (content or a quoted attribute;
+ * control characters but newlines become '?'); a JSON string literal that
+ * is also safe inside a script element of an XHTML page (<, >, & and the
+ * JavaScript line separators as \u escapes); count bytes as base64 (RFC
+ * 4648, with padding). */
+void view_append_escaped(struct strbuf *html, const char *text);
+void view_append_script_string(struct strbuf *html, const char *text);
+void view_append_base64(struct strbuf *html, const unsigned char *bytes,
+			size_t count);
+
 /* One cell of a heat map: a share in [0, 1] (negative: no value), the
  * text shown on hover, and whether to draw its figure muted (say, a share
  * of neutral values only). */
