@@ -376,4 +376,71 @@ int db_open_for_check(const char *path, void (*report)(const char *problem, void
 /* Online backup to path (written atomically), safe while others write. */
 int db_backup(struct db *db, const char *path, struct olhar_error *err);
 
+/* ---- perception studies (schema/004_study.sql, study/) ---- */
+
+/* A study as recorded by `olhar study make`; strings owned. */
+struct db_study {
+	int64_t id;
+	char *name, *fingerprint, *source, *plan;
+	int sessions;
+	int64_t imported;           /* sessions imported */
+};
+void db_study_free(struct db_study *study);
+
+/* The study called name, or with name NULL the only one (a usage error
+ * naming them when there are several). *found false: none (a database
+ * without the study tables has none). */
+int db_study_get(struct db *db, const char *name, struct db_study *study,
+		 bool *found, struct olhar_error *err);
+
+/* Appends the names of the studies, comma-separated. */
+int db_study_names(struct db *db, struct strbuf *names, struct olhar_error *err);
+
+/* Records the study (its name, fingerprint, source, plan, sessions), in
+ * its own transaction: a study of that name and fingerprint is kept as it
+ * is (*registered false); another version replaces it unless answers of
+ * it were imported (OLHAR_INVALID). */
+int db_study_put(struct db *db, const struct db_study *study, bool *registered,
+		 struct olhar_error *err);
+
+/* One imported session; strings are the caller's. */
+struct db_study_session {
+	int64_t study;
+	int session;
+	const char *participant, *started_at, *finished_at, *checksum, *file;
+};
+
+/* Whether session `session` of study is imported, and if so from which
+ * file and when (*file, *imported_at: new strings the caller frees). */
+int db_study_session_find(struct db *db, int64_t study, int session,
+			  char **file, char **imported_at, bool *found,
+			  struct olhar_error *err);
+
+/* Stores a session inside the caller's transaction; *id its row. */
+int db_study_session_add(struct db *db, const struct db_study_session *session,
+			 int64_t *id, struct olhar_error *err);
+
+/* One answer (schema/004_study.sql says what each column holds): trial
+ * and repetition 0 and strings NULL where they do not apply, value NAN
+ * when it is no rating. session is set by db_study_response_each. */
+struct db_study_response {
+	int session;
+	int trial, repetition;
+	char *scene, *question, *condition, *label, *answer;
+	double value;
+};
+
+/* Stores an answer of session (its row id) inside the caller's
+ * transaction. */
+int db_study_response_add(struct db *db, int64_t session,
+			  const struct db_study_response *response,
+			  struct olhar_error *err);
+
+/* Visits every answer of the study, session by session in the order
+ * stored; the strings are valid during the visit only. */
+int db_study_response_each(struct db *db, int64_t study,
+			   int (*visit)(const struct db_study_response *response,
+					void *data),
+			   void *data, struct olhar_error *err);
+
 #endif

@@ -132,18 +132,20 @@ static char *upgrade_notice(const char *db)
 	return strbuf_take(&line);
 }
 
-/* The migrations are 001 to 003 here; only 002 and 003 may be skipped by
+/* The migrations are 001 to 004 here; only 002 to 004 may be skipped by
  * a reader of a read-only database. */
 static void test_migrations_marked(void **state)
 {
 	(void)state;
-	assert_int_equal(schema_migration_count, 3);
+	assert_int_equal(schema_migration_count, 4);
 	assert_string_equal(schema_migrations[0].name, "001_init.sql");
 	assert_false(schema_migrations[0].read_compatible);
 	assert_string_equal(schema_migrations[1].name, "002_equality_checks.sql");
 	assert_true(schema_migrations[1].read_compatible);
 	assert_string_equal(schema_migrations[2].name, "003_compile_journal.sql");
 	assert_true(schema_migrations[2].read_compatible);
+	assert_string_equal(schema_migrations[3].name, "004_study.sql");
+	assert_true(schema_migrations[3].read_compatible);
 }
 
 /* An upgraded database has exactly the schema of a fresh one; db init says
