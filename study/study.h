@@ -91,6 +91,13 @@ size_t study_trial_count(const struct gdl_study *spec);
 void study_session_trial(const struct gdl_study *spec, int session,
 			 size_t trial, struct study_trial *out);
 
+/* The seed scene's animations play with in repetition (1..): the seed of
+ * the study plus scene * GDL_STUDY_MAX_REPETITIONS + repetition - 1, the
+ * same in every session and for every condition, so that the animations
+ * of a scene differ in their gaze only. */
+uint64_t study_animation_seed(const struct gdl_study *spec, size_t scene,
+			      int repetition);
+
 /* The label of position i: 'A', 'B', ... */
 char study_label(size_t position);
 
@@ -145,7 +152,8 @@ struct study_imported {
  * holds in that very version (its fingerprint), have the checksum its page
  * wrote, hold every required answer, and be for a session not yet
  * imported (nor twice among the files). Otherwise nothing is imported:
- * each problem goes to on_problem and err says how many there were.
+ * err holds the one problem, or, when there were several, each goes to
+ * on_problem and err says how many there were.
  */
 int study_import(const char *database_path, char *const *paths, size_t count,
 		 study_problem_callback on_problem, void *data,
