@@ -37,6 +37,9 @@ extern const struct cmd_entry cmd_generate_entry;
 extern const struct cmd_entry cmd_model_check_entry;
 extern const struct cmd_entry cmd_plot_entry;
 extern const struct cmd_entry cmd_preview_entry;
+extern const struct cmd_entry cmd_study_make_entry;
+extern const struct cmd_entry cmd_study_import_entry;
+extern const struct cmd_entry cmd_study_report_entry;
 
 const struct cmd_entry *const cli_commands[] = {
 	&cmd_help_entry,
@@ -72,5 +75,8 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_model_check_entry,
 	&cmd_plot_entry,
 	&cmd_preview_entry,
+	&cmd_study_make_entry,
+	&cmd_study_import_entry,
+	&cmd_study_report_entry,
 	NULL,
 };

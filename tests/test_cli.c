@@ -317,7 +317,7 @@ static void test_every_command_has_help(void **state)
 	}
 	/* help, version; 4 db, 2 film, 3 emotion, 10 annotate, 5 gdl; compile,
 	 * coverage, agreement, generate, model check, plot, preview. */
-	assert_int_equal(count, 33);
+	assert_int_equal(count, 36);
 	free(commands);
 }
 

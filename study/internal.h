@@ -1,0 +1,27 @@
+/*
+ * study/internal.h: what the study module's files share.
+ */
+#ifndef OLHAR_STUDY_INTERNAL_H
+#define OLHAR_STUDY_INTERNAL_H
+
+#include "study/study.h"
+
+/* The session pages' script (study/page_script.c), line by line, NULL
+ * last. */
+extern const char *const study_page_script[];
+
+/* The name of the marker file study_make leaves in its folder, listing
+ * the files it wrote (so that a later make may replace them). */
+#define STUDY_MARKER ".olhar-study"
+
+/* The first line of an answers file's checksum text and its format
+ * name (docs/study.md, "The answers file"). */
+#define STUDY_ANSWERS_FORMAT "olhar-study-answers"
+#define STUDY_ANSWERS_VERSION 1
+
+/* Opens the database for a study command (created when missing and
+ * create is true); *notice as in struct study_made. */
+int study_open_database(const char *database_path, bool create, bool read_only,
+			struct db **db, char **notice, struct olhar_error *err);
+
+#endif
