@@ -495,6 +495,85 @@ static void test_report_needs_answers(void **state)
 	run_result_free(&run);
 }
 
+/* A study file's problems are reported at their key paths, every one. */
+static void test_study_file_problems(void **state)
+{
+	struct fixture *f = *state;
+	char *bad = path_join(f->dir, "problems.gdl");
+	file_write(bad,
+		   "Study = {\n"
+		   "  title = \"T\",\n"
+		   "  scenes = { { name = \"Shame Scene\", storyboard = \"s.gdl\" } },\n"
+		   "  conditions = { { name = \"lee\", gaze = \"defualt\" },\n"
+		   "    { name = \"b\", gaze = \"behaviour\", amplitude = 3 } },\n"
+		   "  questions = {\n"
+		   "    { id = \"q\", kind = \"likert\", text = \"x\", anchors = { \"a\", \"b\", \"c\" } },\n"
+		   "    { id = \"c\", kind = \"choice\", text = \"x\", target = \"nobody\" },\n"
+		   "  },\n"
+		   "  design = { sessions = 0, colour = 1 },\n"
+		   "}\n");
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "gdl", "check", bad, NULL), 1);
+	struct strbuf expected = { 0 };
+	static const char template[] =
+		      "@: Study.scenes[1].name: \"Shame Scene\" is not a name olhar can "
+		      "use for a scene: lower-case letters, digits and '-' (at most 64, not "
+		      "starting with '-'), such as \"shame-scene\"\n"
+		      "@: Study.conditions[1].gaze: unknown gaze \"defualt\"; allowed: "
+		      "\"behaviour\", \"default\", \"static\" or \"perlin\"; did you mean "
+		      "'default'?\n"
+		      "@: Study.conditions[2].amplitude: amplitude is perlin's; this "
+		      "condition's gaze is \"behaviour\"\n"
+		      "@: Study.questions[1].anchors: expected 2 anchors (the ends of the "
+		      "scale) or 5 (one a point), found 3\n"
+		      "@: Study.questions[2].target: unknown condition \"nobody\"; "
+		      "allowed: \"lee\" or \"b\"\n"
+		      "@: Study.design: unknown key \"colour\"; allowed keys: type, "
+		      "sessions, repetitions, seed, order, compare\n"
+		      "@: Study.design.sessions: sessions 0 is out of [1, 1000]\n"
+		      "olhar: gdl check: 1 of 1 file failed\n";
+	for (const char *c = template; *c; c++)
+		if (*c == '@')
+			strbuf_append(&expected, bad);
+		else
+			strbuf_append_char(&expected, *c);
+	assert_string_equal(run.err, expected.data);
+	run_result_free(&run);
+	/* study make prints each and says how many, making nothing. */
+	char *out = path_join(f->dir, "problems-study");
+	assert_int_equal(run_olhar(&run, NULL, "--db", f->db, "study", "make", bad, "-o", out,
+				   NULL),
+			 1);
+	assert_non_null(strstr(run.err, "olhar: "));
+	assert_non_null(strstr(run.err, "Study.design.sessions: sessions 0 is out of"));
+	assert_false(file_exists(out));
+	run_result_free(&run);
+	strbuf_free(&expected);
+	free(out);
+	free(bad);
+}
+
+/* The canonical form of the example loads to itself. */
+static void test_study_file_canonical(void **state)
+{
+	struct fixture *f = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "gdl", "fmt", f->example, NULL), 0);
+	char *once = path_join(f->dir, "once.gdl");
+	file_write(once, run.out);
+	assert_non_null(strstr(run.out, "    { name = \"lee\", gaze = \"default\", model = "
+					"\"thesis\" },\n"));
+	assert_non_null(strstr(run.out, "    compare = { \"behaviour\", \"lee\" },\n"));
+	char *first = run.out;
+	run.out = NULL;
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "gdl", "fmt", once, NULL), 0);
+	assert_string_equal(run.out, first);
+	run_result_free(&run);
+	free(first);
+	free(once);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -505,6 +584,8 @@ int main(void)
 		cmocka_unit_test(test_import_refusals),
 		cmocka_unit_test(test_changed_study_refused),
 		cmocka_unit_test(test_report_needs_answers),
+		cmocka_unit_test(test_study_file_problems),
+		cmocka_unit_test(test_study_file_canonical),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
