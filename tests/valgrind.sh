@@ -3,6 +3,7 @@
 # memcheck, on a fresh database in a scratch folder: init, film add,
 # import, add/edit/rm/restore, export, compile, coverage, agreement, gdl
 # check/import/export, generate, plot, preview, db check/backup/stats,
+# study make/import/report,
 # and a few refusals. Fails on any memory error or definite leak, and on
 # a command that does not end with the status it should.
 # Usage: tests/valgrind.sh path/to/olhar SOURCE_DIR   (make valgrind)
@@ -73,6 +74,8 @@ check 0 plot "$story" -o "$work/story.svg"
 check 0 plot "$work/story.csv" -o "$work/trace.svg"
 check 0 preview "$story" -o "$work/story.html"
 check 0 preview "$work/story.fap" --from 10 --to 50 -o "$work/part.html"
+check 0 study make "$source/examples/study/thesis.gdl" -o "$work/study"
+check 0 study make "$source/examples/study/thesis.gdl" -o "$work/study"
 check 0 db check
 check 0 db backup "$work/backup.db"
 check 0 db stats
@@ -83,6 +86,9 @@ check 1 gdl check "$work/bad.gdl"
 check 2 db check --no-such-option
 check 2 plot "$story" --from 9 --to 3 -o "$work/x.svg"
 check 3 generate "$work/missing.gdl"
+printf '{"format": "olhar-study-answers", "version": 1, "study": "thesis"' >"$work/cut.json"
+check 1 study import "$work/cut.json" "$work/cut.json"
+check 1 study report
 
 if [ "$failures" -ne 0 ]; then
 	echo "valgrind: $failures of $count commands failed" >&2
