@@ -32,8 +32,6 @@ struct import_run {
 	struct db_study row;            /* the files' study */
 	struct study study;             /* loaded from row.source */
 	bool have_study;
-	study_problem_callback on_problem;
-	void *data;
 	size_t problems;
 	char **messages;                /* every problem, in order */
 };
@@ -437,7 +435,7 @@ int study_import(const char *database_path, char *const *paths, size_t count,
 		 struct study_imported *imported, struct olhar_error *err)
 {
 	memset(imported, 0, sizeof *imported);
-	struct import_run run = { .on_problem = on_problem, .data = data };
+	struct import_run run = { 0 };
 	int status = study_open_database(database_path, false, false, &run.db,
 					 &imported->notice, err);
 	if (status != OLHAR_OK)

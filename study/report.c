@@ -407,11 +407,17 @@ static void comparison_output(struct strbuf *out, enum study_report_format forma
 	const char *id = spec->questions[c->question].id;
 	const struct study_signed_rank *t = &c->test;
 	if (format == STUDY_REPORT_TABLE) {
-		strbuf_printf(out, "  %-16s %-16s %4zu  ", id, scene_name(spec, c->scene), t->n);
-		number(out, format, c->mean_difference, 2);
+		strbuf_printf(out, "  %-16s %-16s %4zu %5zu  ", id, scene_name(spec, c->scene),
+			      t->n, t->zeros);
+		if (isnan(c->mean_difference))
+			strbuf_append(out, "    -");
+		else
+			strbuf_printf(out, "%+5.2f", c->mean_difference);
 		strbuf_printf(out, "  %6.1f %6.1f  ", t->w_plus, t->w_minus);
+		size_t before = out->length;
 		p_value(out, format, t->p);
-		strbuf_printf(out, " %-6s  ", t->n == 0 ? "-" : t->exact ? "exact" : "normal");
+		strbuf_printf(out, "%*s %-6s  ", (int)(8 - (out->length - before)), "",
+			      t->n == 0 ? "-" : t->exact ? "exact" : "normal");
 		number(out, format, t->rank_biserial, 2);
 		strbuf_append_char(out, '\n');
 	} else if (format == STUDY_REPORT_CSV) {
@@ -714,11 +720,12 @@ static void write_report(const struct results *results, const char *name,
 		each_rating_row(results, rating_row, &rows);
 		if (test_count) {
 			strbuf_printf(out, "\n%s vs %s (Wilcoxon signed-rank, each session's "
-					   "mean difference; r: rank-biserial)\n  %-16s %-16s "
-					   "%4s  %4s  %6s %6s  %-8s %-6s  %s\n",
+					   "mean difference; n: the non-zero differences, zeros "
+					   "dropped; r: rank-biserial)\n  %-16s %-16s %4s %5s  "
+					   "%5s  %6s %6s  %-8s %-6s  %s\n",
 				      spec->conditions[spec->compare[0]].name,
 				      spec->conditions[spec->compare[1]].name, "question", "scene",
-				      "n", "diff", "W+", "W-", "p", "", "r");
+				      "n", "zeros", "diff", "W+", "W-", "p", "", "r");
 			for (size_t i = 0; i < test_count; i++)
 				comparison_output(out, format, spec, &tests[i], false);
 		}
