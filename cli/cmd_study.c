@@ -77,7 +77,7 @@ const struct cmd_entry cmd_study_make_entry = {
 	.help =
 	"Reads the study file (docs/study.md), plays every scene's storyboard in\n"
 	"every condition, records the study in the database (its text, its plan\n"
-	"and its fingerprint) and writes DIR: index.html and one\n"
+	"and its fingerprint; the database is created when missing) and writes DIR: index.html and one\n"
 	"session-NN.html a session, each self-contained and working offline,\n"
 	"from a file or any static web host. A page shows the scenes' animations\n"
 	"under the labels A, B, ... in its own counterbalanced order (Williams'\n"

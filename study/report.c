@@ -251,7 +251,7 @@ static struct confusion confusion(const struct results *results, size_t question
 /* The questions that rate each animation (and so have conditions). */
 static bool rates_animations(const struct gdl_study_question *question)
 {
-	return question->kind == GDL_QUESTION_LIKERT && question->scope != GDL_SCOPE_SESSION;
+	return question->kind == GDL_QUESTION_LIKERT && question->scope == GDL_SCOPE_ANIMATION;
 }
 
 /* Appends a number: "-" (or "" for CSV, null for JSON) when it is NAN. */
@@ -298,8 +298,10 @@ static void each_rating_row(const struct results *results,
 		const struct gdl_study_question *question = &spec->questions[q];
 		if (question->kind != GDL_QUESTION_LIKERT)
 			continue;
+		/* A rating of each animation has a row per condition; one of
+		 * the scene, a row per scene; one of the session, one row. */
 		size_t conditions = rates_animations(question) ? spec->condition_count : 1;
-		size_t scenes = rates_animations(question) ? spec->scene_count : 0;
+		size_t scenes = question->scope == GDL_SCOPE_SESSION ? 0 : spec->scene_count;
 		for (size_t s = 0; s <= scenes; s++) {
 			size_t scene = s == 0 ? ALL_SCENES : s - 1;
 			for (size_t c = 0; c < conditions; c++) {

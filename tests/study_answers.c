@@ -65,10 +65,13 @@ void study_answers_file(const struct study *study, const char *fingerprint,
 		study_session_trial(spec, session, t, &trial);
 		const char *scene = spec->scenes[trial.scene].name;
 		int number = (int)t + 1;
+		/* As the page: each animation's questions, then the scene's. */
 		for (size_t q = 0; q < spec->question_count; q++) {
 			const struct gdl_study_question *question = &spec->questions[q];
 			if (question->scope != GDL_SCOPE_ANIMATION)
 				continue;
+			char text[96];
+			snprintf(text, sizeof text, "answer to %s", question->id);
 			for (size_t l = 0; l < spec->condition_count; l++) {
 				char label[2] = { study_label(l), '\0' };
 				if (question->kind == GDL_QUESTION_LIKERT)
@@ -77,15 +80,29 @@ void study_answers_file(const struct study *study, const char *fingerprint,
 					       study_policy_rating(session, number, (int)l,
 								   question->points),
 					       NULL);
+				else if (question->kind == GDL_QUESTION_TEXT)
+					answer(&answers, &lines, count, number, scene,
+					       question->id, label, NULL, 0, text);
 			}
 		}
 		for (size_t q = 0; q < spec->question_count; q++) {
 			const struct gdl_study_question *question = &spec->questions[q];
-			if (question->scope == GDL_SCOPE_SCENE &&
-			    question->kind == GDL_QUESTION_CHOICE)
+			if (question->scope != GDL_SCOPE_SCENE)
+				continue;
+			char text[96];
+			snprintf(text, sizeof text, "answer to %s", question->id);
+			if (question->kind == GDL_QUESTION_CHOICE)
 				answer(&answers, &lines, count, number, scene, question->id,
 				       NULL, study_policy_choice(number, question->none != NULL),
 				       0, NULL);
+			else if (question->kind == GDL_QUESTION_LIKERT)
+				answer(&answers, &lines, count, number, scene, question->id,
+				       NULL, NULL,
+				       study_policy_rating(session, number, 0, question->points),
+				       NULL);
+			else
+				answer(&answers, &lines, count, number, scene, question->id,
+				       NULL, NULL, 0, text);
 		}
 	}
 	for (size_t q = 0; q < spec->question_count; q++) {

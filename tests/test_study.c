@@ -574,6 +574,130 @@ static void test_study_file_canonical(void **state)
 	free(once);
 }
 
+/* A study of three conditions, two rounds of the scenes in a fixed
+ * order, a rating of each scene and free text about each animation:
+ * Friedman's test over the conditions, chance a third. */
+static void test_three_conditions(void **state)
+{
+	struct fixture *f = *state;
+	char *gdl_relative = source_path("examples/gdl");
+	char *boards_relative = source_path("examples/storyboards");
+	char *gdl = realpath(gdl_relative, NULL), *boards = realpath(boards_relative, NULL);
+	char *path = path_join(f->dir, "three.gdl");
+	struct strbuf text = { 0 };
+	strbuf_printf(&text,
+		      "Study = {\n"
+		      "  name = \"three\", title = \"Three\", gdl_dir = \"%s\",\n"
+		      "  scenes = {\n"
+		      "    { name = \"anger\", storyboard = \"%s/anger.gdl\" },\n"
+		      "    { name = \"shame\", storyboard = \"%s/shame.gdl\" },\n"
+		      "  },\n"
+		      "  conditions = {\n"
+		      "    { name = \"still\", gaze = \"static\" },\n"
+		      "    { name = \"noise\", gaze = \"perlin\", amplitude = 4 },\n"
+		      "    { name = \"behaviour\", gaze = \"behaviour\" },\n"
+		      "  },\n"
+		      "  questions = {\n"
+		      "    { id = \"natural\", kind = \"likert\", points = 7,\n"
+		      "      text = \"How natural?\", anchors = { \"not\", \"very\" } },\n"
+		      "    { id = \"clear\", kind = \"likert\", scope = \"scene\",\n"
+		      "      text = \"How clear was the scene?\", anchors = { \"not\", \"very\" } },\n"
+		      "    { id = \"which\", kind = \"choice\", text = \"Which is it?\",\n"
+		      "      target = \"behaviour\" },\n"
+		      "    { id = \"note\", kind = \"text\", scope = \"animation\", text = \"Why?\" },\n"
+		      "  },\n"
+		      "  design = { sessions = 6, repetitions = 2, order = \"fixed\", seed = 5 },\n"
+		      "}\n",
+		      gdl, boards, boards);
+	file_write(path, text.data);
+	char *db = path_join(f->dir, "three.db"), *out = path_join(f->dir, "three-study");
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "study", "make", path, "-o", out,
+				   NULL),
+			 0);
+	assert_non_null(strstr(run.out, "study \"three\", 6 sessions of 4 trials, 12 "
+					"animations"));
+	run_result_free(&run);
+	struct study study;
+	struct gdl_problems problems = { 0 };
+	struct olhar_error err = { 0 };
+	assert_int_equal(study_load_file(path, &study, &problems, &err), OLHAR_OK);
+	/* Fixed order: the scenes as written, twice. */
+	struct study_trial trial;
+	study_session_trial(study.spec, 4, 2, &trial);
+	assert_int_equal(trial.scene, 0);
+	assert_int_equal(trial.repetition, 2);
+	char *print = query(db, "SELECT fingerprint FROM study");
+	print[64] = '\0';
+	const char *argv[16] = { "--db", db, "study", "import" };
+	char *files[6];
+	for (int s = 1; s <= 6; s++) {
+		struct strbuf json = { 0 }, name = { 0 };
+		study_answers_file(&study, print, s, 0, &json);
+		strbuf_printf(&name, "%s/three-%d.json", f->dir, s);
+		file_write(name.data, json.data);
+		argv[3 + s] = files[s - 1] = strbuf_take(&name);
+		strbuf_free(&json);
+	}
+	argv[10] = NULL;
+	assert_int_equal(run_olhar_argv(&run, NULL, argv), 0);
+	/* A session: 4 trials of 3 ratings, 3 notes, a rating of the scene
+	 * and a choice. */
+	assert_string_equal(run.out, "study \"three\": imported 6 sessions, 192 answers\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "study", "report", "--format",
+				   "json", NULL),
+			 0);
+	/* Friedman's test on each session's mean rating per condition. */
+	double scores[6 * 3];
+	for (int s = 1; s <= 6; s++)
+		for (size_t c = 0; c < 3; c++) {
+			double sum = 0;
+			int n = 0;
+			for (size_t t = 0; t < 4; t++) {
+				study_session_trial(study.spec, s, t, &trial);
+				for (size_t l = 0; l < 3; l++)
+					if (trial.order[l] == c) {
+						sum += study_policy_rating(s, (int)t + 1, (int)l, 7);
+						n++;
+					}
+			}
+			scores[(s - 1) * 3 + c] = sum / n;
+		}
+	struct study_friedman expected;
+	study_friedman(scores, 6, 3, NULL, &expected);
+	char row[160];
+	snprintf(row, sizeof row, "{\"question\":\"natural\",\"n\":6,\"df\":2,"
+				  "\"chi_square\":%.6f,",
+		 expected.statistic);
+	if (!strstr(run.out, row))
+		fail_msg("the report lacks %s in:\n%s", row, run.out);
+	const char *clear = "{\"question\":\"clear\",\"scene\":\"anger\","
+			    "\"condition\":null,\"n\":12,";
+	if (!strstr(run.out, clear))
+		fail_msg("the report lacks %s in:\n%s", clear, run.out);
+	assert_non_null(strstr(run.out, "\"columns\":[\"still\",\"noise\",\"behaviour\"]"));
+	assert_non_null(strstr(run.out, "\"chance\":0.333333,"));
+	run_result_free(&run);
+	char *notes = query(db, "SELECT count(*), count(DISTINCT condition) FROM "
+				"study_response WHERE question = 'note'");
+	assert_string_equal(notes, "72|3\n");
+	free(notes);
+	for (int s = 0; s < 6; s++)
+		free(files[s]);
+	gdl_problems_free(&problems);
+	study_free(&study);
+	strbuf_free(&text);
+	free(print);
+	free(db);
+	free(out);
+	free(path);
+	free(gdl);
+	free(boards);
+	free(gdl_relative);
+	free(boards_relative);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -586,6 +710,7 @@ int main(void)
 		cmocka_unit_test(test_report_needs_answers),
 		cmocka_unit_test(test_study_file_problems),
 		cmocka_unit_test(test_study_file_canonical),
+		cmocka_unit_test(test_three_conditions),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

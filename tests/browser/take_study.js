@@ -14,8 +14,8 @@
  *
  * The answers are a function of where they are asked, so that the test can
  * compute what the report must say: a rating of the animation under label
- * L (0 for A) in trial t (1-based) of session s on a scale of p points is
- * 1 + (3 t + 2 L + s) mod p; a choice is the label t mod 2 (A or B), but
+ * L (0 for A; 0 for a rating of the scene) in trial t (1-based) of session
+ * s on a scale of p points is 1 + (3 t + 2 L + s) mod p; a choice is the label t mod 2 (A or B), but
  * "none" in trial 3 when the question offers it; a rating of the session
  * is 1 + s mod p; a text is "answer to QUESTION".
  * --hidden names words the page must not show (the conditions' names).
@@ -80,7 +80,7 @@ async function answerStep(page, session) {
     let value;
     if (question.kind === 'likert') {
       if (question.trial > 0) {
-        const position = question.label.charCodeAt(0) - 65;
+        const position = question.label ? question.label.charCodeAt(0) - 65 : 0;
         value = 1 + ((3 * question.trial + 2 * position + session) % question.points);
       } else {
         value = 1 + (session % question.points);
