@@ -34,10 +34,13 @@
 /*
  * Parses a timecode in one of the four forms of DESIGN.md §5 into
  * milliseconds: HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and HH:MM:SS:FF, where
- * FF counts frames at fps (0 <= FF < fps). Hours have 1 to 4 digits,
- * minutes, seconds and frames 1 or 2, milliseconds 1 to 3 (".5" is 500 ms).
- * Surrounding spaces are ignored. Anything else, such as "00:04:",
- * "1:2:3:4:5" or "-00:00:01", fails with OLHAR_INVALID and a message that
+ * FF counts frames at fps (0 <= FF < fps). The first field has 1 to 4
+ * digits (hours) or 1 to 2 (the minutes of MM:SS); every later field has
+ * exactly 2 (frames 3 above 100 fps), so "00:05:1" is refused, not read as
+ * 00:05:01. Milliseconds have 1 to 3 digits after a point or a comma
+ * (".5" and ",5" are 500 ms). Surrounding spaces are ignored. Anything
+ * else, such as "00:04:", "1:2:3:4:5" or "-00:00:01", fails with
+ * OLHAR_INVALID and a message that
  * says what is wrong and which forms are allowed (without saying where:
  * the caller prefixes that).
  */

@@ -1,6 +1,8 @@
 /*
  * Timecodes (DESIGN.md §5): HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and
- * HH:MM:SS:FF in, integer milliseconds stored, HH:MM:SS.mmm out.
+ * HH:MM:SS:FF in (every field after the first two digits wide; a decimal
+ * comma as well as a point), integer milliseconds stored, HH:MM:SS.mmm
+ * out.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -94,30 +96,35 @@ static size_t split_fields(const char *text, size_t length,
 	return count;
 }
 
-/* Splits the seconds field "SS.mmm" into whole seconds and milliseconds.
- * Fails naming what is wrong with the fraction. */
+/* Splits the seconds field "SS.mmm" (or "SS,mmm", the decimal comma of
+ * Portuguese spreadsheets) into whole seconds and milliseconds. Fails
+ * naming what is wrong with the fraction. */
 static int split_fraction(const char *original, struct timecode_field *seconds,
 			  long *milliseconds, struct olhar_error *err)
 {
 	*milliseconds = 0;
-	const char *dot = memchr(seconds->text, '.', seconds->length);
-	if (dot == NULL)
+	const char *mark = memchr(seconds->text, '.', seconds->length);
+	if (mark == NULL)
+		mark = memchr(seconds->text, ',', seconds->length);
+	if (mark == NULL)
 		return OLHAR_OK;
-	size_t whole = (size_t)(dot - seconds->text);
+	size_t whole = (size_t)(mark - seconds->text);
 	size_t digits = seconds->length - whole - 1;
 	char problem[QUOTED_SIZE + 64];
-	if (digits == 0)
-		return timecode_error(err, original,
-				      "is incomplete: the milliseconds after "
-				      "'.' are missing");
-	if (!all_digits(dot + 1, digits)) {
-		not_digits(problem, sizeof problem, "milliseconds", dot + 1, digits);
+	if (digits == 0) {
+		snprintf(problem, sizeof problem,
+			 "is incomplete: the milliseconds after '%c' are missing",
+			 *mark);
+		return timecode_error(err, original, problem);
+	}
+	if (!all_digits(mark + 1, digits)) {
+		not_digits(problem, sizeof problem, "milliseconds", mark + 1, digits);
 		return timecode_error(err, original, problem);
 	}
 	if (digits > 3)
 		return timecode_error(err, original,
 				      "has more than 3 digits of milliseconds");
-	long value = digits_value(dot + 1, digits);
+	long value = digits_value(mark + 1, digits);
 	for (size_t i = digits; i < 3; i++)
 		value *= 10;
 	*milliseconds = value;
@@ -125,14 +132,49 @@ static int split_fraction(const char *original, struct timecode_field *seconds,
 	return OLHAR_OK;
 }
 
-/* Checks one whole-number field: present, digits only, not too long, and
- * below limit (limit 0: no limit). Sets *value. */
-static int field_value(const char *original, size_t count, size_t index,
-		       const struct timecode_field *field, long limit,
-		       long *value, struct olhar_error *err)
+/* Refuses a field after the first that is shorter than its digits:
+ * "00:05:1" is most likely Enter pressed before the second digit, so it
+ * is never read as 00:05:01. The hint writes the field padded. */
+static int short_field(const char *original, size_t count, size_t index,
+		       const struct timecode_field *fields, size_t digits,
+		       struct olhar_error *err)
 {
+	const struct timecode_field *field = &fields[index];
+	struct strbuf padded = {0};
+	for (size_t i = 0; i < count && i < TIMECODE_MAX_FIELDS; i++) {
+		if (i)
+			strbuf_append_char(&padded, ':');
+		for (size_t pad = fields[i].length; i == index && pad < digits; pad++)
+			strbuf_append_char(&padded, '0');
+		strbuf_append_bytes(&padded, fields[i].text, fields[i].length);
+	}
+	char problem[QUOTED_SIZE + 256];
+	snprintf(problem, sizeof problem,
+		 "has %zu digit%s of %s, not %zu: every field after the first "
+		 "has %zu (%s if that is meant; was Enter pressed too early?)",
+		 field->length, field->length == 1 ? "" : "s",
+		 field_name(count, index), digits, digits, padded.data);
+	strbuf_free(&padded);
+	return timecode_error(err, original, problem);
+}
+
+/* The digits a frames field has: 2, or 3 at more than 100 fps. */
+static size_t frame_digits(double fps)
+{
+	return fps > 100 ? 3 : 2;
+}
+
+/* Checks one whole-number field: present, digits only, as many digits as
+ * it must have (the first field 1 to 4 for hours or 1 to 2 for minutes;
+ * every later one exactly `digits`), and below limit (limit 0: no limit).
+ * Sets *value. */
+static int field_value(const char *original, size_t count, size_t index,
+		       const struct timecode_field *fields, size_t digits,
+		       long limit, long *value, struct olhar_error *err)
+{
+	const struct timecode_field *field = &fields[index];
 	const char *name = field_name(count, index);
-	size_t max_digits = (count >= 3 && index == 0) ? 4 : 2;
+	size_t max_digits = index > 0 ? digits : count >= 3 ? 4 : 2;
 	char problem[QUOTED_SIZE + 64];
 	if (field->length == 0) {
 		snprintf(problem, sizeof problem,
@@ -149,6 +191,8 @@ static int field_value(const char *original, size_t count, size_t index,
 			 "has more than %zu digits of %s", max_digits, name);
 		return timecode_error(err, original, problem);
 	}
+	if (index > 0 && field->length < digits)
+		return short_field(original, count, index, fields, digits, err);
 	*value = digits_value(field->text, field->length);
 	char shown[QUOTED_SIZE];
 	if (limit > 0 && *value >= limit)
@@ -161,12 +205,14 @@ static int field_value(const char *original, size_t count, size_t index,
 }
 
 /* Checks the frames field against fps and converts it to milliseconds. */
-static int frames_to_ms(const char *original, const struct timecode_field *field,
+static int frames_to_ms(const char *original,
+			const struct timecode_field fields[TIMECODE_MAX_FIELDS],
 			double fps, long *ms, struct olhar_error *err)
 {
 	long frames = 0;
 	char shown[QUOTED_SIZE];
-	if (field_value(original, 4, 3, field, 0, &frames, err))
+	if (field_value(original, 4, 3, fields, frame_digits(fps), 0, &frames,
+			err))
 		return OLHAR_INVALID;
 	if (!(fps > 0)) {
 		return error_set(err, OLHAR_INVALID,
@@ -208,7 +254,8 @@ int annotate_timecode_parse(const char *text, double fps, int64_t *ms,
 	}
 	size_t seconds_index = count == 2 ? 1 : 2;
 	long milliseconds = 0;
-	if (count == 4 && memchr(fields[2].text, '.', fields[2].length))
+	if (count == 4 && (memchr(fields[2].text, '.', fields[2].length) ||
+			   memchr(fields[2].text, ',', fields[2].length)))
 		return timecode_error(err, text,
 				      "has both milliseconds and frames");
 	if (split_fraction(text, &fields[seconds_index], &milliseconds, err))
@@ -216,14 +263,14 @@ int annotate_timecode_parse(const char *text, double fps, int64_t *ms,
 	long hours = 0, minutes = 0, seconds = 0;
 	size_t index = 0;
 	if (count >= 3 &&
-	    field_value(text, count, index++, &fields[0], 0, &hours, err))
+	    field_value(text, count, index++, fields, 2, 0, &hours, err))
 		return OLHAR_INVALID;
-	if (field_value(text, count, index, &fields[index], 60, &minutes, err))
+	if (field_value(text, count, index, fields, 2, 60, &minutes, err))
 		return OLHAR_INVALID;
 	index++;
-	if (field_value(text, count, index, &fields[index], 60, &seconds, err))
+	if (field_value(text, count, index, fields, 2, 60, &seconds, err))
 		return OLHAR_INVALID;
-	if (count == 4 && frames_to_ms(text, &fields[3], fps, &milliseconds, err))
+	if (count == 4 && frames_to_ms(text, fields, fps, &milliseconds, err))
 		return OLHAR_INVALID;
 	*ms = ((int64_t)hours * 3600 + minutes * 60 + seconds) * 1000 +
 	      milliseconds;

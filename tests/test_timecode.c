@@ -54,6 +54,33 @@ static void test_the_four_forms(void **state)
 	assert_int_equal(parse_ok("  00:00:01 ", 24), 1000);
 	assert_int_equal(parse_ok("00:00:00", 24), 0);
 	assert_int_equal(parse_ok("01:27:34", 24), 5254000);
+	/* The decimal comma of Portuguese spreadsheets. */
+	assert_int_equal(parse_ok("1:02:03,5", 24), 3723500);
+	assert_int_equal(parse_ok("01:35,25", 24), 95250);
+	assert_int_equal(parse_ok("5:07", 24), 307000);
+	/* Frames have three digits above 100 fps. */
+	assert_int_equal(parse_ok("00:00:01:060", 120), 1500);
+}
+
+/* Every field after the first has two digits: "00:05:1" is Enter pressed
+ * too early, never 00:05:01. */
+static void test_fields_after_the_first_have_two_digits(void **state)
+{
+	(void)state;
+	parse_fails("00:05:1", 24, "has 1 digit of seconds, not 2: every field "
+				   "after the first has 2 (00:05:01 if that is "
+				   "meant; was Enter pressed too early?)");
+	parse_fails("00:5:01", 24, "has 1 digit of minutes, not 2");
+	parse_fails("05:7", 24, "has 1 digit of seconds, not 2");
+	parse_fails("5:7", 24, "(5:07 if that is meant;");
+	parse_fails("00:00:01:5", 24, "has 1 digit of frames, not 2: every field "
+				      "after the first has 2 (00:00:01:05 if "
+				      "that is meant;");
+	parse_fails("00:00:01:05", 120, "has 2 digits of frames, not 3");
+	parse_fails("00:05:1.5", 24, "has 1 digit of seconds, not 2");
+	parse_fails("1:2:3", 24, "has 1 digit of minutes, not 2");
+	parse_fails("00:00:01,", 24, "the milliseconds after ',' are missing");
+	parse_fails("00:00:01,5:02", 24, "both milliseconds and frames");
 }
 
 static void test_malformed_timecodes_are_refused(void **state)
@@ -162,6 +189,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_the_four_forms),
 		cmocka_unit_test(test_malformed_timecodes_are_refused),
+		cmocka_unit_test(test_fields_after_the_first_have_two_digits),
 		cmocka_unit_test(test_the_message_names_the_allowed_forms),
 		cmocka_unit_test(test_formatting),
 		cmocka_unit_test(test_frame_numbers),
