@@ -198,7 +198,13 @@ int annotate_intensity_parse(const char *text, bool *has, double *value,
 	} else {
 		double parsed = 0;
 		char shown[QUOTED_SIZE];
-		if (!decimal_parse(trimmed, &parsed))
+		enum decimal_result read = decimal_parse_comma(trimmed, &parsed);
+		if (read == DECIMAL_AMBIGUOUS)
+			status = error_set(err, OLHAR_INVALID,
+					   "%s could be read two ways; "
+					   DECIMAL_USE_A_POINT,
+					   text_quoted(trimmed, shown));
+		else if (read == DECIMAL_NOT_A_NUMBER)
 			status = error_set(err, OLHAR_INVALID,
 					   "%s is not a decimal number (allowed: "
 					   "empty, or a number in [0, 1] such as "

@@ -504,6 +504,29 @@ bool decimal_parse(const char *text, double *value)
 	return true;
 }
 
+enum decimal_result decimal_parse_comma(const char *text, double *value)
+{
+	size_t commas = 0, points = 0, digits = 0;
+	bool numeric = true;
+	for (const char *p = text; *p; p++) {
+		commas += *p == ',';
+		points += *p == '.';
+		digits += *p >= '0' && *p <= '9';
+		numeric = numeric && strchr("0123456789+-.,eE", *p) != NULL;
+	}
+	if (commas == 0)
+		return decimal_parse(text, value) ? DECIMAL_NUMBER
+						  : DECIMAL_NOT_A_NUMBER;
+	if (commas > 1 || points > 0)
+		return numeric && digits > 0 ? DECIMAL_AMBIGUOUS
+					     : DECIMAL_NOT_A_NUMBER;
+	char *copy = xstrdup(text);
+	*strchr(copy, ',') = '.';
+	bool parsed = decimal_parse(copy, value);
+	free(copy);
+	return parsed ? DECIMAL_NUMBER : DECIMAL_NOT_A_NUMBER;
+}
+
 void csv_write_field(FILE *stream, const char *text)
 {
 	size_t length = strlen(text);
@@ -766,11 +789,40 @@ static int temporary_create(const char *path, char **temporary)
 	return descriptor;
 }
 
+/* The error for a file that cannot be created at path: when the folder
+ * it would go in is missing or is not a folder, says so by name. */
+static void folder_error(const char *path, int saved, struct olhar_error *err)
+{
+	const char *slash = strrchr(path, '/');
+	if ((saved == ENOENT || saved == ENOTDIR) && slash && slash != path) {
+		struct strbuf folder = {0};
+		strbuf_append_bytes(&folder, path, (size_t)(slash - path));
+		struct stat info;
+		char shown[QUOTED_SIZE];
+		text_quoted(folder.data, shown);
+		if (stat(folder.data, &info) != 0 && errno == ENOENT)
+			error_set(err, OLHAR_IO,
+				  "%s: cannot write: the folder %s does not "
+				  "exist (create it first, e.g. mkdir -p %s)",
+				  path, shown, shown);
+		else if (stat(folder.data, &info) == 0 && !S_ISDIR(info.st_mode))
+			error_set(err, OLHAR_IO,
+				  "%s: cannot write: %s is a file, not a folder",
+				  path, shown);
+		else
+			error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
+				  strerror(saved));
+		strbuf_free(&folder);
+		return;
+	}
+	error_set(err, OLHAR_IO, "%s: cannot write: %s", path, strerror(saved));
+}
+
 int temporary_beside(const char *path, char **temporary, struct olhar_error *err)
 {
 	int descriptor = temporary_create(path, temporary);
 	if (descriptor < 0)
-		error_set(err, OLHAR_IO, "%s: cannot write: %s", path, strerror(errno));
+		folder_error(path, errno, err);
 	return descriptor;
 }
 
@@ -824,8 +876,7 @@ int atomic_file_open(struct atomic_file *file, const char *path,
 	if (descriptor < 0) {
 		int saved = errno;
 		if (strcmp(target.path, path) == 0)
-			error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
-				  strerror(saved));
+			folder_error(path, saved, err);
 		else
 			error_set(err, OLHAR_IO, "%s: cannot write %s, where its "
 				  "symbolic link leads: %s", path, target.path,

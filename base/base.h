@@ -173,6 +173,25 @@ char *text_trimmed(const char *text, size_t length);
  */
 bool decimal_parse(const char *text, double *value);
 
+/* What decimal_parse_comma found. */
+enum decimal_result {
+	DECIMAL_NUMBER,       /* *value is set */
+	DECIMAL_NOT_A_NUMBER, /* not a decimal number at all */
+	DECIMAL_AMBIGUOUS,    /* digits with ',' and '.', or several ',' */
+};
+
+/*
+ * As decimal_parse, but one comma may stand for the decimal point ("0,7",
+ * "2,5e-1"), as Portuguese and Brazilian spreadsheets write numbers. A
+ * number whose separators could be read two ways ("1.000,5", "1,000.5",
+ * "1,2,3") is DECIMAL_AMBIGUOUS: the caller asks for a point.
+ */
+enum decimal_result decimal_parse_comma(const char *text, double *value);
+
+/* The advice for a DECIMAL_AMBIGUOUS number, for messages. */
+#define DECIMAL_USE_A_POINT \
+	"use a point for the decimals and no thousands separator, such as 0.25"
+
 /* Writes text as one CSV field (RFC 4180): quoted, with quotes doubled,
  * when it holds a comma, a quote, a line break or surrounding spaces. */
 void csv_write_field(FILE *stream, const char *text);

@@ -131,7 +131,9 @@ int cli_usage_error(const struct cli_context *context, struct olhar_error *err,
 	__attribute__((format(printf, 3, 4)));
 
 /* Parses a whole decimal integer or number for option name; usage error
- * naming the option and the value otherwise. */
+ * naming the option and the value otherwise. A number may use a decimal
+ * comma (decimal_parse_comma); one that could be read two ways is refused
+ * asking for a point. */
 int cli_parse_long(const char *option_name, const char *text, long minimum,
 		   long maximum, long *value, struct olhar_error *err);
 int cli_parse_double(const char *option_name, const char *text, double *value,

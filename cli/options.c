@@ -264,7 +264,13 @@ int cli_parse_double(const char *option_name, const char *text, double *value,
 {
 	double parsed = 0;
 	char shown[QUOTED_SIZE];
-	if (!decimal_parse(text, &parsed))
+	enum decimal_result read = decimal_parse_comma(text, &parsed);
+	if (read == DECIMAL_AMBIGUOUS)
+		return error_set(err, OLHAR_USAGE,
+				 "%s: %s could be read two ways; "
+				 DECIMAL_USE_A_POINT,
+				 option_name, text_quoted(text, shown));
+	if (read == DECIMAL_NOT_A_NUMBER)
 		return error_set(err, OLHAR_USAGE,
 				 "%s: %s is not a decimal number", option_name,
 				 text_quoted(text, shown));

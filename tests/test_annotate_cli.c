@@ -809,7 +809,20 @@ static void test_export_errors(void **state)
 	olhar(&result, fixture, NULL, "annotate", "export", "-o",
 	      "/nonexistent/dir/out.csv", NULL);
 	expect_failure(&result, 3, "olhar: /nonexistent/dir/out.csv: cannot write: "
-				   "No such file or directory\n");
+				   "the folder '/nonexistent/dir' does not exist "
+				   "(create it first, e.g. mkdir -p "
+				   "'/nonexistent/dir')\n");
+	char *file = path_join(fixture->dir, "plain");
+	file_write(file, "not a folder\n");
+	char *inside = path_join(file, "out.csv");
+	olhar(&result, fixture, NULL, "annotate", "export", "-o", inside, NULL);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "olhar: %s: cannot write: '%s' is a file, not a "
+		      "folder\n", inside, file);
+	expect_failure(&result, 3, wanted.data);
+	strbuf_free(&wanted);
+	free(inside);
+	free(file);
 	olhar(&result, fixture, NULL, "annotate", "export", "extra", NULL);
 	expect_failure(&result, 2, "olhar: unexpected argument 'extra' (usage: "
 				   "olhar annotate export [--format csv|json] "

@@ -415,6 +415,33 @@ static void test_sha256(void **state)
 	assert_string_equal(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
+/* A decimal comma is a decimal point; two readings are refused. */
+static void test_decimal_comma(void **state)
+{
+	(void)state;
+	double value = -1;
+	assert_int_equal(decimal_parse_comma("0,7", &value), DECIMAL_NUMBER);
+	assert_true(value == 0.7);
+	assert_int_equal(decimal_parse_comma("23,976", &value), DECIMAL_NUMBER);
+	assert_true(value == 23.976);
+	assert_int_equal(decimal_parse_comma("-2,5e-1", &value), DECIMAL_NUMBER);
+	assert_true(value == -0.25);
+	assert_int_equal(decimal_parse_comma("0.7", &value), DECIMAL_NUMBER);
+	assert_true(value == 0.7);
+	value = -1;
+	static const char *const ambiguous[] = { "1.000,5", "1,000.5", "1,2,3",
+						 ",5," };
+	for (size_t i = 0; i < sizeof ambiguous / sizeof ambiguous[0]; i++)
+		assert_int_equal(decimal_parse_comma(ambiguous[i], &value),
+				 DECIMAL_AMBIGUOUS);
+	static const char *const refused[] = { ",", "a,b", "0x1,p", "1,5 ",
+					       "inf,0", "" };
+	for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++)
+		assert_int_equal(decimal_parse_comma(refused[i], &value),
+				 DECIMAL_NOT_A_NUMBER);
+	assert_true(value == -1);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -427,7 +454,11 @@ int main(void)
 		cmocka_unit_test(test_output_resolve),
 		cmocka_unit_test(test_running_out_of_memory),
 		cmocka_unit_test(test_trim_and_csv_field),
+<<<<<<< HEAD
 		cmocka_unit_test(test_sha256),
+=======
+		cmocka_unit_test(test_decimal_comma),
+>>>>>>> f283ad0 (Read a decimal comma in intensities and numeric options, asking for a point where a number reads two ways; say which folder is missing when a file cannot be written)
 	};
 	return cmocka_run_group_tests_name("base", tests, NULL, NULL);
 }

@@ -97,6 +97,18 @@ static void test_roles_and_intensities(void **state)
 					 "such as 0.25)");
 	assert_int_equal(annotate_intensity_parse("nan", &has, &intensity, &err),
 			 OLHAR_INVALID);
+	/* A comma with a point, or two commas, could be read two ways. */
+	static const char *const ambiguous[] = { "1.000,5", "0,5.0", "0,2,5" };
+	for (size_t i = 0; i < sizeof ambiguous / sizeof ambiguous[0]; i++) {
+		assert_int_equal(annotate_intensity_parse(ambiguous[i], &has,
+							  &intensity, &err),
+				 OLHAR_INVALID);
+		char wanted[128];
+		snprintf(wanted, sizeof wanted, "'%s' could be read two ways; use "
+			 "a point for the decimals and no thousands separator, "
+			 "such as 0.25", ambiguous[i]);
+		assert_string_equal(err.message, wanted);
+	}
 	/* Only decimal numbers: strtod's hexadecimal floats, infinities and
 	 * NaNs, and numbers beyond a double, are refused. */
 	static const char *const not_decimal[] = {
@@ -110,8 +122,10 @@ static void test_roles_and_intensities(void **state)
 		assert_non_null(strstr(err.message, "is not a decimal number"));
 	}
 	static const char *const decimal[] = { "0.25", ".5", "1.", "+0.5",
-					       "2.5e-1", "25E-2", "0", "1" };
-	static const double values[] = { 0.25, 0.5, 1, 0.5, 0.25, 0.25, 0, 1 };
+					       "2.5e-1", "25E-2", "0", "1",
+					       "0,25", ",5", "2,5e-1", "1," };
+	static const double values[] = { 0.25, 0.5, 1, 0.5, 0.25, 0.25, 0, 1,
+					 0.25, 0.5, 0.25, 1 };
 	for (size_t i = 0; i < sizeof decimal / sizeof decimal[0]; i++) {
 		assert_int_equal(annotate_intensity_parse(decimal[i], &has,
 							  &intensity, &err),
