@@ -454,11 +454,8 @@ int main(void)
 		cmocka_unit_test(test_output_resolve),
 		cmocka_unit_test(test_running_out_of_memory),
 		cmocka_unit_test(test_trim_and_csv_field),
-<<<<<<< HEAD
 		cmocka_unit_test(test_sha256),
-=======
 		cmocka_unit_test(test_decimal_comma),
->>>>>>> f283ad0 (Read a decimal comma in intensities and numeric options, asking for a point where a number reads two ways; say which folder is missing when a file cannot be written)
 	};
 	return cmocka_run_group_tests_name("base", tests, NULL, NULL);
 }

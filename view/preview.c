@@ -117,7 +117,7 @@ static const char *const player_face[] = {
 	"<input id=\"slider\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" step=\"1\" aria-label=\"frame\"/>\n",
 	"</div>\n",
 	"<dl class=\"readouts\">\n",
-	"<dt>frame</dt><dd id=\"frame-readout\">1</dd>\n",
+	"<dt>frame</dt><dd id=\"frame-readout\">0</dd>\n",
 	"<dt>time</dt><dd id=\"time-readout\">0:00.000</dd>\n",
 	NULL,
 };
@@ -352,7 +352,7 @@ static const char *const player_script[] = {
 	"      drawBrow(SIDES.right, frame);\n",
 	"      drawMouth(frame);\n",
 	"      parts.slider.value = String(frame);\n",
-	"      parts.frame.textContent = (first + frame + 1) + ' / ' + (first + data.frames);\n",
+	"      parts.frame.textContent = (first + frame) + ' / ' + (first + data.frames - 1);\n",
 	"      parts.time.textContent = clock((first + frame) / data.fps) + ' / ' + clock(duration);\n",
 	"      if (parts.action !== null) {\n",
 	"        var index = actionIndex(frame);\n",

@@ -200,7 +200,7 @@ async function checkPreview(page, report, frames, text) {
   let expectedAction = null;
   for (const [first, name] of frames.actions || [])
     if (first <= frames.right) expectedAction = name;
-  const wantFrame = `${frames.right + 1} / ${frames.frames}`;
+  const wantFrame = `${frames.right} / ${frames.frames - 1}`;
   report.check('readouts',
                shown.frame === wantFrame && shown.slider === String(frames.right) &&
                /^\d+:\d\d\.\d{3} \/ \d+:\d\d\.\d{3}$/.test(shown.time) &&
