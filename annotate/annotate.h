@@ -313,6 +313,51 @@ void annotate_table_print_row(const struct annotate_table *table,
 			      const char *const *cells, FILE *stream);
 void annotate_table_free(struct annotate_table *table);
 
+/* ---- short lists as a table, CSV or JSON ---- */
+
+/* The formats of `film list`, `annotator list`, `db stats` and the other
+ * lists that take --format table|csv|json. */
+enum annotate_list_format {
+	ANNOTATE_LIST_TABLE,
+	ANNOTATE_LIST_CSV,
+	ANNOTATE_LIST_JSON,
+};
+
+/* Finds a list format by name; a usage error naming option and the
+ * formats otherwise. */
+int annotate_list_format_parse(const char *option, const char *text,
+			       enum annotate_list_format *format,
+			       struct olhar_error *err);
+
+/* A column of a list: its name in CSV and JSON, its header in the table,
+ * and whether JSON writes it as a number. */
+struct annotate_record_column {
+	const char *name;
+	const char *header;
+	bool numeric;
+};
+
+/*
+ * A short list of records (films, annotators, counts), kept until
+ * written. Cells are text; a NULL cell is not known (empty in CSV, null
+ * in JSON, "-" in the table). layout must outlive the list.
+ */
+struct annotate_records;
+struct annotate_records *annotate_records_new(
+	size_t columns, const struct annotate_record_column *layout);
+/* Adds a record: one cell per column, copied. */
+void annotate_records_add(struct annotate_records *records,
+			  const char *const *cells);
+/* Writes every record: an aligned table, CSV with a header, or a JSON
+ * array of objects. */
+void annotate_records_write(const struct annotate_records *records,
+			    enum annotate_list_format format, FILE *stream);
+/* Writes the first record alone: "header   value" lines, CSV with a
+ * header, or one JSON object. */
+void annotate_records_write_one(const struct annotate_records *records,
+				enum annotate_list_format format, FILE *stream);
+void annotate_records_free(struct annotate_records *records);
+
 /* ---- the interactive form ---- */
 
 struct annotate_form_options {

@@ -678,6 +678,35 @@ static char *link_target(const char *link)
 	}
 }
 
+/* The error for a file that cannot be created at path: when the folder
+ * it would go in is missing or is not a folder, says so by name. */
+static void folder_error(const char *path, int saved, struct olhar_error *err)
+{
+	const char *slash = strrchr(path, '/');
+	if ((saved == ENOENT || saved == ENOTDIR) && slash && slash != path) {
+		struct strbuf folder = {0};
+		strbuf_append_bytes(&folder, path, (size_t)(slash - path));
+		struct stat info;
+		char shown[QUOTED_SIZE];
+		text_quoted(folder.data, shown);
+		if (stat(folder.data, &info) != 0 && errno == ENOENT)
+			error_set(err, OLHAR_IO,
+				  "%s: cannot write: the folder %s does not "
+				  "exist (create it first, e.g. mkdir -p %s)",
+				  path, shown, shown);
+		else if (stat(folder.data, &info) == 0 && !S_ISDIR(info.st_mode))
+			error_set(err, OLHAR_IO,
+				  "%s: cannot write: %s is a file, not a folder",
+				  path, shown);
+		else
+			error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
+				  strerror(saved));
+		strbuf_free(&folder);
+		return;
+	}
+	error_set(err, OLHAR_IO, "%s: cannot write: %s", path, strerror(saved));
+}
+
 /* The longest chain of symbolic links followed, as the kernel's limit. */
 #define OUTPUT_MAX_LINKS 40
 
@@ -712,8 +741,8 @@ int output_resolve(const char *path, struct output_target *target,
 				return OLHAR_OK;
 			}
 			free(current);
-			return error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
-					 strerror(saved));
+			folder_error(path, saved, err);
+			return err->status;
 		}
 		if (!S_ISLNK(info.st_mode))
 			break;
@@ -787,35 +816,6 @@ static int temporary_create(const char *path, char **temporary)
 	fchmod(descriptor, 0666 & ~mask);
 	*temporary = strbuf_take(&name);
 	return descriptor;
-}
-
-/* The error for a file that cannot be created at path: when the folder
- * it would go in is missing or is not a folder, says so by name. */
-static void folder_error(const char *path, int saved, struct olhar_error *err)
-{
-	const char *slash = strrchr(path, '/');
-	if ((saved == ENOENT || saved == ENOTDIR) && slash && slash != path) {
-		struct strbuf folder = {0};
-		strbuf_append_bytes(&folder, path, (size_t)(slash - path));
-		struct stat info;
-		char shown[QUOTED_SIZE];
-		text_quoted(folder.data, shown);
-		if (stat(folder.data, &info) != 0 && errno == ENOENT)
-			error_set(err, OLHAR_IO,
-				  "%s: cannot write: the folder %s does not "
-				  "exist (create it first, e.g. mkdir -p %s)",
-				  path, shown, shown);
-		else if (stat(folder.data, &info) == 0 && !S_ISDIR(info.st_mode))
-			error_set(err, OLHAR_IO,
-				  "%s: cannot write: %s is a file, not a folder",
-				  path, shown);
-		else
-			error_set(err, OLHAR_IO, "%s: cannot write: %s", path,
-				  strerror(saved));
-		strbuf_free(&folder);
-		return;
-	}
-	error_set(err, OLHAR_IO, "%s: cannot write: %s", path, strerror(saved));
 }
 
 int temporary_beside(const char *path, char **temporary, struct olhar_error *err)

@@ -112,16 +112,18 @@ static void add_names(struct db *db, int64_t *emotions, int64_t *characters,
 		for (int c = 0; c < CHARACTERS_PER_FILM; c++) {
 			char sql[128];
 			snprintf(sql, sizeof sql,
-				 "INSERT INTO character (film_id, name) VALUES (%lld, 'C%d')",
-				 (long long)film_id, c + 1);
+				 "INSERT INTO character (film_id, name, folded) VALUES "
+				 "(%lld, 'C%d', 'c%d')",
+				 (long long)film_id, c + 1, c + 1);
 			exec_sql(handle, sql);
 			characters[f * CHARACTERS_PER_FILM + c] = sqlite3_last_insert_rowid(handle);
 		}
 	}
 	for (int a = 0; a < ANNOTATORS; a++) {
-		char sql[96];
-		snprintf(sql, sizeof sql, "INSERT INTO annotator (name) VALUES ('annotator %d')",
-			 a + 1);
+		char sql[128];
+		snprintf(sql, sizeof sql, "INSERT INTO annotator (name, folded) VALUES "
+			 "('annotator %d', 'annotator %d')",
+			 a + 1, a + 1);
 		exec_sql(handle, sql);
 		annotators[a] = sqlite3_last_insert_rowid(handle);
 	}

@@ -322,9 +322,10 @@ static void baseline_prepare(sqlite3 *handle, long rows,
 {
 	exec_or_die(handle, "BEGIN IMMEDIATE");
 	sqlite3_stmt *film = prepare_or_die(handle,
-		"INSERT INTO film (title) VALUES (?1)");
+		"INSERT INTO film (title, folded) VALUES (?1, olhar_fold(?1))");
 	sqlite3_stmt *character = prepare_or_die(handle,
-		"INSERT INTO character (film_id, name) VALUES (?1, ?2)");
+		"INSERT INTO character (film_id, name, folded) VALUES (?1, ?2, "
+		"olhar_fold(?2))");
 	int64_t film_ids[FILMS];
 	for (int f = 0; f < FILMS; f++) {
 		sqlite3_bind_text(film, 1, film_titles[f], -1, SQLITE_STATIC);
@@ -340,7 +341,7 @@ static void baseline_prepare(sqlite3 *handle, long rows,
 		}
 	}
 	sqlite3_stmt *annotator = prepare_or_die(handle,
-		"INSERT INTO annotator (name) VALUES (?1)");
+		"INSERT INTO annotator (name, folded) VALUES (?1, olhar_fold(?1))");
 	for (int a = 0; a < 2 * OBSERVATIONS_PER_SCENE; a++) {
 		char name[32];
 		snprintf(name, sizeof name, "annotator %d", a);

@@ -440,8 +440,9 @@ static int list_arguments(const struct cli_context *context,
 			 text_quoted(format, shown));
 }
 
-/* Checks the film and emotion of a filter, so an error names the option;
- * the emotion becomes its canonical name (*canonical, caller frees). */
+/* Checks the film, annotator and emotion of a filter, so an error names
+ * the option; the emotion becomes its canonical name (*canonical, caller
+ * frees). */
 static int check_filter(struct db *db, struct db_observation_filter *filter,
 			char **canonical, struct olhar_error *err)
 {
@@ -452,6 +453,13 @@ static int check_filter(struct db *db, struct db_observation_filter *filter,
 		if (status)
 			return error_set(err, status, "--film: %s", local.message);
 		db_film_free(&film);
+	}
+	if (filter->annotator) {
+		int64_t id;
+		int status = db_annotator_find(db, filter->annotator, &id, &local);
+		if (status)
+			return error_set(err, status, "--annotator: %s",
+					 local.message);
 	}
 	if (filter->emotion) {
 		int status = db_emotion_resolve(db, filter->emotion, canonical,
@@ -495,7 +503,8 @@ const struct cmd_entry cmd_annotate_list_entry = {
 	.help =
 		"  --film F            only the observations of film F\n"
 		"  --emotion E         only those of affective state E (a name or alias)\n"
-		"  --annotator A       only those logged by A\n"
+		"  --annotator A       only those logged by A (in any case, without\n"
+		"                      accents)\n"
 		"  --format FORMAT     table (the default: id, film, times, character,\n"
 		"                      annotator, emotion and the non-neutral values),\n"
 		"                      or csv or json with every column, as 'olhar\n"

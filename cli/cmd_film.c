@@ -1,5 +1,7 @@
 /*
- * olhar film add | list: the films observations are taken from.
+ * olhar film add | list | edit | rm | history: the films observations are
+ * taken from. Titles match in any case and without accents, and are
+ * unique so; edits and removals are kept in the film's history.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,8 +11,34 @@
 #include "cli/cli.h"
 #include "db/db.h"
 
-/* The options of film add. */
-enum film_add_option { OPTION_YEAR = 1, OPTION_STUDIO, OPTION_STYLE, OPTION_FPS };
+/* The values of film add's and film edit's options. */
+struct film_options {
+	const char *title;
+	bool year_given, studio_given;
+	int year;
+	const char *studio;
+	const char *style;
+	double fps;
+};
+
+/* Reads --year: a whole number, or "" for unknown (edit only). */
+static int parse_year(const char *text, bool empty_allowed, int *year,
+		      struct olhar_error *err)
+{
+	if (empty_allowed && text[0] == '\0') {
+		*year = 0;
+		return OLHAR_OK;
+	}
+	long value;
+	if (cli_parse_long("--year", text, -100000, 100000, &value, err))
+		return err->status;
+	*year = (int)value;
+	return OLHAR_OK;
+}
+
+/* The options of film add and film edit (which also takes --title). */
+enum film_option { OPTION_TITLE = 1, OPTION_YEAR, OPTION_STUDIO, OPTION_STYLE,
+		   OPTION_FPS };
 
 static const struct cmd_option film_add_options[] = {
 	{ "year", 0, "Y", OPTION_YEAR, 0 },
@@ -20,18 +48,31 @@ static const struct cmd_option film_add_options[] = {
 	{ 0 },
 };
 
-/* Reads film add's --year and --fps into film. */
-static int film_add_options_read(const struct cli_context *context,
-				 struct db_film *film, struct olhar_error *err)
+static const struct cmd_option film_edit_options[] = {
+	{ "title", 0, "T", OPTION_TITLE, 0 },
+	{ "year", 0, "Y", OPTION_YEAR, 0 },
+	{ "studio", 0, "S", OPTION_STUDIO, 0 },
+	{ "style", 0, "S", OPTION_STYLE, 0 },
+	{ "fps", 0, "F", OPTION_FPS, 0 },
+	{ 0 },
+};
+
+/* Reads the options of film add (editing false) or film edit (true, where
+ * --year '' makes the year unknown). */
+static int film_options_read(const struct cli_context *context, bool editing,
+			     struct film_options *film, struct olhar_error *err)
 {
+	film->title = cli_option_value(context, OPTION_TITLE);
 	const char *year = cli_option_value(context, OPTION_YEAR);
-	const char *fps = cli_option_value(context, OPTION_FPS);
 	if (year) {
-		long value;
-		if (cli_parse_long("--year", year, -100000, 100000, &value, err))
+		if (parse_year(year, editing, &film->year, err))
 			return err->status;
-		film->year = (int)value;
+		film->year_given = true;
 	}
+	film->studio = cli_option_value(context, OPTION_STUDIO);
+	film->studio_given = film->studio != NULL;
+	film->style = cli_option_value(context, OPTION_STYLE);
+	const char *fps = cli_option_value(context, OPTION_FPS);
 	if (fps) {
 		if (cli_parse_double("--fps", fps, &film->fps, err))
 			return err->status;
@@ -44,32 +85,41 @@ static int film_add_options_read(const struct cli_context *context,
 	return OLHAR_OK;
 }
 
+/* A title as written, trimmed (a new string); NULL with err set when it
+ * is empty or not UTF-8. */
+static char *title_trimmed(const char *written, const char *what,
+			   struct olhar_error *err)
+{
+	char *title = text_trimmed(written, strlen(written));
+	if (title[0] == '\0' || !utf8_valid(title, strlen(title))) {
+		error_set(err, OLHAR_INVALID, "%s: a film needs a title in UTF-8 text",
+			  what);
+		free(title);
+		return NULL;
+	}
+	return title;
+}
+
 /* olhar film add: adds the film and prints its id. */
 static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 {
-	struct db_film film = { 0 };
-	if (film_add_options_read(context, &film, err))
+	struct film_options options = { 0 };
+	if (film_options_read(context, false, &options, err))
 		return err->status;
-	const char *title_written = context->operands[0];
-	const char *studio_written = cli_option_value(context, OPTION_STUDIO);
-	const char *style_written = cli_option_value(context, OPTION_STYLE);
-	char *title = text_trimmed(title_written, strlen(title_written));
-	char *studio = studio_written ? text_trimmed(studio_written,
-						     strlen(studio_written))
-				      : NULL;
-	char *style = style_written ? text_trimmed(style_written,
-						   strlen(style_written))
-				    : NULL;
+	char *title = title_trimmed(context->operands[0], "TITLE", err);
+	if (title == NULL)
+		return err->status;
+	char *studio = options.studio
+			       ? text_trimmed(options.studio, strlen(options.studio))
+			       : NULL;
+	struct db_film film = { 0 };
 	film.title = title;
+	film.year = options.year;
 	film.studio = studio && studio[0] ? studio : NULL;
-	film.style = style;
-	int status = OLHAR_OK;
-	if (title[0] == '\0' || !utf8_valid(title, strlen(title)))
-		status = error_set(err, OLHAR_INVALID,
-				   "TITLE: a film needs a title in UTF-8 text");
+	film.style = (char *)options.style;
+	film.fps = options.fps;
 	struct db *db = NULL;
-	if (status == OLHAR_OK)
-		status = cli_open_database(context, false, false, &db, err);
+	int status = cli_open_database(context, false, false, &db, err);
 	int64_t id = 0;
 	if (status == OLHAR_OK)
 		status = db_film_add(db, &film, &id, err);
@@ -79,7 +129,6 @@ static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 		db_close(db);
 	free(title);
 	free(studio);
-	free(style);
 	return status;
 }
 
@@ -92,84 +141,69 @@ const struct cmd_entry cmd_film_add_entry = {
 	.options = film_add_options,
 	.summary = "add a film that observations are taken from; prints its id",
 	.help =
-		"TITLE is the film's title as observations name it (matched later in\n"
-		"any case and without accents).\n\n"
+		"TITLE is the film's title as observations name it. Titles are matched\n"
+		"in any case and without accents, so a title that differs from another\n"
+		"only so ('up' beside 'Up') is refused, naming the film it matches.\n\n"
 		"  --year Y      the year it came out (1850 to 2200)\n"
 		"  --studio S    who made it\n"
 		"  --style S     its film language: cartoon-human, realistic-human,\n"
 		"                cartoon-nonhuman or other (the default)\n"
 		"  --fps F       its frame rate, for HH:MM:SS:FF timecodes and exported\n"
-		"                frame numbers (default 24)\n\n"
+		"                frame numbers (default 24; 23,976 is 23.976)\n\n"
 		"Example:\n"
 		"  olhar film add 'The Incredibles' --year 2004 --studio Pixar \\\n"
 		"      --style cartoon-human\n",
 	.exec = film_add_exec,
 };
 
-/* The cells of one row of film list; free with film_cells_free. */
-static void film_cells(const struct db_film *film, char *cells[6])
-{
-	struct strbuf text = {0};
-	strbuf_printf(&text, "%lld", (long long)film->id);
-	cells[0] = strbuf_take(&text);
-	cells[1] = xstrdup(film->title);
-	if (film->year)
-		strbuf_printf(&text, "%d", film->year);
-	else
-		strbuf_append(&text, "-");
-	cells[2] = strbuf_take(&text);
-	cells[3] = xstrdup(film->studio && film->studio[0] ? film->studio : "-");
-	cells[4] = xstrdup(film->style);
-	char fps[ANNOTATE_TIMECODE_SIZE];
-	annotate_number_format(film->fps, fps);
-	cells[5] = xstrdup(fps);
-}
-
-/* Frees the cells of film_cells. */
-static void film_cells_free(char *cells[6])
-{
-	for (int i = 0; i < 6; i++)
-		free(cells[i]);
-}
-
-/* The two passes of film list. */
-struct film_list {
-	struct annotate_table table;
-	bool printing;
+/* The columns of film list. */
+static const struct annotate_record_column film_columns[] = {
+	{ "id", "ID", true },	     { "title", "TITLE", false },
+	{ "year", "YEAR", true },    { "studio", "STUDIO", false },
+	{ "style", "STYLE", false }, { "fps", "FPS", true },
 };
+#define FILM_COLUMN_COUNT (sizeof film_columns / sizeof film_columns[0])
 
-/* db_film_each visitor: measures or prints one film. */
+/* db_film_each visitor: adds one film to the list. */
 static int film_list_one(const struct db_film *film, void *data)
 {
-	struct film_list *list = data;
-	char *cells[6];
-	film_cells(film, cells);
-	if (list->printing)
-		annotate_table_print_row(&list->table, (const char *const *)cells,
-					 stdout);
-	else
-		annotate_table_measure(&list->table, (const char *const *)cells);
-	film_cells_free(cells);
+	char id[32], year[16], fps[ANNOTATE_TIMECODE_SIZE];
+	snprintf(id, sizeof id, "%lld", (long long)film->id);
+	snprintf(year, sizeof year, "%d", film->year);
+	annotate_number_format(film->fps, fps);
+	const char *cells[FILM_COLUMN_COUNT] = {
+		id, film->title, film->year ? year : NULL,
+		film->studio && film->studio[0] ? film->studio : NULL, film->style,
+		fps,
+	};
+	annotate_records_add(data, cells);
 	return OLHAR_OK;
 }
 
-/* olhar film list: the table of films, in two passes. */
+/* The option of film list. */
+enum { LIST_FORMAT = 1 };
+static const struct cmd_option film_list_options[] = {
+	{ "format", 0, "table|csv|json", LIST_FORMAT, 0 },
+	{ 0 },
+};
+
+/* olhar film list: the films in use, as a table, CSV or JSON. */
 static int film_list_exec(struct cli_context *context, struct olhar_error *err)
 {
-	static const char *const headers[] = { "ID", "TITLE", "YEAR", "STUDIO",
-					       "STYLE", "FPS" };
+	enum annotate_list_format format = ANNOTATE_LIST_TABLE;
+	const char *format_text = cli_option_value(context, LIST_FORMAT);
+	if (format_text &&
+	    annotate_list_format_parse("--format", format_text, &format, err))
+		return err->status;
 	struct db *db;
 	if (cli_open_database(context, false, true, &db, err))
 		return err->status;
-	struct film_list list = { { 0 }, false };
-	annotate_table_init(&list.table, 6, headers);
-	int status = db_film_each(db, film_list_one, &list, err);
-	if (status == OLHAR_OK) {
-		annotate_table_print_header(&list.table, stdout);
-		list.printing = true;
-		status = db_film_each(db, film_list_one, &list, err);
-	}
-	annotate_table_free(&list.table);
+	struct annotate_records *list = annotate_records_new(FILM_COLUMN_COUNT,
+							     film_columns);
+	int status = db_film_each(db, film_list_one, list, err);
+	if (status == OLHAR_OK)
+		annotate_records_write(list, format, stdout);
+	annotate_records_free(list);
 	db_close(db);
 	return status;
 }
@@ -178,9 +212,303 @@ const struct cmd_entry cmd_film_list_entry = {
 	.group = "film",
 	.name = "list",
 	.maximum_operands = 0,
+	.options = film_list_options,
 	.summary = "list the films, by title",
 	.help =
-		"Prints a table of the films: id, title, year, studio, film style and\n"
-		"frame rate.\n",
+		"Prints the films in use (not removed): id, title, year, studio, film\n"
+		"style and frame rate.\n\n"
+		"  --format F    table (the default), csv or json; an unknown year or\n"
+		"                studio is '-' in the table, empty in CSV, null in JSON\n",
 	.exec = film_list_exec,
+};
+
+/* True when text is a whole number: digits only. */
+static bool all_digits(const char *text)
+{
+	if (text[0] == '\0')
+		return false;
+	for (const char *p = text; *p; p++)
+		if (*p < '0' || *p > '9')
+			return false;
+	return true;
+}
+
+/* Finds the film an operand names: a film in use with that title (in any
+ * case, without accents), else, for a number, the film with that id
+ * (removed ones too when any is true). */
+static int film_operand(struct db *db, const char *operand, bool any,
+			struct db_film *film, struct olhar_error *err)
+{
+	struct olhar_error by_title;
+	error_clear(&by_title);
+	int status = db_film_find(db, operand, film, &by_title);
+	if (status != OLHAR_INVALID || !all_digits(operand)) {
+		if (status != OLHAR_OK)
+			*err = by_title;
+		return status;
+	}
+	long long id = strtoll(operand, NULL, 10);
+	struct olhar_error by_id;
+	error_clear(&by_id);
+	status = db_film_get(db, id, film, &by_id);
+	if (status == OLHAR_OK && !any && (film->deleted || film->merged_into)) {
+		char shown[QUOTED_SIZE];
+		status = error_set(err, OLHAR_INVALID,
+				   "film %lld, %s, was %s (see 'olhar film history "
+				   "%lld')",
+				   id, text_quoted(film->title, shown),
+				   film->deleted ? "removed" : "merged into another",
+				   id);
+		db_film_free(film);
+		return status;
+	}
+	if (status != OLHAR_OK)
+		*err = status == OLHAR_INVALID ? by_title : by_id;
+	return status;
+}
+
+/* olhar film edit: changes a film's title, year, studio, style or fps. */
+static int film_edit_exec(struct cli_context *context, struct olhar_error *err)
+{
+	struct film_options options = { 0 };
+	if (film_options_read(context, true, &options, err))
+		return err->status;
+	if (!options.title && !options.year_given && !options.studio_given &&
+	    !options.style && options.fps == 0)
+		return cli_usage_error(context, err,
+				       "nothing to change: give --title, --year, "
+				       "--studio, --style or --fps");
+	char *title = options.title ? title_trimmed(options.title, "--title", err)
+				    : NULL;
+	if (options.title && title == NULL)
+		return err->status;
+	char *studio = options.studio
+			       ? text_trimmed(options.studio, strlen(options.studio))
+			       : NULL;
+	struct db *db = NULL;
+	struct db_film film = { 0 };
+	int status = cli_open_database(context, false, false, &db, err);
+	if (status == OLHAR_OK)
+		status = film_operand(db, context->operands[0], false, &film, err);
+	bool changed = false;
+	if (status == OLHAR_OK) {
+		struct db_film_change change = { 0 };
+		change.title = title;
+		change.set_year = options.year_given;
+		change.year = options.year;
+		change.set_studio = options.studio_given;
+		change.studio = studio;
+		change.style = options.style;
+		change.fps = options.fps;
+		status = db_film_edit(db, film.id, &change, &changed, err);
+	}
+	char shown[QUOTED_SIZE];
+	if (status == OLHAR_OK)
+		fprintf(stderr,
+			changed ? "olhar: film %lld (%s) changed (see 'olhar film "
+				  "history %lld')\n"
+				: "olhar: film %lld (%s) unchanged\n",
+			(long long)film.id, text_quoted(film.title, shown),
+			(long long)film.id);
+	db_film_free(&film);
+	if (db)
+		db_close(db);
+	free(title);
+	free(studio);
+	return status;
+}
+
+const struct cmd_entry cmd_film_edit_entry = {
+	.group = "film",
+	.name = "edit",
+	.operands = "FILM",
+	.minimum_operands = 1,
+	.maximum_operands = 1,
+	.options = film_edit_options,
+	.summary = "change a film's title, year, studio, style or frame rate",
+	.help =
+		"FILM is the film's title (in any case, without accents) or its id.\n"
+		"The version before the change is kept (see 'olhar film history FILM').\n"
+		"A new title must not match another film's; --year '' and --studio ''\n"
+		"make them unknown. Times are stored in milliseconds, so a new --fps\n"
+		"changes the frame numbers exports give, not the times.\n\n"
+		"  --title T     the new title\n"
+		"  --year Y      the year it came out (1850 to 2200), or ''\n"
+		"  --studio S    who made it, or ''\n"
+		"  --style S     cartoon-human, realistic-human, cartoon-nonhuman or other\n"
+		"  --fps F       its frame rate (more than 0, at most 1000)\n",
+	.exec = film_edit_exec,
+};
+
+/* olhar film rm: removes a film that no observation is of. */
+static int film_rm_exec(struct cli_context *context, struct olhar_error *err)
+{
+	struct db *db = NULL;
+	struct db_film film = { 0 };
+	int status = cli_open_database(context, false, false, &db, err);
+	if (status == OLHAR_OK)
+		status = film_operand(db, context->operands[0], false, &film, err);
+	if (status == OLHAR_OK)
+		status = db_film_remove(db, film.id, err);
+	char shown[QUOTED_SIZE];
+	if (status == OLHAR_OK)
+		fprintf(stderr, "olhar: film %lld (%s) removed (its history: "
+			"'olhar film history %lld')\n",
+			(long long)film.id, text_quoted(film.title, shown),
+			(long long)film.id);
+	db_film_free(&film);
+	if (db)
+		db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_film_rm_entry = {
+	.group = "film",
+	.name = "rm",
+	.operands = "FILM",
+	.minimum_operands = 1,
+	.maximum_operands = 1,
+	.summary = "remove a film that no observation is of",
+	.help =
+		"FILM is the film's title (in any case, without accents) or its id. The\n"
+		"film leaves 'film list' and lookups, and its title may be used again;\n"
+		"it stays in the database with its history ('olhar film history ID'),\n"
+		"so earlier versions of observations still name it. A film that any\n"
+		"observation is of, live or deleted, is not removed: give those\n"
+		"observations another film first ('olhar annotate edit ID film=...').\n",
+	.exec = film_rm_exec,
+};
+
+/* The versions of a film, oldest first. */
+struct film_versions {
+	size_t count, capacity;
+	struct db_film *versions;
+	char **changes, **times;
+};
+
+/* db_film_history visitor: keeps one version. */
+static int film_version_keep(const struct db_film *version, const char *change,
+			     const char *at, void *data)
+{
+	struct film_versions *list = data;
+	if (list->count == list->capacity) {
+		list->capacity = list->capacity ? list->capacity * 2 : 8;
+		list->versions = xrealloc(list->versions,
+					  list->capacity * sizeof *list->versions);
+		list->changes = xrealloc(list->changes,
+					 list->capacity * sizeof *list->changes);
+		list->times = xrealloc(list->times, list->capacity * sizeof *list->times);
+	}
+	struct db_film *copy = &list->versions[list->count];
+	*copy = *version;
+	copy->title = xstrdup(version->title);
+	copy->studio = version->studio ? xstrdup(version->studio) : NULL;
+	copy->style = xstrdup(version->style);
+	list->changes[list->count] = xstrdup(change ? change : "update");
+	list->times[list->count] = xstrdup(at ? at : "");
+	list->count++;
+	return OLHAR_OK;
+}
+
+/* Writes "  name: before -> after" when the two differ. */
+static void film_field_change(const char *name, const char *before,
+			      const char *after)
+{
+	if (strcmp(before, after) == 0)
+		return;
+	printf("  %s: ", name);
+	printable_write(stdout, before[0] ? before : "(unknown)");
+	fputs(" -> ", stdout);
+	printable_write(stdout, after[0] ? after : "(unknown)");
+	putchar('\n');
+}
+
+/* The text of a film's fields, for comparing versions. */
+struct film_texts {
+	char year[16], fps[ANNOTATE_TIMECODE_SIZE];
+	const char *title, *studio, *style;
+};
+
+static void film_texts_fill(const struct db_film *film, struct film_texts *texts)
+{
+	texts->title = film->title;
+	texts->studio = film->studio ? film->studio : "";
+	texts->style = film->style;
+	if (film->year)
+		snprintf(texts->year, sizeof texts->year, "%d", film->year);
+	else
+		texts->year[0] = '\0';
+	annotate_number_format(film->fps, texts->fps);
+}
+
+/* Writes what changed from version before to after. */
+static void film_changes(const struct db_film *before, const struct db_film *after)
+{
+	struct film_texts a, b;
+	film_texts_fill(before, &a);
+	film_texts_fill(after, &b);
+	film_field_change("title", a.title, b.title);
+	film_field_change("year", a.year, b.year);
+	film_field_change("studio", a.studio, b.studio);
+	film_field_change("style", a.style, b.style);
+	film_field_change("fps", a.fps, b.fps);
+}
+
+/* olhar film history: every version of a film. */
+static int film_history_exec(struct cli_context *context, struct olhar_error *err)
+{
+	struct db *db = NULL;
+	struct db_film film = { 0 };
+	int status = cli_open_database(context, false, true, &db, err);
+	if (status == OLHAR_OK)
+		status = film_operand(db, context->operands[0], true, &film, err);
+	struct film_versions list = { 0 };
+	if (status == OLHAR_OK)
+		status = db_film_history(db, film.id, film_version_keep, &list, err);
+	if (status == OLHAR_OK) {
+		printf("film %lld\n", (long long)film.id);
+		const struct db_film *first = list.count ? &list.versions[0] : &film;
+		struct film_texts texts;
+		film_texts_fill(first, &texts);
+		printf("first:\n  title: ");
+		printable_write(stdout, texts.title);
+		printf("\n  year: %s\n  studio: ", texts.year[0] ? texts.year : "(unknown)");
+		printable_write(stdout, texts.studio[0] ? texts.studio : "(unknown)");
+		printf("\n  style: %s\n  fps: %s\n", texts.style, texts.fps);
+		for (size_t i = 0; i < list.count; i++) {
+			printf("%s %s\n", list.times[i], list.changes[i]);
+			film_changes(&list.versions[i],
+				     i + 1 < list.count ? &list.versions[i + 1] : &film);
+		}
+		printf("now: %s\n", film.deleted ? "removed"
+				    : film.merged_into ? "merged into another film"
+						       : "in use");
+	}
+	for (size_t i = 0; i < list.count; i++) {
+		db_film_free(&list.versions[i]);
+		free(list.changes[i]);
+		free(list.times[i]);
+	}
+	free(list.versions);
+	free(list.changes);
+	free(list.times);
+	db_film_free(&film);
+	if (db)
+		db_close(db);
+	return status;
+}
+
+const struct cmd_entry cmd_film_history_entry = {
+	.group = "film",
+	.name = "history",
+	.operands = "FILM",
+	.minimum_operands = 1,
+	.maximum_operands = 1,
+	.summary = "show every change made to a film",
+	.help =
+		"FILM is the film's title (in any case, without accents) or its id, of\n"
+		"a removed film too. Prints the film's first values, then each change\n"
+		"(update, delete, merge) with its time and the fields it changed, as\n"
+		"'field: old -> new', then whether the film is in use now.\n",
+	.exec = film_history_exec,
 };

@@ -12,6 +12,11 @@ extern const struct cmd_entry cmd_db_backup_entry;
 extern const struct cmd_entry cmd_db_stats_entry;
 extern const struct cmd_entry cmd_film_add_entry;
 extern const struct cmd_entry cmd_film_list_entry;
+extern const struct cmd_entry cmd_film_edit_entry;
+extern const struct cmd_entry cmd_film_rm_entry;
+extern const struct cmd_entry cmd_film_history_entry;
+extern const struct cmd_entry cmd_annotator_list_entry;
+extern const struct cmd_entry cmd_annotator_rename_entry;
 extern const struct cmd_entry cmd_emotion_list_entry;
 extern const struct cmd_entry cmd_emotion_add_entry;
 extern const struct cmd_entry cmd_emotion_alias_entry;
@@ -50,6 +55,11 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_db_stats_entry,
 	&cmd_film_add_entry,
 	&cmd_film_list_entry,
+	&cmd_film_edit_entry,
+	&cmd_film_rm_entry,
+	&cmd_film_history_entry,
+	&cmd_annotator_list_entry,
+	&cmd_annotator_rename_entry,
 	&cmd_emotion_list_entry,
 	&cmd_emotion_add_entry,
 	&cmd_emotion_alias_entry,

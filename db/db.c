@@ -21,14 +21,17 @@
 
 /* SQL of the cached statements, indexed by enum db_statement_id. */
 static const char *const statement_sql[STATEMENT_COUNT] = {
-	[STATEMENT_FILM_BY_TITLE] = "SELECT id, title, year, studio, style, fps "
-				    "FROM film WHERE title = ?1",
-	[STATEMENT_CHARACTER_FIND] = "SELECT id FROM character "
-				     "WHERE film_id = ?1 AND name = ?2",
-	[STATEMENT_CHARACTER_INSERT] = "INSERT INTO character (film_id, name) "
+	[STATEMENT_FILM_BY_FOLDED] = "SELECT " FILM_COLUMNS " FROM film WHERE "
+				     "folded = ?1 AND deleted = 0 AND "
+				     "merged_into IS NULL",
+	[STATEMENT_CHARACTER_FIND] = "SELECT id FROM character WHERE film_id = ?1 "
+				     "AND folded = ?2 AND merged_into IS NULL",
+	[STATEMENT_CHARACTER_INSERT] = "INSERT INTO character (film_id, name, "
+				       "folded) VALUES (?1, ?2, ?3)",
+	[STATEMENT_ANNOTATOR_FIND] = "SELECT id FROM annotator WHERE folded = ?1 "
+				     "AND merged_into IS NULL",
+	[STATEMENT_ANNOTATOR_INSERT] = "INSERT INTO annotator (name, folded) "
 				       "VALUES (?1, ?2)",
-	[STATEMENT_ANNOTATOR_FIND] = "SELECT id FROM annotator WHERE name = ?1",
-	[STATEMENT_ANNOTATOR_INSERT] = "INSERT INTO annotator (name) VALUES (?1)",
 	[STATEMENT_EMOTION_BY_FOLDED] =
 		"SELECT id, name FROM emotion WHERE folded = ?1 "
 		"UNION ALL SELECT e.id, e.name FROM emotion_alias a "
@@ -293,9 +296,13 @@ const char *db_notice(const struct db *db)
 }
 
 int db_apply_migrations(sqlite3 *handle, int from, int to, const char *path,
-			struct olhar_error *err)
+			int (*before)(int migration, void *data,
+				      struct olhar_error *err),
+			void *data, struct olhar_error *err)
 {
 	for (int i = from; i < to; i++) {
+		if (before && before(i, data, err))
+			return err->status;
 		char *message = NULL;
 		if (sqlite3_exec(handle, schema_migrations[i].sql, NULL, NULL,
 				 &message) != SQLITE_OK) {
@@ -338,6 +345,44 @@ int db_apply_migrations(sqlite3 *handle, int from, int to, const char *path,
 	return OLHAR_OK;
 }
 
+/* True for the migration that makes folded names unique
+ * (schema/005_folded_names.sql). */
+static bool folds_names(int migration)
+{
+	return strstr(schema_migrations[migration].name, "_folded_names.sql") != NULL;
+}
+
+int db_folded_names_version(void)
+{
+	for (int i = 0; i < schema_migration_count; i++)
+		if (folds_names(i))
+			return i + 1;
+	return schema_migration_count + 1;
+}
+
+/* Runs, inside the upgrade's transaction, what a migration needs done
+ * before its SQL: the one that makes folded names unique first merges
+ * the names that fold alike (db_names_merge_folding), when asked to. */
+static int before_migration(int migration, void *data, struct olhar_error *err)
+{
+	struct db *db = data;
+	if (folds_names(migration))
+		return db_names_merge_folding(db, &db->options, err);
+	return OLHAR_OK;
+}
+
+/* Checks, before any migration runs, what the pending ones need of the
+ * data: names that fold alike refuse the upgrade of a database of
+ * version from unless they are to be merged. */
+static int before_migrations(struct db *db, int from, struct olhar_error *err)
+{
+	/* A new database has no names yet. */
+	for (int i = from; from > 0 && i < schema_migration_count; i++)
+		if (folds_names(i))
+			return db_names_check_folding(db, &db->options, err);
+	return OLHAR_OK;
+}
+
 /*
  * Applies every migration the database lacks, all in one transaction, so
  * that it is at its old version or at this olhar's, never between. Tables
@@ -357,9 +402,12 @@ static int migrate(struct db *db, struct olhar_error *err)
 		 * for the lock. */
 		status = pragma_integer(db, "PRAGMA user_version", &from, err);
 		if (status == OLHAR_OK && from < schema_migration_count)
+			status = before_migrations(db, from, err);
+		if (status == OLHAR_OK && from < schema_migration_count)
 			status = db_apply_migrations(db->handle, from,
 						     schema_migration_count, db->path,
-						     err);
+						     from > 0 ? before_migration : NULL,
+						     db, err);
 		if (status == OLHAR_OK)
 			status = db_commit(db, err);
 		else
@@ -380,8 +428,10 @@ static int migrate(struct db *db, struct olhar_error *err)
 
 /* True when every migration a database of version lacks is
  * read-compatible (schema/schema.h). */
-static bool readable_as_it_is(int version)
+static bool readable_as_it_is(const struct db *db, int version)
 {
+	if (db->options.read_any_version)
+		return true;
 	for (int i = version; i < schema_migration_count; i++)
 		if (!schema_migrations[i].read_compatible)
 			return false;
@@ -401,14 +451,17 @@ static int upgrade_read_only(struct db *db, int version, struct olhar_error *err
 	if (db->may_upgrade) {
 		struct db *writer = NULL;
 		struct olhar_error attempt = {0};
-		if (db_open(db->path, false, false, &writer, &attempt) == OLHAR_OK) {
+		struct db_open_options writable = db->options;
+		writable.create = false;
+		writable.read_only = false;
+		if (db_open_with(db->path, &writable, &writer, &attempt) == OLHAR_OK) {
 			free(db->notice);
 			db->notice = writer->notice;
 			writer->notice = NULL;
 			db_close(writer);
 			return OLHAR_OK;
 		}
-		if (!readable_as_it_is(version)) {
+		if (!readable_as_it_is(db, version)) {
 			*err = attempt;
 			return err->status;
 		}
@@ -416,7 +469,7 @@ static int upgrade_read_only(struct db *db, int version, struct olhar_error *err
 			   attempt.message, version);
 		return OLHAR_OK;
 	}
-	if (!readable_as_it_is(version))
+	if (!readable_as_it_is(db, version))
 		return error_set(err, OLHAR_IO,
 				 "%s: the database has schema version %d, older "
 				 "than this olhar's %d, and cannot be upgraded "
@@ -521,6 +574,7 @@ static int connect(struct db *db, const char *name, int flags,
 		return OLHAR_IO;
 	}
 	sqlite3_extended_result_codes(db->handle, 1);
+	db_fold_function_register(db->handle);
 	if (sqlite3_db_readonly(db->handle, "main") == 1)
 		db->read_only = true;
 	return OLHAR_OK;
@@ -569,9 +623,10 @@ static long long wal_size(const char *path)
  * database (SQLite cannot read it, it belongs to another program, it holds
  * no schema), *why (when not NULL) gets a new string saying so; else NULL.
  */
-static int open_database(const char *path, bool create, bool read_only,
+static int open_database(const char *path, const struct db_open_options *options,
 			 struct db **result, char **why, struct olhar_error *err)
 {
+	bool create = options->create, read_only = options->read_only;
 	configure_sqlite();
 	if (why)
 		*why = NULL;
@@ -590,6 +645,7 @@ static int open_database(const char *path, bool create, bool read_only,
 	db->path = xstrdup(path);
 	db->read_only = read_only;
 	db->may_upgrade = read_only;
+	db->options = *options;
 	db->random_used = sizeof db->random;
 	db_value_tables_init(db);
 	/* A connection is used by one thread at a time, so it needs no mutex
@@ -660,14 +716,26 @@ static int open_database(const char *path, bool create, bool read_only,
 int db_open(const char *path, bool create, bool read_only, struct db **result,
 	    struct olhar_error *err)
 {
-	return open_database(path, create, read_only, result, NULL, err);
+	struct db_open_options options = { 0 };
+	options.create = create;
+	options.read_only = read_only;
+	return open_database(path, &options, result, NULL, err);
+}
+
+int db_open_with(const char *path, const struct db_open_options *options,
+		 struct db **result, struct olhar_error *err)
+{
+	return open_database(path, options, result, NULL, err);
 }
 
 int db_open_for_check(const char *path, void (*report)(const char *problem, void *data),
 		      void *data, struct db **result, struct olhar_error *err)
 {
 	char *why = NULL;
-	int status = open_database(path, false, true, result, &why, err);
+	struct db_open_options options = { 0 };
+	options.read_only = true;
+	options.read_any_version = true;
+	int status = open_database(path, &options, result, &why, err);
 	if (status == OLHAR_OK || why == NULL)
 		return status;
 	/* The file is there but is no olhar database: that is what the

@@ -95,6 +95,31 @@ int db_open(const char *path, bool create, bool read_only, struct db **db,
 	    struct olhar_error *err);
 void db_close(struct db *db);
 
+/* How db_open_with opens a database. */
+struct db_open_options {
+	bool create;          /* as db_open's */
+	bool read_only;       /* as db_open's */
+	/*
+	 * The upgrade that makes names unique under folding (docs/schema.md)
+	 * refuses a database holding film titles, character names of a film
+	 * or annotator names that differ only in case or accents; with
+	 * merge_names it merges each group into its first-added name
+	 * instead, moving the observations (each move kept in the history).
+	 */
+	bool merge_names;
+	/* Told, one line each, what an upgrade merged; may be NULL. */
+	void (*notice)(const char *message, void *data);
+	void *notice_data;
+	/* An older database that cannot be upgraded here is read as it is
+	 * even when a migration it lacks is not read-compatible: db check
+	 * reads a database at its own version. */
+	bool read_any_version;
+};
+
+/* db_open with every option. */
+int db_open_with(const char *path, const struct db_open_options *options,
+		 struct db **db, struct olhar_error *err);
+
 /* The underlying connection, for the module's own tests and benches. */
 struct sqlite3 *db_handle(struct db *db);
 
@@ -125,24 +150,106 @@ struct db_film {
 	char *studio;        /* NULL: unknown */
 	char *style;         /* one of db_film_styles */
 	double fps;
+	bool deleted;        /* removed with film rm */
+	int64_t merged_into; /* the film it was merged into; 0: none */
 };
 void db_film_free(struct db_film *film);
 
 /* Adds a film; style NULL means "other", fps 0 means 24. Fails (INVALID)
- * when the title exists or style is unknown (with a suggestion). */
+ * when a film in use has the title (in any case, without accents: the
+ * message names it) or style is unknown (with a suggestion). */
 int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 		struct olhar_error *err);
 
-/* Looks a film up by title (exact, then case-insensitive). Fails
- * (INVALID) naming the title, with a suggestion, when there is none. */
+/* Looks a film in use up by title, in any case and without accents.
+ * Fails (INVALID) naming the title, with a suggestion, when there is
+ * none. */
 int db_film_find(struct db *db, const char *title, struct db_film *film,
 		 struct olhar_error *err);
 
-/* Calls visit for each film, ordered by title; stops when visit returns
- * non-zero and returns that. */
+/* Reads film id, removed or merged ones too. INVALID when there is
+ * none. */
+int db_film_get(struct db *db, int64_t id, struct db_film *film,
+		struct olhar_error *err);
+
+/* Calls visit for each film in use, ordered by title; stops when visit
+ * returns non-zero and returns that. */
 int db_film_each(struct db *db,
 		 int (*visit)(const struct db_film *film, void *data),
 		 void *data, struct olhar_error *err);
+
+/* What db_film_edit changes; what is not set stays. */
+struct db_film_change {
+	const char *title;      /* NULL: unchanged */
+	bool set_year;
+	int year;               /* 0: unknown */
+	bool set_studio;
+	const char *studio;     /* NULL or "": unknown */
+	const char *style;      /* NULL: unchanged */
+	double fps;             /* 0: unchanged */
+};
+
+/* Changes film id (in use) as change says, with the checks of add; the
+ * version before is kept in the film's history. *changed is false (and
+ * nothing is written) when the values are already those. */
+int db_film_edit(struct db *db, int64_t id, const struct db_film_change *change,
+		 bool *changed, struct olhar_error *err);
+
+/* Removes film id: it leaves lists and lookups (its title may be used
+ * again), its last version kept in the history. Refused (INVALID) while
+ * any observation, live or deleted, is of it. */
+int db_film_remove(struct db *db, int64_t id, struct olhar_error *err);
+
+/* Calls visit for each earlier version of film id, oldest first; change
+ * is "update", "delete" or "merge" and at its time. */
+int db_film_history(struct db *db, int64_t id,
+		    int (*visit)(const struct db_film *version,
+				 const char *change, const char *at, void *data),
+		    void *data, struct olhar_error *err);
+
+/* ---- annotators ---- */
+
+/* An annotator in use and what they logged. */
+struct db_annotator {
+	int64_t id;
+	char *name;                /* "" for observations without one */
+	int64_t observations;      /* live */
+	int64_t deleted;
+	int64_t scenes, films;     /* distinct, of the live observations */
+};
+
+/* Calls visit for each annotator in use, by folded name; the annotator
+ * "" only when it has observations. */
+int db_annotator_each(struct db *db,
+		      int (*visit)(const struct db_annotator *annotator,
+				   void *data),
+		      void *data, struct olhar_error *err);
+
+/* Finds the annotator in use whose name folds as name does. Fails
+ * (INVALID) with "unknown annotator 'X'; did you mean 'Y'?" otherwise. */
+int db_annotator_find(struct db *db, const char *name, int64_t *id,
+		      struct olhar_error *err);
+
+/* What db_annotator_rename did. */
+struct db_annotator_rename_result {
+	int64_t id;                /* the annotator renamed, or merged into */
+	bool merged;               /* new named another annotator */
+	bool unchanged;            /* new is old exactly */
+	int64_t moved;             /* observations moved by a merge */
+	char into[256];            /* the name now (as stored) */
+};
+
+/*
+ * Renames annotator old (matched as lookups match) to new. When new folds
+ * to another annotator's name, that is a merge: refused (INVALID, naming
+ * it and its observations) unless merge, and then every observation of
+ * old moves to it (each move kept in the observation's history) and old
+ * is marked merged into it. Renames and merges are kept in the
+ * annotator's history.
+ */
+int db_annotator_rename(struct db *db, const char *old, const char *new_name,
+			bool merge, struct db_annotator_rename_result *result,
+			struct olhar_error *err);
 
 /* ---- affective states ---- */
 
@@ -191,6 +298,9 @@ struct db_observation {
 	char *character;    /* "" when not given */
 	int64_t start_ms, end_ms;
 	double film_fps;
+	int film_year;      /* 0: unknown */
+	char *film_studio;  /* "" when unknown */
+	char *film_style;
 	char *annotator;    /* "" when not given */
 	char *emotion;      /* canonical name */
 	int role;           /* index into db_roles */
@@ -235,7 +345,7 @@ int db_observation_set_deleted(struct db *db, int64_t id, bool deleted,
 struct db_observation_filter {
 	const char *film;
 	const char *emotion;      /* canonical */
-	const char *annotator;
+	const char *annotator;    /* matched as lookups match */
 	bool include_deleted;
 	bool in_id_order;         /* order by id only: the fastest scan */
 };

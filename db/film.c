@@ -1,5 +1,6 @@
 /*
- * Films: adding, finding by title, listing.
+ * Films: adding, finding by title (folded, as every name is matched),
+ * editing and removing (both kept in film_history), listing.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -14,17 +15,19 @@ void db_film_free(struct db_film *film)
 	memset(film, 0, sizeof *film);
 }
 
-/* Fills film from a row of id, title, year, studio, style, fps. */
-static void film_from_row(sqlite3_stmt *statement, struct db_film *film)
+void db_film_from_row(sqlite3_stmt *statement, int first, struct db_film *film)
 {
-	film->id = sqlite3_column_int64(statement, 0);
-	film->title = db_column_strdup(statement, 1);
-	film->year = sqlite3_column_int(statement, 2);
-	film->studio = sqlite3_column_type(statement, 3) == SQLITE_NULL
+	memset(film, 0, sizeof *film);
+	film->id = sqlite3_column_int64(statement, first);
+	film->title = db_column_strdup(statement, first + 1);
+	film->year = sqlite3_column_int(statement, first + 2);
+	film->studio = sqlite3_column_type(statement, first + 3) == SQLITE_NULL
 			       ? NULL
-			       : db_column_strdup(statement, 3);
-	film->style = db_column_strdup(statement, 4);
-	film->fps = sqlite3_column_double(statement, 5);
+			       : db_column_strdup(statement, first + 3);
+	film->style = db_column_strdup(statement, first + 4);
+	film->fps = sqlite3_column_double(statement, first + 5);
+	film->deleted = sqlite3_column_int(statement, first + 6) != 0;
+	film->merged_into = sqlite3_column_int64(statement, first + 7);
 }
 
 /* Checks a style name; INVALID with the allowed ones and a suggestion. */
@@ -47,16 +50,14 @@ static int style_check(const char *style, struct olhar_error *err)
 	return OLHAR_INVALID;
 }
 
-int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
-		struct olhar_error *err)
+/* Checks the values of a film as it would be stored. */
+static int film_check(const struct db_film *film, struct olhar_error *err)
 {
-	const char *style = film->style ? film->style : "other";
-	double fps = film->fps > 0 ? film->fps : 24.0;
 	if (film->title == NULL || film->title[0] == '\0')
 		return error_set(err, OLHAR_INVALID, "film title: must not be empty");
-	if (style_check(style, err))
+	if (style_check(film->style, err))
 		return err->status;
-	if (film->fps < 0 || fps > 1000)
+	if (!(film->fps > 0) || film->fps > 1000)
 		return error_set(err, OLHAR_INVALID,
 				 "--fps: %g is out of range; allowed: more than 0 "
 				 "and at most 1000",
@@ -65,37 +66,94 @@ int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 		return error_set(err, OLHAR_INVALID,
 				 "--year: %d is out of range; allowed: 1850 to 2200",
 				 film->year);
-	struct db_film existing = {0};
+	return OLHAR_OK;
+}
+
+/* Looks the film in use whose title folds to folded up; *found says
+ * whether there is one (then film is filled). */
+static int film_by_folded(struct db *db, const char *folded,
+			  struct db_film *film, bool *found,
+			  struct olhar_error *err)
+{
+	*found = false;
 	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_FILM_BY_TITLE, &statement, err))
+	if (db_statement(db, STATEMENT_FILM_BY_FOLDED, &statement, err))
 		return err->status;
-	db_bind_text(statement, 1, film->title);
-	if (sqlite3_step(statement) == SQLITE_ROW) {
-		film_from_row(statement, &existing);
-		char shown[QUOTED_SIZE];
+	db_bind_text(statement, 1, folded);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW) {
+		db_film_from_row(statement, 0, film);
+		*found = true;
+	}
+	sqlite3_reset(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "looking the film up", err);
+	return OLHAR_OK;
+}
+
+/* Fails (INVALID) when a film in use other than except has title in any
+ * case and without accents, naming that film. */
+static int title_unused(struct db *db, const char *title, int64_t except,
+			struct olhar_error *err)
+{
+	char *folded = name_fold(title);
+	struct db_film existing;
+	bool found = false;
+	int status = film_by_folded(db, folded, &existing, &found, err);
+	free(folded);
+	if (status != OLHAR_OK || !found || existing.id == except) {
+		if (found)
+			db_film_free(&existing);
+		return status;
+	}
+	char shown[QUOTED_SIZE], stored[QUOTED_SIZE];
+	if (strcmp(existing.title, title) == 0)
 		error_set(err, OLHAR_INVALID,
 			  "film %s already exists (id %lld); see 'olhar film list'",
 			  text_quoted(existing.title, shown), (long long)existing.id);
-		db_film_free(&existing);
-		sqlite3_reset(statement);
-		return OLHAR_INVALID;
-	}
-	sqlite3_reset(statement);
+	else
+		error_set(err, OLHAR_INVALID,
+			  "film %s is already in the database as %s (id %lld): "
+			  "titles match in any case and without accents; see "
+			  "'olhar film list'",
+			  text_quoted(title, shown), text_quoted(existing.title, stored),
+			  (long long)existing.id);
+	db_film_free(&existing);
+	return OLHAR_INVALID;
+}
+
+int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
+		struct olhar_error *err)
+{
+	if (film->fps < 0)
+		return error_set(err, OLHAR_INVALID,
+				 "--fps: %g is out of range; allowed: more than 0 "
+				 "and at most 1000",
+				 film->fps);
+	struct db_film stored = *film;
+	stored.style = film->style ? film->style : "other";
+	stored.fps = film->fps > 0 ? film->fps : 24.0;
+	if (film_check(&stored, err) || title_unused(db, film->title, 0, err))
+		return err->status;
 	if (db->read_only)
 		return db_begin(db, err);
-	if (sqlite3_prepare_v2(db->handle,
-			       "INSERT INTO film (title, year, studio, style, fps) "
-			       "VALUES (?1, ?2, ?3, ?4, ?5)",
-			       -1, &statement, NULL) != SQLITE_OK)
-		return db_fail(db, "adding the film", err);
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "INSERT INTO film (title, folded, year, studio, style, fps) "
+		       "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+		       &statement, err))
+		return err->status;
+	char *folded = name_fold(film->title);
 	db_bind_text(statement, 1, film->title);
+	db_bind_text(statement, 2, folded);
 	if (film->year)
-		sqlite3_bind_int(statement, 2, film->year);
-	db_bind_text(statement, 3, film->studio);
-	db_bind_text(statement, 4, style);
-	sqlite3_bind_double(statement, 5, fps);
+		sqlite3_bind_int(statement, 3, film->year);
+	db_bind_text(statement, 4, film->studio);
+	db_bind_text(statement, 5, stored.style);
+	sqlite3_bind_double(statement, 6, stored.fps);
 	int result = sqlite3_step(statement);
 	sqlite3_finalize(statement);
+	free(folded);
 	if (result != SQLITE_DONE)
 		return db_fail(db, "adding the film", err);
 	if (id)
@@ -103,13 +161,15 @@ int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 	return OLHAR_OK;
 }
 
-/* Collects every film title, for suggestions; the caller frees each and
- * the array. */
+/* Collects every title of the films in use, for suggestions; the caller
+ * frees each and the array. */
 static char **film_titles(struct db *db, size_t *count)
 {
 	*count = 0;
 	sqlite3_stmt *statement;
-	if (sqlite3_prepare_v2(db->handle, "SELECT title FROM film ORDER BY title",
+	if (sqlite3_prepare_v2(db->handle,
+			       "SELECT title FROM film WHERE deleted = 0 AND "
+			       "merged_into IS NULL ORDER BY title",
 			       -1, &statement, NULL) != SQLITE_OK)
 		return NULL;
 	size_t capacity = 16;
@@ -129,49 +189,50 @@ int db_film_find(struct db *db, const char *title, struct db_film *film,
 		 struct olhar_error *err)
 {
 	memset(film, 0, sizeof *film);
-	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_FILM_BY_TITLE, &statement, err))
-		return err->status;
-	db_bind_text(statement, 1, title);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW) {
-		film_from_row(statement, film);
-		sqlite3_reset(statement);
-		return OLHAR_OK;
-	}
-	sqlite3_reset(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "looking the film up", err);
-	/* Not there as written: try case- and accent-insensitively. */
+	char *folded = name_fold(title);
+	bool found = false;
+	int status = film_by_folded(db, folded, film, &found, err);
+	free(folded);
+	if (status != OLHAR_OK || found)
+		return status;
 	size_t count = 0;
 	char **titles = film_titles(db, &count);
-	char *folded = name_fold(title);
-	const char *match = NULL;
-	for (size_t i = 0; i < count && match == NULL; i++) {
-		char *other = name_fold(titles[i]);
-		if (strcmp(other, folded) == 0)
-			match = titles[i];
-		free(other);
-	}
-	free(folded);
-	int status = OLHAR_OK;
-	if (match) {
-		status = db_film_find(db, match, film, err);
-	} else {
-		struct strbuf message = {0};
-		char shown[QUOTED_SIZE];
-		strbuf_printf(&message, "unknown film %s", text_quoted(title, shown));
-		suggestion_append(&message, title, (const char *const *)titles, count);
-		strbuf_append(&message, count ? " (add it with 'olhar film add', or "
-						"see 'olhar film list')"
-					      : " (no films yet: add it with 'olhar "
-						"film add TITLE')");
-		status = error_set(err, OLHAR_INVALID, "%s", message.data);
-		strbuf_free(&message);
-	}
+	struct strbuf message = {0};
+	char shown[QUOTED_SIZE];
+	strbuf_printf(&message, "unknown film %s", text_quoted(title, shown));
+	suggestion_append(&message, title, (const char *const *)titles, count);
+	strbuf_append(&message, count ? " (add it with 'olhar film add', or "
+					"see 'olhar film list')"
+				      : " (no films yet: add it with 'olhar "
+					"film add TITLE')");
+	status = error_set(err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
 	for (size_t i = 0; i < count; i++)
 		free(titles[i]);
 	free(titles);
+	return status;
+}
+
+int db_film_get(struct db *db, int64_t id, struct db_film *film,
+		struct olhar_error *err)
+{
+	memset(film, 0, sizeof *film);
+	sqlite3_stmt *statement;
+	if (db_prepare(db, "SELECT " FILM_COLUMNS " FROM film WHERE id = ?1",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int result = sqlite3_step(statement);
+	int status = OLHAR_OK;
+	if (result == SQLITE_ROW)
+		db_film_from_row(statement, 0, film);
+	else if (result == SQLITE_DONE)
+		status = error_set(err, OLHAR_INVALID,
+				   "no film with id %lld (see 'olhar film list')",
+				   (long long)id);
+	else
+		status = db_fail(db, "reading the film", err);
+	sqlite3_finalize(statement);
 	return status;
 }
 
@@ -181,14 +242,14 @@ int db_film_each(struct db *db,
 {
 	sqlite3_stmt *statement;
 	if (db_prepare(db,
-		       "SELECT id, title, year, studio, style, fps FROM film "
-		       "ORDER BY title, id",
+		       "SELECT " FILM_COLUMNS " FROM film WHERE deleted = 0 AND "
+		       "merged_into IS NULL ORDER BY title, id",
 		       &statement, err))
 		return err->status;
 	int status = OLHAR_OK, result;
 	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
 		struct db_film film;
-		film_from_row(statement, &film);
+		db_film_from_row(statement, 0, &film);
 		status = visit(&film, data);
 		db_film_free(&film);
 		if (status != OLHAR_OK)
@@ -196,6 +257,188 @@ int db_film_each(struct db *db,
 	}
 	if (status == OLHAR_OK && result != SQLITE_DONE)
 		status = db_fail(db, "listing the films", err);
+	sqlite3_finalize(statement);
+	return status;
+}
+
+/* Fails unless film is in use: not removed, not merged into another. */
+static int film_in_use(const struct db_film *film, struct olhar_error *err)
+{
+	char shown[QUOTED_SIZE];
+	if (film->deleted)
+		return error_set(err, OLHAR_INVALID,
+				 "film %s (id %lld) was removed (see 'olhar film "
+				 "history %lld')",
+				 text_quoted(film->title, shown), (long long)film->id,
+				 (long long)film->id);
+	if (film->merged_into)
+		return error_set(err, OLHAR_INVALID,
+				 "film %s (id %lld) was merged into film %lld",
+				 text_quoted(film->title, shown), (long long)film->id,
+				 (long long)film->merged_into);
+	return OLHAR_OK;
+}
+
+/* True when two optional texts are equal (NULL and "" both unknown). */
+static bool same_text(const char *a, const char *b)
+{
+	return strcmp(a ? a : "", b ? b : "") == 0;
+}
+
+/* The body of db_film_edit, inside a transaction. */
+static int film_edit(struct db *db, int64_t id, const struct db_film_change *change,
+		     bool *changed, struct olhar_error *err)
+{
+	struct db_film current;
+	if (db_film_get(db, id, &current, err))
+		return err->status;
+	int status = film_in_use(&current, err);
+	struct db_film next = current;
+	if (change->title)
+		next.title = (char *)change->title;
+	if (change->set_year)
+		next.year = change->year;
+	if (change->set_studio)
+		next.studio = change->studio && change->studio[0]
+				      ? (char *)change->studio
+				      : NULL;
+	if (change->style)
+		next.style = (char *)change->style;
+	if (change->fps != 0)
+		next.fps = change->fps;
+	if (status == OLHAR_OK)
+		status = film_check(&next, err);
+	if (status == OLHAR_OK && change->title)
+		status = title_unused(db, next.title, id, err);
+	*changed = status == OLHAR_OK &&
+		   (strcmp(next.title, current.title) != 0 ||
+		    next.year != current.year || !same_text(next.studio, current.studio) ||
+		    strcmp(next.style, current.style) != 0 || next.fps != current.fps);
+	sqlite3_stmt *statement = NULL;
+	if (*changed)
+		status = db_prepare(db,
+				    "UPDATE film SET title = ?1, folded = ?2, "
+				    "year = ?3, studio = ?4, style = ?5, fps = ?6 "
+				    "WHERE id = ?7",
+				    &statement, err);
+	if (*changed && status == OLHAR_OK) {
+		char *folded = name_fold(next.title);
+		db_bind_text(statement, 1, next.title);
+		db_bind_text(statement, 2, folded);
+		if (next.year)
+			sqlite3_bind_int(statement, 3, next.year);
+		db_bind_text(statement, 4, next.studio);
+		db_bind_text(statement, 5, next.style);
+		sqlite3_bind_double(statement, 6, next.fps);
+		sqlite3_bind_int64(statement, 7, id);
+		if (sqlite3_step(statement) != SQLITE_DONE)
+			status = db_fail(db, "changing the film", err);
+		free(folded);
+	}
+	sqlite3_finalize(statement);
+	db_film_free(&current);
+	/* The caches may hold the old title's lookups. */
+	db_cache_clear(&db->films);
+	return status;
+}
+
+int db_film_edit(struct db *db, int64_t id, const struct db_film_change *change,
+		 bool *changed, struct olhar_error *err)
+{
+	*changed = false;
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = film_edit(db, id, change, changed, err);
+	return db_change_finish(db, own, status, err);
+}
+
+/* The body of db_film_remove, inside a transaction. */
+static int film_remove(struct db *db, int64_t id, struct olhar_error *err)
+{
+	struct db_film film;
+	if (db_film_get(db, id, &film, err))
+		return err->status;
+	int status = film_in_use(&film, err);
+	sqlite3_stmt *statement = NULL;
+	if (status == OLHAR_OK)
+		status = db_prepare(db,
+				    "SELECT count(*), coalesce(sum(o.deleted), 0) "
+				    "FROM observation o JOIN scene s ON s.id = "
+				    "o.scene_id WHERE s.film_id = ?1",
+				    &statement, err);
+	if (status == OLHAR_OK) {
+		sqlite3_bind_int64(statement, 1, id);
+		if (sqlite3_step(statement) != SQLITE_ROW)
+			status = db_fail(db, "counting the film's observations", err);
+	}
+	if (status == OLHAR_OK && sqlite3_column_int64(statement, 0) > 0) {
+		long long total = sqlite3_column_int64(statement, 0);
+		long long deleted = sqlite3_column_int64(statement, 1);
+		char shown[QUOTED_SIZE];
+		struct strbuf text = {0};
+		strbuf_printf(&text, "film %s (id %lld) has %lld observation%s",
+			      text_quoted(film.title, shown), (long long)id, total,
+			      total == 1 ? "" : "s");
+		if (deleted)
+			strbuf_printf(&text, " (%lld of them deleted, which 'olhar "
+				      "annotate restore' can bring back)", deleted);
+		strbuf_append(&text, "; it is removed only when none is of it: "
+			      "give them another film with 'olhar annotate edit ID "
+			      "film=TITLE' (see 'olhar annotate list --film ...')");
+		status = error_set(err, OLHAR_INVALID, "%s", text.data);
+		strbuf_free(&text);
+	}
+	sqlite3_finalize(statement);
+	statement = NULL;
+	if (status == OLHAR_OK)
+		status = db_prepare(db, "UPDATE film SET deleted = 1 WHERE id = ?1",
+				    &statement, err);
+	if (status == OLHAR_OK) {
+		sqlite3_bind_int64(statement, 1, id);
+		if (sqlite3_step(statement) != SQLITE_DONE)
+			status = db_fail(db, "removing the film", err);
+	}
+	sqlite3_finalize(statement);
+	db_film_free(&film);
+	db_cache_clear(&db->films);
+	return status;
+}
+
+int db_film_remove(struct db *db, int64_t id, struct olhar_error *err)
+{
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = film_remove(db, id, err);
+	return db_change_finish(db, own, status, err);
+}
+
+int db_film_history(struct db *db, int64_t id,
+		    int (*visit)(const struct db_film *version,
+				 const char *change, const char *at, void *data),
+		    void *data, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT film_id, title, year, studio, style, fps, 0, 0, "
+		       "change, changed_at FROM film_history WHERE film_id = ?1 "
+		       "ORDER BY id",
+		       &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int status = OLHAR_OK, result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		struct db_film version;
+		db_film_from_row(statement, 0, &version);
+		status = visit(&version, (const char *)sqlite3_column_text(statement, 8),
+			       (const char *)sqlite3_column_text(statement, 9), data);
+		db_film_free(&version);
+		if (status != OLHAR_OK)
+			break;
+	}
+	if (status == OLHAR_OK && result != SQLITE_DONE)
+		status = db_fail(db, "reading the film's history", err);
 	sqlite3_finalize(statement);
 	return status;
 }

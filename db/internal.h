@@ -11,7 +11,7 @@
 
 /* The statements the module prepares once per connection and reuses. */
 enum db_statement_id {
-	STATEMENT_FILM_BY_TITLE,
+	STATEMENT_FILM_BY_FOLDED,
 	STATEMENT_CHARACTER_FIND,
 	STATEMENT_CHARACTER_INSERT,
 	STATEMENT_ANNOTATOR_FIND,
@@ -61,6 +61,7 @@ struct db {
 	char *path;
 	bool read_only;
 	const char *not_olhar;  /* why opening found no olhar database */
+	struct db_open_options options;  /* as opened */
 	sqlite3_stmt *statements[STATEMENT_COUNT];
 	struct db_cache films, characters, annotators, emotions;
 	struct db_last_scene last_scene;
@@ -115,10 +116,18 @@ bool db_in_transaction(struct db *db);
  * caller's transaction and with foreign keys off, then checks that every
  * reference holds and records application_id and user_version = to. The
  * upgrade and db check's reference schema both build with it. path names
- * the database in errors.
+ * the database in errors. before, when not NULL, runs before each
+ * migration with its index and data; an error it returns stops the
+ * upgrade.
  */
 int db_apply_migrations(sqlite3 *handle, int from, int to, const char *path,
-			struct olhar_error *err);
+			int (*before)(int migration, void *data,
+				      struct olhar_error *err),
+			void *data, struct olhar_error *err);
+
+/* The schema version from which film, character and annotator names are
+ * folded and unique so (schema/005_folded_names.sql). */
+int db_folded_names_version(void);
 
 /* Builds db's tables of vocabulary values (struct db_value_table). */
 void db_value_tables_init(struct db *db);
@@ -136,6 +145,28 @@ bool db_cache_find(const struct db_cache *cache, int64_t owner, const char *name
 void db_cache_store(struct db_cache *cache, int64_t owner, const char *name,
 		    int64_t id);
 void db_cache_clear(struct db_cache *cache);
+
+/* Registers olhar_fold(text), name_fold as an SQL function, on a
+ * connection (db/names.c). */
+void db_fold_function_register(sqlite3 *handle);
+
+/* Before any migration runs, when the one that makes folded names unique
+ * is pending: refuses (OLHAR_IO, listing them, nothing changed) when film
+ * titles, character names of a film or annotator names fold alike,
+ * unless options->merge_names (db/names.c). */
+int db_names_check_folding(struct db *db, const struct db_open_options *options,
+			   struct olhar_error *err);
+
+/* Inside that migration's transaction, before its SQL: moves the
+ * observations of each group of names that fold alike to its first name,
+ * telling options->notice; refuses as above without merge_names. */
+int db_names_merge_folding(struct db *db, const struct db_open_options *options,
+			   struct olhar_error *err);
+
+/* The columns of a film row, in the order film rows are read, and the
+ * function that reads them (db/film.c). */
+#define FILM_COLUMNS "id, title, year, studio, style, fps, deleted, merged_into"
+void db_film_from_row(sqlite3_stmt *statement, int first, struct db_film *film);
 
 /* Resolves an emotion name or alias to its id and canonical name (may be
  * NULL); INVALID with a suggestion when unknown. */

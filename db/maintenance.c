@@ -13,7 +13,14 @@
 int db_stats(struct db *db, struct db_stats *stats, struct olhar_error *err)
 {
 	memset(stats, 0, sizeof *stats);
-	if (db_query_integer(db, "SELECT count(*) FROM film", &stats->films, err) ||
+	/* The films in use; before names were folded (a database db check
+	 * reads at its own version), every film was. */
+	bool names_folded = db_schema_version(db) >= db_folded_names_version();
+	if (db_query_integer(db,
+			names_folded ? "SELECT count(*) FROM film WHERE deleted = 0 "
+				       "AND merged_into IS NULL"
+				     : "SELECT count(*) FROM film",
+			&stats->films, err) ||
 	    db_query_integer(db,
 			"SELECT count(*) FROM scene s WHERE EXISTS (SELECT 1 FROM "
 			"observation o WHERE o.scene_id = s.id AND o.deleted = 0)",
@@ -100,11 +107,13 @@ static int reference_schema(int version, sqlite3 **reference,
 		*reference = NULL;
 		return error_set(err, OLHAR_IO, "opening a scratch database failed");
 	}
+	db_fold_function_register(*reference);
 	if (sqlite3_exec(*reference,
 			 "PRAGMA foreign_keys = OFF; PRAGMA legacy_alter_table = ON; "
 			 "BEGIN",
 			 NULL, NULL, NULL) != SQLITE_OK ||
-	    db_apply_migrations(*reference, 0, version, "olhar's schema", err) ||
+	    db_apply_migrations(*reference, 0, version, "olhar's schema", NULL,
+				NULL, err) ||
 	    sqlite3_exec(*reference, "COMMIT", NULL, NULL, NULL) != SQLITE_OK) {
 		if (err->status == OLHAR_OK)
 			error_set(err, OLHAR_IO, "making olhar's schema: %s",
@@ -298,6 +307,8 @@ int db_check(struct db *db, void (*report)(const char *problem, void *data),
 	if (db_query_integer(db, "PRAGMA application_id", &value, err))
 		return err->status;
 	application_id = (int)value;
+	/* A database read at an older version has no folded names yet. */
+	bool names_folded = db_schema_version(db) >= db_folded_names_version();
 	if (application_id != DB_APPLICATION_ID)
 		problem(report, data, &problems,
 			"application_id is %d, not olhar's %d", application_id,
@@ -314,6 +325,13 @@ int db_check(struct db *db, void (*report)(const char *problem, void *data),
 			     report, data, &problems, err) ||
 	    folding_problems(db, "SELECT alias, folded FROM emotion_alias", "alias",
 			     report, data, &problems, err) ||
+	    (names_folded &&
+	     (folding_problems(db, "SELECT title, folded FROM film", "film",
+			       report, data, &problems, err) ||
+	      folding_problems(db, "SELECT name, folded FROM character",
+			       "character", report, data, &problems, err) ||
+	      folding_problems(db, "SELECT name, folded FROM annotator",
+			       "annotator", report, data, &problems, err))) ||
 	    history_problems(db, report, data, &problems, err)) {
 		/* Damage that stops a check is itself what check must report. */
 		int code = sqlite3_errcode(db->handle);

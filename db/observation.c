@@ -22,9 +22,11 @@
 	"o.eyes_direction, o.eyes_frequency, o.head_pitch, o.head_yaw, "           \
 	"o.head_roll, o.notes, o.created_at, o.updated_at, o.deleted, "           \
 	OBSERVATION_ROW_IDS
-/* The ids of the rows an observation (or a version of it) refers to. */
+/* The ids of the rows an observation (or a version of it) refers to, and
+ * its film's details. */
 #define OBSERVATION_ROW_IDS                                                    \
-	"o.scene_id, s.film_id, s.character_id, o.annotator_id, o.emotion_id"
+	"o.scene_id, s.film_id, s.character_id, o.annotator_id, o.emotion_id, "   \
+	"f.year, f.studio, f.style"
 #define OBSERVATION_JOINS                                                      \
 	" JOIN scene s ON s.id = o.scene_id JOIN film f ON f.id = s.film_id "      \
 	"JOIN character c ON c.id = s.character_id "                              \
@@ -40,6 +42,8 @@ void db_observation_free(struct db_observation *observation)
 	free(observation->annotator);
 	free(observation->emotion);
 	free(observation->notes);
+	free(observation->film_studio);
+	free(observation->film_style);
 	free(observation->created_at);
 	free(observation->updated_at);
 	memset(observation, 0, sizeof *observation);
@@ -149,10 +153,14 @@ static void observation_from_row(const struct db *db, sqlite3_stmt *row,
 	observation->character_id = sqlite3_column_int64(row, FIRST_ROW_ID_COLUMN + 2);
 	observation->annotator_id = sqlite3_column_int64(row, FIRST_ROW_ID_COLUMN + 3);
 	observation->emotion_id = sqlite3_column_int64(row, FIRST_ROW_ID_COLUMN + 4);
+	observation->film_year = sqlite3_column_int(row, FIRST_ROW_ID_COLUMN + 5);
+	observation->film_studio = column_text(row, FIRST_ROW_ID_COLUMN + 6, borrow);
+	observation->film_style = column_text(row, FIRST_ROW_ID_COLUMN + 7, borrow);
 }
 
-/* Finds or creates the row named name in a (find, insert) statement pair,
- * with owner as the first parameter when non-zero. */
+/* Finds the row whose name folds as name does in a (find, insert)
+ * statement pair, or creates it with name as written; owner (a
+ * character's film) is the first parameter when non-zero. */
 static int named_row_id(struct db *db, struct db_cache *cache,
 			enum db_statement_id find, enum db_statement_id insert,
 			int64_t owner, const char *name, int64_t *id,
@@ -162,32 +170,38 @@ static int named_row_id(struct db *db, struct db_cache *cache,
 		return OLHAR_OK;
 	sqlite3_stmt *statement;
 	int first = owner ? 2 : 1;
-	if (db_statement(db, find, &statement, err))
-		return err->status;
-	if (owner)
-		sqlite3_bind_int64(statement, 1, owner);
-	db_bind_text(statement, first, name);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW) {
-		*id = sqlite3_column_int64(statement, 0);
+	char *folded = name_fold(name);
+	int status = db_statement(db, find, &statement, err);
+	int result = SQLITE_DONE;
+	if (status == OLHAR_OK) {
+		if (owner)
+			sqlite3_bind_int64(statement, 1, owner);
+		db_bind_text(statement, first, folded);
+		result = sqlite3_step(statement);
+		if (result == SQLITE_ROW)
+			*id = sqlite3_column_int64(statement, 0);
 		sqlite3_reset(statement);
-	} else {
-		sqlite3_reset(statement);
-		if (result != SQLITE_DONE)
-			return db_fail(db, "looking a name up", err);
-		if (db_statement(db, insert, &statement, err))
-			return err->status;
+		if (result != SQLITE_ROW && result != SQLITE_DONE)
+			status = db_fail(db, "looking a name up", err);
+	}
+	if (status == OLHAR_OK && result == SQLITE_DONE)
+		status = db_statement(db, insert, &statement, err);
+	if (status == OLHAR_OK && result == SQLITE_DONE) {
 		if (owner)
 			sqlite3_bind_int64(statement, 1, owner);
 		db_bind_text(statement, first, name);
+		db_bind_text(statement, first + 1, folded);
 		result = sqlite3_step(statement);
 		sqlite3_reset(statement);
 		if (result != SQLITE_DONE)
-			return db_fail(db, "adding a name", err);
-		*id = sqlite3_last_insert_rowid(db->handle);
+			status = db_fail(db, "adding a name", err);
+		else
+			*id = sqlite3_last_insert_rowid(db->handle);
 	}
-	db_cache_store(cache, owner, name, *id);
-	return OLHAR_OK;
+	free(folded);
+	if (status == OLHAR_OK)
+		db_cache_store(cache, owner, name, *id);
+	return status;
 }
 
 /* Resolves the film of an observation to its id, creating it when
@@ -597,7 +611,7 @@ int db_observation_each(struct db *db,
 	if (emotion)
 		strbuf_append(&sql, " AND o.emotion_id = ?2");
 	if (filter->annotator)
-		strbuf_append(&sql, " AND a.name = ?3");
+		strbuf_append(&sql, " AND a.folded = ?3");
 	if (!filter->include_deleted)
 		strbuf_append(&sql, " AND o.deleted = 0");
 	strbuf_append(&sql, filter->in_id_order
@@ -612,10 +626,12 @@ int db_observation_each(struct db *db,
 		sqlite3_bind_int64(statement, 1, film);
 	if (emotion)
 		sqlite3_bind_int64(statement, 2, emotion);
-	if (filter->annotator)
-		db_bind_text(statement, 3, filter->annotator);
+	char *annotator = filter->annotator ? name_fold(filter->annotator) : NULL;
+	if (annotator)
+		db_bind_text(statement, 3, annotator);
 	int status = visit_rows(db, statement, visit, data, err);
 	sqlite3_finalize(statement);
+	free(annotator);
 	return status;
 }
 
@@ -647,7 +663,7 @@ int db_observation_history(struct db *db, int64_t id,
 		return err->status;
 	sqlite3_bind_int64(statement, 1, id);
 	int status = OLHAR_OK, result;
-	int change_column = FIRST_ROW_ID_COLUMN + 5;
+	int change_column = FIRST_ROW_ID_COLUMN + 8;
 	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
 		struct db_observation version;
 		observation_from_row(db, statement, &version, true);

@@ -135,6 +135,9 @@ static void test_every_command_has_help(void **state)
 	struct fixture *fixture = *state;
 	static const char *const commands[][2] = {
 		{ "film", "add" },	       { "film", "list" },
+		{ "film", "edit" },	       { "film", "rm" },
+		{ "film", "history" },     { "annotator", "list" },
+		{ "annotator", "rename" },
 		{ "emotion", "list" },     { "emotion", "add" },
 		{ "emotion", "alias" },    { "annotate", "add" },
 		{ "annotate", "edit" },    { "annotate", "rm" },
@@ -203,6 +206,234 @@ static void test_films(void **state)
 	free(out);
 	expect_sql(fixture, "SELECT title, style, fps FROM film WHERE id = 3",
 		   "Up|other|24.0\n");
+}
+
+/* Titles are unique in any case and without accents: a duplicate is
+ * refused naming the film it matches, and --film finds the one film. */
+static void test_titles_cannot_split(void **state)
+{
+	struct fixture *fixture = *state;
+	free(olhar_ok(fixture, "film", "add", "Up", "--year", "2009", NULL));
+	static const char *const twins[] = { "up", "UP", "Úp", " up " };
+	for (size_t i = 0; i < sizeof twins / sizeof twins[0]; i++) {
+		struct run_result result;
+		olhar(&result, fixture, NULL, "film", "add", twins[i], NULL);
+		char *trimmed = text_trimmed(twins[i], strlen(twins[i]));
+		struct strbuf wanted = {0};
+		strbuf_printf(&wanted, "olhar: film '%s' is already in the database "
+			      "as 'Up' (id 3): titles match in any case and "
+			      "without accents; see 'olhar film list'\n", trimmed);
+		expect_failure(&result, 1, wanted.data);
+		strbuf_free(&wanted);
+		free(trimmed);
+	}
+	expect_sql(fixture, "SELECT count(*) FROM film", "3\n");
+	free(olhar_ok(fixture, "annotate", "add", "--film", "uP", "--start", "0:01",
+		      "--end", "0:02", "--emotion", "joy", "--character", "Carl",
+		      NULL));
+	free(olhar_ok(fixture, "annotate", "add", "--film", "ÚP", "--start", "0:01",
+		      "--end", "0:02", "--emotion", "joy", "--character", "carl",
+		      NULL));
+	/* One film, one character (as first written), one scene. */
+	expect_sql(fixture, "SELECT DISTINCT f.title, c.name, s.id FROM observation "
+			    "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
+			    "f.id = s.film_id JOIN character c ON c.id = "
+			    "s.character_id",
+		   "Up|Carl|1\n");
+}
+
+/* film edit changes title, year, studio, style and fps, keeping each
+ * version; film rm refuses a film observations are of. */
+static void test_film_edit_rm_and_history(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result result;
+	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "ice age",
+			       "--title", "Ice Age (2002)", "--studio", "", "--year",
+			       "", "--style", "other", "--fps", "23,976", NULL),
+			 0);
+	assert_string_equal(result.out, "");
+	assert_string_equal(result.err, "olhar: film 2 ('Ice Age') changed (see "
+					"'olhar film history 2')\n");
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT title, year IS NULL, studio IS NULL, style, fps "
+			    "FROM film WHERE id = 2",
+		   "Ice Age (2002)|1|1|other|23.976\n");
+	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "2",
+			       "--title", "ICE AGE (2002)", NULL), 0);
+	run_result_free(&result);
+	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "2",
+			       "--title", "ICE AGE (2002)", NULL), 0);
+	assert_string_equal(result.err, "olhar: film 2 ('ICE AGE (2002)') "
+					"unchanged\n");
+	run_result_free(&result);
+	olhar(&result, fixture, NULL, "film", "edit", "2", "--title",
+	      "the incredibles", NULL);
+	expect_failure(&result, 1, "olhar: film 'the incredibles' is already in the "
+				   "database as 'The Incredibles' (id 1): titles "
+				   "match in any case and without accents; see "
+				   "'olhar film list'\n");
+	olhar(&result, fixture, NULL, "film", "edit", "2", "--style", "cartoon",
+	      NULL);
+	expect_failure(&result, 1, "olhar: --style: unknown film style 'cartoon'; "
+				   "did you mean 'cartoon-human'? (allowed: "
+				   "cartoon-human realistic-human cartoon-nonhuman "
+				   "other)\n");
+	olhar(&result, fixture, NULL, "film", "edit", "2", NULL);
+	expect_failure(&result, 2, "olhar: nothing to change: give --title, --year, "
+				   "--studio, --style or --fps (usage: olhar film "
+				   "edit FILM [--title T] [--year Y] [--studio S] "
+				   "[--style S] [--fps F])\n");
+	olhar(&result, fixture, NULL, "film", "edit", "Ice Ag", "--year", "2002",
+	      NULL);
+	expect_failure(&result, 1, "olhar: unknown film 'Ice Ag'; did you mean "
+				   "'ICE AGE (2002)'? (add it with 'olhar film "
+				   "add', or see 'olhar film list')\n");
+	char *history = olhar_ok(fixture, "film", "history", "ice age (2002)", NULL);
+	assert_int_equal(strncmp(history, "film 2\nfirst:\n  title: Ice Age\n"
+					  "  year: 2002\n  studio: Blue Sky\n"
+					  "  style: cartoon-nonhuman\n  fps: 25\n",
+				 99), 0);
+	assert_non_null(strstr(history, " update\n  title: Ice Age -> Ice Age "
+					"(2002)\n  year: 2002 -> (unknown)\n  studio: "
+					"Blue Sky -> (unknown)\n  style: "
+					"cartoon-nonhuman -> other\n  fps: 25 -> "
+					"23.976\n"));
+	assert_non_null(strstr(history, " update\n  title: Ice Age (2002) -> ICE "
+					"AGE (2002)\nnow: in use\n"));
+	free(history);
+	/* rm: refused while an observation, even a deleted one, is of it. */
+	free(add_anger(fixture));
+	free(olhar_ok(fixture, "annotate", "rm", "1", NULL));
+	olhar(&result, fixture, NULL, "film", "rm", "the incredibles", NULL);
+	expect_failure(&result, 1, "olhar: film 'The Incredibles' (id 1) has 1 "
+				   "observation (1 of them deleted, which 'olhar "
+				   "annotate restore' can bring back); it is "
+				   "removed only when none is of it: give them "
+				   "another film with 'olhar annotate edit ID "
+				   "film=TITLE' (see 'olhar annotate list --film "
+				   "...')\n");
+	assert_int_equal(olhar(&result, fixture, NULL, "film", "rm", "2", NULL), 0);
+	assert_string_equal(result.err, "olhar: film 2 ('ICE AGE (2002)') removed "
+					"(its history: 'olhar film history 2')\n");
+	run_result_free(&result);
+	char *list = olhar_ok(fixture, "film", "list", NULL);
+	assert_null(strstr(list, "ICE AGE"));
+	free(list);
+	/* Its title is free again; the removed film keeps its history. */
+	char *id = olhar_ok(fixture, "film", "add", "Ice Age (2002)", NULL);
+	assert_string_equal(id, "3\n");
+	free(id);
+	history = olhar_ok(fixture, "film", "history", "2", NULL);
+	assert_non_null(strstr(history, " delete\nnow: removed\n"));
+	free(history);
+	olhar(&result, fixture, NULL, "film", "rm", "2", NULL);
+	expect_failure(&result, 1, "olhar: film 2, 'ICE AGE (2002)', was removed "
+				   "(see 'olhar film history 2')\n");
+	expect_sql(fixture, "SELECT film_id, change FROM film_history ORDER BY id",
+		   "2|update\n2|update\n2|delete\n");
+	free(olhar_ok(fixture, "db", "check", NULL));
+}
+
+/* film list in its three formats. */
+static void test_film_list_formats(void **state)
+{
+	struct fixture *fixture = *state;
+	free(olhar_ok(fixture, "film", "add", "Up, \"the\" film", NULL));
+	char *out = olhar_ok(fixture, "film", "list", "--format", "csv", NULL);
+	assert_string_equal(out, "id,title,year,studio,style,fps\n"
+				 "2,Ice Age,2002,Blue Sky,cartoon-nonhuman,25\n"
+				 "1,The Incredibles,2004,Pixar,cartoon-human,24\n"
+				 "3,\"Up, \"\"the\"\" film\",,,other,24\n");
+	free(out);
+	out = olhar_ok(fixture, "film", "list", "--format", "json", NULL);
+	assert_non_null(strstr(out, "\"title\":\t\"Up, \\\"the\\\" film\",\n"
+				    "\t\t\"year\":\tnull,\n\t\t\"studio\":\tnull,"));
+	assert_non_null(strstr(out, "\"id\":\t2,\n\t\t\"title\":\t\"Ice Age\",\n"
+				    "\t\t\"year\":\t2002,"));
+	free(out);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "film", "list", "--format", "jsn", NULL);
+	expect_failure(&result, 2, "olhar: --format: unknown format 'jsn'; allowed: "
+				   "table, csv, json; did you mean 'json'?\n");
+}
+
+/* Annotators fold like every name: "carla" is Carla; rename renames, and
+ * merges only with --merge, saying how many observations moved. */
+static void test_annotators(void **state)
+{
+	struct fixture *fixture = *state;
+	free(add_anger(fixture));  /* by ana */
+	static const char *const names[] = { "Carla", "carla", "CÁRLA", "Rui" };
+	for (size_t i = 0; i < 4; i++) {
+		char start[16];
+		snprintf(start, sizeof start, "0:%02zu", i);
+		free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+			      "--start", start, "--end", "1:00", "--emotion", "joy",
+			      "--annotator", names[i], NULL));
+	}
+	expect_sql(fixture, "SELECT group_concat(name, ',') FROM (SELECT name FROM "
+			    "annotator ORDER BY id)",
+		   "ana,Carla,Rui\n");
+	char *list = olhar_ok(fixture, "annotate", "list", "--annotator", "carla",
+			      "--format", "csv", NULL);
+	assert_int_equal((int)(strstr(list, "\n5,") ? 1 : 0), 0);
+	int rows = 0;
+	for (const char *p = list; *p; p++)
+		rows += *p == '\n';
+	assert_int_equal(rows, 4);
+	free(list);
+	struct run_result result;
+	olhar(&result, fixture, NULL, "annotate", "list", "--annotator", "Karla",
+	      NULL);
+	expect_failure(&result, 1, "olhar: --annotator: unknown annotator 'Karla'; "
+				   "did you mean 'Carla'? (see 'olhar annotator "
+				   "list')\n");
+	list = olhar_ok(fixture, "annotator", "list", NULL);
+	assert_string_equal(list, "ID  NAME   OBSERVATIONS  DELETED  SCENES  FILMS\n"
+				  "1   ana    1             0        1       1\n"
+				  "2   Carla  3             0        3       1\n"
+				  "3   Rui    1             0        1       1\n");
+	free(list);
+	/* A new spelling of the same name is a rename. */
+	assert_int_equal(olhar(&result, fixture, NULL, "annotator", "rename", "ana",
+			       "Ana", NULL), 0);
+	assert_string_equal(result.err, "olhar: annotator 'ana' renamed 'Ana' (id "
+					"1)\n");
+	run_result_free(&result);
+	/* Another annotator's name is a merge, only with --merge. */
+	olhar(&result, fixture, NULL, "annotator", "rename", "rui", "carla", NULL);
+	expect_failure(&result, 1, "olhar: annotator 'Carla' already exists (id 2, "
+				   "3 observations): names match in any case and "
+				   "without accents; add --merge to move the 1 "
+				   "observation of 'Rui' to it\n");
+	assert_int_equal(olhar(&result, fixture, NULL, "annotator", "rename", "rui",
+			       "carla", "--merge", NULL), 0);
+	assert_string_equal(result.err, "olhar: merged annotator 'rui' into 'Carla' "
+					"(id 2): 1 observation moved, each kept in "
+					"its history\n");
+	run_result_free(&result);
+	list = olhar_ok(fixture, "annotator", "list", "--format", "csv", NULL);
+	assert_string_equal(list, "id,name,observations,deleted,scenes,films\n"
+				  "1,Ana,1,0,1,1\n2,Carla,4,0,4,1\n");
+	free(list);
+	char *history = olhar_ok(fixture, "annotate", "history", "5", NULL);
+	assert_non_null(strstr(history, " update\n  annotator: Rui -> Carla\n"));
+	free(history);
+	expect_sql(fixture, "SELECT annotator_id, change, name FROM "
+			    "annotator_history ORDER BY id",
+		   "1|rename|ana\n3|merge|Rui\n");
+	olhar(&result, fixture, NULL, "annotator", "rename", "bia", "Bia", NULL);
+	expect_failure(&result, 1, "olhar: unknown annotator 'bia' (see 'olhar "
+				   "annotator list')\n");
+	olhar(&result, fixture, NULL, "annotator", "rename", "Ana", "", NULL);
+	expect_failure(&result, 1, "olhar: an annotator's name must not be empty (to "
+				   "give observations without one a name, use "
+				   "'olhar annotate edit ID annotator=NAME')\n");
+	olhar(&result, fixture, NULL, "annotator", "rename", "Ana", NULL);
+	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotator "
+				   "rename OLD NEW [--merge])\n");
+	free(olhar_ok(fixture, "db", "check", NULL));
 }
 
 /* ---- emotions ---- */
@@ -925,6 +1156,10 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		TEST(test_every_command_has_help),
 		TEST(test_films),
+		TEST(test_titles_cannot_split),
+		TEST(test_film_edit_rm_and_history),
+		TEST(test_film_list_formats),
+		TEST(test_annotators),
 		TEST(test_emotions),
 		TEST(test_add_prints_the_id_and_stores_the_values),
 		TEST(test_portuguese_names_and_accents),

@@ -315,9 +315,10 @@ static void test_every_command_has_help(void **state)
 		free(out);
 		count++;
 	}
-	/* help, version; 4 db, 2 film, 3 emotion, 10 annotate, 5 gdl; compile,
-	 * coverage, agreement, generate, model check, plot, preview. */
-	assert_int_equal(count, 36);
+	/* help, version; 4 db, 5 film, 2 annotator, 3 emotion, 10 annotate,
+	 * 5 gdl, 3 study; compile, coverage, agreement, generate, model check,
+	 * plot, preview. */
+	assert_int_equal(count, 41);
 	free(commands);
 }
 

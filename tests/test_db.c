@@ -144,7 +144,8 @@ static void test_vocabulary_matches_schema(void **state)
 		"DELETE FROM scene",
 		"DELETE FROM annotator",
 		"UPDATE emotion_alias SET emotion_id = 9999",
-		"INSERT INTO film (title) VALUES ('Other'); INSERT INTO scene "
+		"INSERT INTO film (title, folded) VALUES ('Other', 'other'); INSERT INTO "
+		"scene "
 		"(film_id, character_id, start_ms, end_ms) VALUES ((SELECT id FROM "
 		"film WHERE title = 'Other'), (SELECT id FROM character LIMIT 1), 0, 1)",
 		"INSERT INTO expression (emotion_id, source, gdl, updated_at) VALUES "

@@ -54,7 +54,7 @@ static void test_init_check_stats(void **state)
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
 			 0);
 	char *expected = with_path(fixture->db,
-				   ": olhar database ready (schema version 4)\n");
+				   ": olhar database ready (schema version 5)\n");
 	assert_string_equal(run.out, expected);
 	assert_string_equal(run.err, "");
 	run_result_free(&run);
@@ -252,11 +252,11 @@ static void test_usage(void **state)
 				     "backup stats (see 'olhar help db')\n");
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "db", "init", "--help", NULL), 0);
-	assert_non_null(strstr(run.out, "usage: olhar db init\n"));
+	assert_non_null(strstr(run.out, "usage: olhar db init [--merge-names]\n"));
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "db", "init", "--froce", NULL), 2);
 	assert_string_equal(run.err, "olhar: unknown option '--froce' (usage: olhar db "
-				     "init)\n");
+				     "init [--merge-names])\n");
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "--version", NULL), 0);
 	assert_string_equal(run.out, "olhar " OLHAR_VERSION "\n");
@@ -267,6 +267,38 @@ static void test_usage(void **state)
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "help", "db", NULL), 0);
 	assert_non_null(strstr(run.out, "olhar db commands:\n"));
+	run_result_free(&run);
+}
+
+/* db stats in its three formats. */
+static void test_stats_formats(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
+			 0);
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
+				   "--format", "csv", NULL),
+			 0);
+	assert_string_equal(run.out, "films,scenes,observations,deleted,annotators,"
+				     "characters,emotions_covered,expressions\n"
+				     "0,0,0,0,0,0,0,0\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
+				   "--format", "json", NULL),
+			 0);
+	assert_string_equal(run.out, "{\n\t\"films\":\t0,\n\t\"scenes\":\t0,\n"
+				     "\t\"observations\":\t0,\n\t\"deleted\":\t0,\n"
+				     "\t\"annotators\":\t0,\n\t\"characters\":\t0,\n"
+				     "\t\"emotions_covered\":\t0,\n"
+				     "\t\"expressions\":\t0\n}\n");
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
+				   "--format", "xml", NULL),
+			 2);
+	assert_string_equal(run.err, "olhar: --format: unknown format 'xml'; allowed: "
+				     "table, csv, json\n");
 	run_result_free(&run);
 }
 
@@ -282,6 +314,7 @@ int main(void)
 						setup, teardown),
 		cmocka_unit_test_setup_teardown(test_backup, setup, teardown),
 		cmocka_unit_test_setup_teardown(test_usage, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_stats_formats, setup, teardown),
 	};
 	return cmocka_run_group_tests_name("db command line", tests, NULL, NULL);
 }

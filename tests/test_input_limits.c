@@ -395,7 +395,7 @@ static void test_long_words_on_the_command_line(void **state)
 	char *option_shown = quoted_form('q', size + 2);
 	memcpy(option_shown + 1, "--", 2);
 	strbuf_printf(&wanted, "olhar: unknown option %s (usage: olhar film "
-		      "list)\n", option_shown);
+		      "list [--format table|csv|json])\n", option_shown);
 	expect_refusal(fixture, 2, option, wanted.data);
 	free(option_shown);
 	free(digits);

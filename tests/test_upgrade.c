@@ -78,21 +78,29 @@ static long version_of(const char *db)
 }
 
 /* Asserts that db holds exactly the rows of reference, table by table (the
- * columns of every table are the same at each version), and that its
- * SQLite checks pass. */
+ * columns reference's tables have), and that its SQLite checks pass. */
 static void assert_same_rows(const char *db, const char *reference)
 {
 	for (size_t i = 0; i < TABLE_COUNT; i++) {
+		/* Later migrations may add columns: compare the reference's. */
+		struct strbuf sql = {0};
+		strbuf_printf(&sql, "SELECT group_concat(name, ', ') FROM "
+				    "pragma_table_info('%s')",
+			      tables[i]);
+		char *columns = query(reference, sql.data);
+		columns[strcspn(columns, "\n")] = '\0';
+		strbuf_free(&sql);
 		char *out = NULL;
 		assert_int_equal(shell(&out,
 				       "sqlite3 '%s' \"ATTACH '%s' AS reference; "
 				       "SELECT (SELECT count(*) FROM main.%s), (SELECT "
 				       "count(*) FROM reference.%s), (SELECT count(*) "
-				       "FROM (SELECT * FROM main.%s EXCEPT SELECT * FROM "
+				       "FROM (SELECT %s FROM main.%s EXCEPT SELECT %s FROM "
 				       "reference.%s))\"",
-				       db, reference, tables[i], tables[i], tables[i],
-				       tables[i]),
+				       db, reference, tables[i], tables[i], columns,
+				       tables[i], columns, tables[i]),
 				 0);
+		free(columns);
 		long mine = 0, theirs = -1, different = -1;
 		assert_int_equal(sscanf(out, "%ld|%ld|%ld", &mine, &theirs, &different),
 				 3);
@@ -132,12 +140,13 @@ static char *upgrade_notice(const char *db)
 	return strbuf_take(&line);
 }
 
-/* The migrations are 001 to 004 here; only 002 to 004 may be skipped by
- * a reader of a read-only database. */
+/* The migrations are 001 to 005 here; only 002 to 004 may be skipped by
+ * a reader of a read-only database (005 adds the folded names olhar
+ * reads). */
 static void test_migrations_marked(void **state)
 {
 	(void)state;
-	assert_int_equal(schema_migration_count, 4);
+	assert_int_equal(schema_migration_count, 5);
 	assert_string_equal(schema_migrations[0].name, "001_init.sql");
 	assert_false(schema_migrations[0].read_compatible);
 	assert_string_equal(schema_migrations[1].name, "002_equality_checks.sql");
@@ -146,6 +155,8 @@ static void test_migrations_marked(void **state)
 	assert_true(schema_migrations[2].read_compatible);
 	assert_string_equal(schema_migrations[3].name, "004_study.sql");
 	assert_true(schema_migrations[3].read_compatible);
+	assert_string_equal(schema_migrations[4].name, "005_folded_names.sql");
+	assert_false(schema_migrations[4].read_compatible);
 }
 
 /* An upgraded database has exactly the schema of a fresh one; db init says
@@ -457,8 +468,9 @@ static void test_failed_upgrade_changes_nothing(void **state)
 	free(db);
 }
 
-/* An old database its user may only read is read as it is, with a notice;
- * writing fails with exit 3 and changes nothing. */
+/* An old database its user may only read is checked as it is, with a
+ * notice; a command that needs a migration that is not read-compatible is
+ * refused with exit 3, and nothing changes. */
 static void test_read_only_old_database(void **state)
 {
 	const char *dir = *state;
@@ -488,29 +500,23 @@ static void test_read_only_old_database(void **state)
 		      db, schema_migration_count, db, db);
 	assert_string_equal(out, expected.data);
 	free(out);
-	assert_int_equal(shell(&out, "%s'%s' --db '%s' annotate list 2>/dev/null | "
-				     "cut -c1-4; echo \"status $?\"",
-			       as_user, olhar_binary(), db),
-			 0);
-	assert_string_equal(out, "ID  \n5   \n1   \n2   \n4   \nstatus 0\n");
-	free(out);
-	assert_int_equal(shell(&out, "%s'%s' --db '%s' annotate rm 1 2>&1 | tail -n 1; "
-				     "echo \"status $?\"",
-			       as_user, olhar_binary(), db),
-			 0);
+	/* Other commands need the folded names of schema 5, which is not
+	 * read-compatible: they are refused, saying where to upgrade. */
 	strbuf_reset(&expected);
 	strbuf_printf(&expected,
-		      "olhar: %s: the database is read-only; nothing was changed\n"
-		      "status 0\n",
-		      db);
-	assert_string_equal(out, expected.data);
-	free(out);
-	assert_int_equal(shell(&out, "%s'%s' --db '%s' annotate rm 1 >/dev/null "
-				     "2>&1; echo $?",
-			       as_user, olhar_binary(), db),
-			 0);
-	assert_string_equal(out, "3\n");
-	free(out);
+		      "olhar: %s: the database has schema version 1, older than this "
+		      "olhar's %d, and cannot be upgraded because it is read-only; "
+		      "run 'olhar --db %s db init' where it can be written (or on a "
+		      "copy)\nstatus 3\n",
+		      db, schema_migration_count, db);
+	static const char *const commands[] = { "annotate list", "annotate rm 1" };
+	for (size_t i = 0; i < 2; i++) {
+		assert_int_equal(shell(&out, "%s'%s' --db '%s' %s 2>&1; echo \"status $?\"",
+				       as_user, olhar_binary(), db, commands[i]),
+				 0);
+		assert_string_equal(out, expected.data);
+		free(out);
+	}
 	assert_int_equal(chmod(folder, 0755), 0);
 	assert_int_equal(chmod(db, 0644), 0);
 	assert_int_equal(version_of(db), 1);
@@ -559,6 +565,184 @@ static void test_newer_database_refused(void **state)
 	free(db);
 }
 
+/* Everything an upgrade could change, as text. */
+static char *contents(const char *path)
+{
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' 'PRAGMA user_version; SELECT * "
+				     "FROM film; SELECT * FROM character; SELECT * "
+				     "FROM annotator; SELECT * FROM scene; SELECT * "
+				     "FROM observation; SELECT count(*) FROM "
+				     "observation_history; SELECT sql FROM "
+				     "sqlite_schema ORDER BY name'",
+			       path),
+			 0);
+	return out;
+}
+
+/* An older database holding names that fold alike: the upgrade lists
+ * them and changes nothing; with --merge-names it merges each group into
+ * its first name, every observation moved keeping its history. */
+static void test_upgrade_with_split_names(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "split.db");
+	make_old_database(db, 4, "split_names.sql", NULL);
+	char *before = contents(db);
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "init",
+				   NULL),
+			 3);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted,
+		      "olhar: %s: this olhar matches names in any case and without "
+		      "accents, and keeps each one unique; the database holds "
+		      "names that differ only so:\n"
+		      "  films 'Up' (id 1), 'up' (id 2)\n"
+		      "  characters 'Manny' (id 3), 'manny' (id 4) of the film "
+		      "'Ice Age'\n"
+		      "  annotators 'Carla' (id 1), 'carla' (id 2)\n"
+		      "The database was not changed. 'olhar --db %s db init "
+		      "--merge-names' makes each group one, under its first name "
+		      "(the observations moved keep their history); to keep two "
+		      "apart, give one another name first, in the sqlite3 shell "
+		      "(UPDATE film SET title = 'up (2)' WHERE id = 2).\n",
+		      db, db);
+	assert_string_equal(run.err, wanted.data);
+	assert_string_equal(run.out, "");
+	strbuf_reset(&wanted);
+	run_result_free(&run);
+	char *after = contents(db);
+	assert_string_equal(after, before);
+	free(after);
+	free(before);
+	/* Merged on request. */
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "init",
+				   "--merge-names", NULL),
+			 0);
+	strbuf_printf(&wanted,
+		      "olhar: merged films 'Up' (id 1), 'up' (id 2) into 'Up': 2 "
+		      "observations moved\n"
+		      "olhar: merged characters 'Manny' (id 3), 'manny' (id 4) of "
+		      "the film 'Ice Age' into 'Manny': 1 observation moved\n"
+		      "olhar: merged annotators 'Carla' (id 1), 'carla' (id 2) "
+		      "into 'Carla': 2 observations moved\n"
+		      "olhar: %s: upgraded the database from schema version 4 to "
+		      "%d\n",
+		      db, schema_migration_count);
+	assert_string_equal(run.err, wanted.data);
+	strbuf_free(&wanted);
+	run_result_free(&run);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT o.id, f.title, c.name, "
+				     "s.start_ms, a.name FROM observation o JOIN "
+				     "scene s ON s.id = o.scene_id JOIN film f ON "
+				     "f.id = s.film_id JOIN character c ON c.id = "
+				     "s.character_id JOIN annotator a ON a.id = "
+				     "o.annotator_id ORDER BY o.id\"",
+			       db),
+			 0);
+	assert_string_equal(out, "1|Up|Carl|1000|Carla\n2|Up|Carl|1000|Carla\n"
+				 "3|Ice Age|Manny|5000|Carla\n"
+				 "4|Ice Age|Manny|5000|rui\n"
+				 "5|Up|Russell|0|Carla\n");
+	free(out);
+	/* Nothing lost: the names merged away stay, marked, and each
+	 * observation moved has its earlier version. */
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT 'film', id, merged_into "
+				     "FROM film WHERE merged_into IS NOT NULL UNION "
+				     "ALL SELECT 'character', id, merged_into FROM "
+				     "character WHERE merged_into IS NOT NULL UNION "
+				     "ALL SELECT 'annotator', id, merged_into FROM "
+				     "annotator WHERE merged_into IS NOT NULL; "
+				     "SELECT observation_id, count(*) FROM "
+				     "observation_history GROUP BY 1\"",
+			       db),
+			 0);
+	assert_string_equal(out, "film|2|1\ncharacter|4|3\nannotator|2|1\n"
+				 "2|2\n4|1\n5|2\n");
+	free(out);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "annotate",
+				   "history", "2", NULL),
+			 0);
+	assert_non_null(strstr(run.out, " update\n  film: up -> Up\n  character: "
+					"carl -> Carl\n"));
+	assert_non_null(strstr(run.out, " update\n  annotator: carla -> Carla\n"));
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "film",
+				   "history", "2", NULL),
+			 0);
+	assert_non_null(strstr(run.out, "  title: up\n"));
+	assert_non_null(strstr(run.out, " merge\nnow: merged into another film\n"));
+	run_result_free(&run);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "check",
+				   NULL),
+			 0);
+	run_result_free(&run);
+	/* Lookups find the one name left. */
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "annotate", "add",
+				   "--film", "UP", "--start", "00:00:01", "--end",
+				   "00:00:02", "--emotion", "joy", "--character",
+				   "CARL", "--annotator", "CARLA", NULL),
+			 0);
+	run_result_free(&run);
+	assert_int_equal(shell(&out, "sqlite3 '%s' 'SELECT scene_id, annotator_id "
+				     "FROM observation WHERE id = 6'",
+			       db),
+			 0);
+	assert_string_equal(out, "1|1\n");
+	free(out);
+	free(db);
+}
+
+/* An older database without such names upgrades at once, its names
+ * folded, and checks healthy. */
+static void test_upgrade_folds_the_names(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "folded.db");
+	make_old_database(db, 1, "folding.sql", NULL);
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "init",
+				   NULL),
+			 0);
+	char *notice = upgrade_notice(db);
+	assert_string_equal(run.err, notice);
+	free(notice);
+	run_result_free(&run);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT folded FROM film UNION "
+				     "ALL SELECT folded FROM annotator UNION ALL "
+				     "SELECT folded FROM character\"",
+			       db),
+			 0);
+	assert_string_equal(out, "ice age\na era do gelo 2\ncarla\n\nmanny\n\n");
+	free(out);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "check",
+				   NULL),
+			 0);
+	run_result_free(&run);
+	/* Written without its folded name, as the sqlite3 shell would, a row
+	 * is refused; with a wrong one, db check says so. */
+	assert_int_not_equal(shell(&out, "sqlite3 '%s' \"INSERT INTO film (title) "
+					 "VALUES ('Up')\" 2>&1",
+				   db),
+			     0);
+	assert_non_null(strstr(out, "film.folded must hold the folded title"));
+	free(out);
+	assert_int_equal(shell(NULL, "sqlite3 '%s' \"INSERT INTO film (title, folded) "
+				     "VALUES ('Up', 'down')\"",
+			       db),
+			 0);
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "check",
+				   NULL),
+			 1);
+	assert_non_null(strstr(run.out, "problem: film 'Up': its matching key is "
+					"'down', not 'up'\n"));
+	run_result_free(&run);
+	free(db);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -576,6 +760,10 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_read_only_old_database,
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_newer_database_refused,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_upgrade_with_split_names,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_upgrade_folds_the_names,
 						scratch_setup, scratch_teardown),
 	};
 	return cmocka_run_group_tests_name("upgrade", tests, NULL, NULL);

@@ -1,0 +1,233 @@
+/*
+ * Annotators: listing them with what they logged, renaming, and merging
+ * one into another (the observations move, each move kept in the
+ * observation's history; renames and merges kept in annotator_history).
+ * Names match as every name does: in any case and without accents.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "db/internal.h"
+
+int db_annotator_each(struct db *db,
+		      int (*visit)(const struct db_annotator *annotator,
+				   void *data),
+		      void *data, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT a.id, a.name, "
+		       "count(o.id) FILTER (WHERE o.deleted = 0), "
+		       "count(o.id) FILTER (WHERE o.deleted = 1), "
+		       "count(DISTINCT o.scene_id) FILTER (WHERE o.deleted = 0), "
+		       "count(DISTINCT s.film_id) FILTER (WHERE o.deleted = 0) "
+		       "FROM annotator a LEFT JOIN observation o ON o.annotator_id "
+		       "= a.id LEFT JOIN scene s ON s.id = o.scene_id "
+		       "WHERE a.merged_into IS NULL GROUP BY a.id "
+		       "HAVING a.name <> '' OR count(o.id) > 0 "
+		       "ORDER BY a.folded, a.id",
+		       &statement, err))
+		return err->status;
+	int status = OLHAR_OK, result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		struct db_annotator annotator;
+		annotator.id = sqlite3_column_int64(statement, 0);
+		annotator.name = db_column_strdup(statement, 1);
+		annotator.observations = sqlite3_column_int64(statement, 2);
+		annotator.deleted = sqlite3_column_int64(statement, 3);
+		annotator.scenes = sqlite3_column_int64(statement, 4);
+		annotator.films = sqlite3_column_int64(statement, 5);
+		status = visit(&annotator, data);
+		free(annotator.name);
+		if (status != OLHAR_OK)
+			break;
+	}
+	if (status == OLHAR_OK && result != SQLITE_DONE)
+		status = db_fail(db, "listing the annotators", err);
+	sqlite3_finalize(statement);
+	return status;
+}
+
+/* An annotator in use, found by folded name. */
+struct found_annotator {
+	bool found;
+	int64_t id;
+	char name[256];
+	int64_t observations;      /* live and deleted */
+};
+
+/* Looks the annotator in use whose name folds as name does up. */
+static int annotator_find(struct db *db, const char *name,
+			  struct found_annotator *found, struct olhar_error *err)
+{
+	memset(found, 0, sizeof *found);
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT a.id, a.name, (SELECT count(*) FROM observation o "
+		       "WHERE o.annotator_id = a.id) FROM annotator a WHERE "
+		       "a.folded = ?1 AND a.merged_into IS NULL",
+		       &statement, err))
+		return err->status;
+	char *folded = name_fold(name);
+	db_bind_text(statement, 1, folded);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW) {
+		found->found = true;
+		found->id = sqlite3_column_int64(statement, 0);
+		const unsigned char *stored = sqlite3_column_text(statement, 1);
+		snprintf(found->name, sizeof found->name, "%s",
+			 stored ? (const char *)stored : "");
+		found->observations = sqlite3_column_int64(statement, 2);
+	}
+	sqlite3_finalize(statement);
+	free(folded);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "looking the annotator up", err);
+	return OLHAR_OK;
+}
+
+/* The error for an unknown annotator, with the nearest name. */
+static int unknown_annotator(struct db *db, const char *name,
+			     struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	size_t count = 0, capacity = 16;
+	char **names = xmalloc(capacity * sizeof *names);
+	if (sqlite3_prepare_v2(db->handle,
+			       "SELECT name FROM annotator WHERE merged_into IS NULL "
+			       "AND name <> '' ORDER BY folded",
+			       -1, &statement, NULL) == SQLITE_OK) {
+		while (sqlite3_step(statement) == SQLITE_ROW) {
+			if (count == capacity) {
+				capacity *= 2;
+				names = xrealloc(names, capacity * sizeof *names);
+			}
+			names[count++] = db_column_strdup(statement, 0);
+		}
+		sqlite3_finalize(statement);
+	}
+	struct strbuf message = {0};
+	char shown[QUOTED_SIZE];
+	strbuf_printf(&message, "unknown annotator %s", text_quoted(name, shown));
+	suggestion_append(&message, name, (const char *const *)names, count);
+	strbuf_append(&message, " (see 'olhar annotator list')");
+	error_set(err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
+	for (size_t i = 0; i < count; i++)
+		free(names[i]);
+	free(names);
+	return OLHAR_INVALID;
+}
+
+int db_annotator_find(struct db *db, const char *name, int64_t *id,
+		      struct olhar_error *err)
+{
+	struct found_annotator found;
+	if (annotator_find(db, name, &found, err))
+		return err->status;
+	if (!found.found)
+		return unknown_annotator(db, name, err);
+	*id = found.id;
+	return OLHAR_OK;
+}
+
+/* Runs one UPDATE of annotator or observation rows with the ids given. */
+static int run_update(struct db *db, const char *sql, const char *text,
+		      int64_t first, int64_t second, struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_prepare(db, sql, &statement, err))
+		return err->status;
+	int index = 1;
+	if (text)
+		db_bind_text(statement, index++, text);
+	sqlite3_bind_int64(statement, index++, first);
+	if (second)
+		sqlite3_bind_int64(statement, index, second);
+	int result = sqlite3_step(statement);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "renaming the annotator", err);
+	return OLHAR_OK;
+}
+
+/* The body of db_annotator_rename, inside a transaction. */
+static int annotator_rename(struct db *db, const char *old, const char *new_name,
+			    bool merge, struct db_annotator_rename_result *result,
+			    struct olhar_error *err)
+{
+	char shown[QUOTED_SIZE], other[QUOTED_SIZE];
+	if (old[0] == '\0' || new_name[0] == '\0')
+		return error_set(err, OLHAR_INVALID,
+				 "an annotator's name must not be empty (to give "
+				 "observations without one a name, use 'olhar "
+				 "annotate edit ID annotator=NAME')");
+	struct found_annotator from, to;
+	if (annotator_find(db, old, &from, err))
+		return err->status;
+	if (!from.found)
+		return unknown_annotator(db, old, err);
+	if (annotator_find(db, new_name, &to, err))
+		return err->status;
+	result->id = from.id;
+	if (!to.found || to.id == from.id) {
+		/* A new name, or the same one spelt otherwise. */
+		snprintf(result->into, sizeof result->into, "%s", new_name);
+		result->unchanged = strcmp(from.name, new_name) == 0;
+		if (result->unchanged)
+			return OLHAR_OK;
+		sqlite3_stmt *statement;
+		if (db_prepare(db,
+			       "UPDATE annotator SET name = ?1, folded = ?2 WHERE "
+			       "id = ?3",
+			       &statement, err))
+			return err->status;
+		char *folded = name_fold(new_name);
+		db_bind_text(statement, 1, new_name);
+		db_bind_text(statement, 2, folded);
+		sqlite3_bind_int64(statement, 3, from.id);
+		int step = sqlite3_step(statement);
+		sqlite3_finalize(statement);
+		free(folded);
+		return step == SQLITE_DONE ? OLHAR_OK
+					   : db_fail(db, "renaming the annotator", err);
+	}
+	if (!merge)
+		return error_set(err, OLHAR_INVALID,
+				 "annotator %s already exists (id %lld, %lld "
+				 "observation%s): names match in any case and "
+				 "without accents; add --merge to move the %lld "
+				 "observation%s of %s to it",
+				 text_quoted(to.name, shown), (long long)to.id,
+				 (long long)to.observations,
+				 to.observations == 1 ? "" : "s",
+				 (long long)from.observations,
+				 from.observations == 1 ? "" : "s",
+				 text_quoted(from.name, other));
+	char now[40];
+	db_now(now);
+	if (run_update(db,
+		       "UPDATE observation SET updated_at = ?1, annotator_id = ?2 "
+		       "WHERE annotator_id = ?3",
+		       now, to.id, from.id, err))
+		return err->status;
+	result->moved = sqlite3_changes(db->handle);
+	result->merged = true;
+	result->id = to.id;
+	snprintf(result->into, sizeof result->into, "%s", to.name);
+	return run_update(db, "UPDATE annotator SET merged_into = ?1 WHERE id = ?2",
+			  NULL, to.id, from.id, err);
+}
+
+int db_annotator_rename(struct db *db, const char *old, const char *new_name,
+			bool merge, struct db_annotator_rename_result *result,
+			struct olhar_error *err)
+{
+	memset(result, 0, sizeof *result);
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = annotator_rename(db, old, new_name, merge, result, err);
+	db_cache_clear(&db->annotators);
+	return db_change_finish(db, own, status, err);
+}
