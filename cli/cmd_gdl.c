@@ -8,6 +8,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <dirent.h>
+
 #include "cli/cli.h"
 #include "db/db.h"
 #include "gdl/gdl.h"
@@ -214,26 +216,198 @@ static char *name_from_path(const char *path)
 	return name;
 }
 
-/* Stores text as the authored expression of name (resolved through the
- * vocabulary) in the database at database_path. *canonical gets the
- * state's canonical name (caller frees). */
-static int store_authored(const char *database_path, const char *name,
-			  const char *text, char **canonical,
-			  struct olhar_error *err)
+/* One file of a gdl import: its path, its canonical text once valid, and
+ * the state it is for. */
+struct import_file {
+	char *path;
+	char *canonical;
+	char *state;           /* the canonical state name, once resolved */
+};
+
+/* The files of a gdl import, in the order they are imported. */
+struct import_list {
+	struct import_file *files;
+	size_t count, capacity;
+};
+
+static void import_list_add(struct import_list *list, const char *path)
 {
-	struct db *db = NULL;
-	int status = cli_open_database_at(database_path, false, false, &db, err);
-	if (status != OLHAR_OK)
-		return status;
-	status = db_emotion_resolve(db, name, canonical, err);
-	if (status == OLHAR_OK) {
+	if (list->count == list->capacity) {
+		list->capacity = list->capacity ? list->capacity * 2 : 8;
+		list->files = xrealloc(list->files, list->capacity * sizeof *list->files);
+	}
+	list->files[list->count++] = (struct import_file){ xstrdup(path), NULL, NULL };
+}
+
+static void import_list_free(struct import_list *list)
+{
+	for (size_t i = 0; i < list->count; i++) {
+		free(list->files[i].path);
+		free(list->files[i].canonical);
+		free(list->files[i].state);
+	}
+	free(list->files);
+}
+
+/* Orders paths by name. */
+static int compare_paths(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Adds the NAME.gdl files of folder dir (what gdl export writes), by
+ * name. A folder without one is an error. */
+static int add_folder(struct import_list *list, const char *dir,
+		      struct olhar_error *err)
+{
+	DIR *folder = opendir(dir);
+	if (folder == NULL)
+		return error_set(err, OLHAR_IO, "%s: cannot read the folder: %s", dir,
+				 strerror(errno));
+	char **names = NULL;
+	size_t count = 0;
+	struct dirent *entry;
+	while ((entry = readdir(folder)) != NULL) {
+		size_t length = strlen(entry->d_name);
+		if (entry->d_name[0] == '.' || length <= 4 ||
+		    strcmp(entry->d_name + length - 4, ".gdl") != 0)
+			continue;
+		names = xrealloc(names, (count + 1) * sizeof *names);
+		struct strbuf path = {0};
+		strbuf_printf(&path, "%s/%s", dir, entry->d_name);
+		names[count++] = strbuf_take(&path);
+	}
+	closedir(folder);
+	qsort(names, count, sizeof *names, compare_paths);
+	for (size_t i = 0; i < count; i++) {
+		import_list_add(list, names[i]);
+		free(names[i]);
+	}
+	free(names);
+	if (count == 0)
+		return error_set(err, OLHAR_INVALID,
+				 "%s: the folder holds no NAME.gdl file", dir);
+	return OLHAR_OK;
+}
+
+/* Validates every file, keeping each one's canonical text; prints the
+ * problems of the invalid ones. Fails when any is invalid. */
+static int validate_files(struct import_list *list, struct olhar_error *err)
+{
+	size_t invalid = 0;
+	int worst = OLHAR_OK;
+	struct olhar_error first = { OLHAR_OK, "" };
+	for (size_t i = 0; i < list->count; i++) {
+		struct import_file *file = &list->files[i];
+		char *text = NULL;
+		size_t length = 0;
+		struct olhar_error file_err = { OLHAR_OK, "" };
+		int status = file_read_all(file->path, GDL_FILE_LIMIT, &text, &length,
+					   &file_err);
+		struct strbuf canonical = {0};
+		struct gdl_problems problems = { 0 };
+		if (status == OLHAR_OK) {
+			status = gdl_format(file->path, text, length,
+					    1u << GDL_DOCUMENT_EXPRESSION, &canonical,
+					    &problems, &file_err);
+			free(text);
+		}
+		if (status == OLHAR_OK) {
+			file->canonical = strbuf_take(&canonical);
+			continue;
+		}
+		size_t problem_count = problems.count;
+		print_problems(&problems);
+		gdl_problems_free(&problems);
+		strbuf_free(&canonical);
+		if (problem_count == 0 && list->count > 1)
+			fprintf(stderr, "%s\n", file_err.message);
+		if (invalid++ == 0) {
+			first = file_err;
+			if (problem_count)
+				error_set(&first, status, "%s: not imported: the file "
+					  "is invalid; the database was not changed",
+					  file->path);
+		}
+		if (status > worst)
+			worst = status;
+	}
+	if (invalid == 0)
+		return OLHAR_OK;
+	if (list->count == 1) {
+		*err = first;
+		return first.status;
+	}
+	return error_set(err, worst,
+			 "gdl import: %zu of %zu files are invalid; nothing was "
+			 "imported and the database was not changed",
+			 invalid, list->count);
+}
+
+/* Resolves the state of every file: --as, else its name without ".gdl".
+ * Every unknown name is reported, and two files for one state refused. */
+static int resolve_states(struct db *db, struct import_list *list,
+			  const char *as_name, struct olhar_error *err)
+{
+	size_t unknown = 0;
+	struct olhar_error first = { OLHAR_OK, "" };
+	for (size_t i = 0; i < list->count; i++) {
+		struct import_file *file = &list->files[i];
+		char *name = as_name ? xstrdup(as_name) : name_from_path(file->path);
+		struct olhar_error local = { OLHAR_OK, "" };
+		int status = db_emotion_resolve(db, name, &file->state, &local);
+		free(name);
+		if (status == OLHAR_IO) {
+			*err = local;
+			return status;
+		}
+		if (status != OLHAR_OK) {
+			if (list->count > 1)
+				fprintf(stderr, "%s: %s\n", file->path, local.message);
+			if (unknown++ == 0)
+				first = local;
+			continue;
+		}
+		for (size_t j = 0; j < i; j++)
+			if (list->files[j].state &&
+			    strcmp(list->files[j].state, file->state) == 0)
+				return error_set(err, OLHAR_INVALID,
+						 "%s and %s are both for '%s'; give one "
+						 "expression per state; nothing was "
+						 "imported",
+						 list->files[j].path, file->path,
+						 file->state);
+	}
+	if (unknown == 0)
+		return OLHAR_OK;
+	if (list->count == 1) {
+		*err = first;
+		return first.status;
+	}
+	return error_set(err, OLHAR_INVALID,
+			 "gdl import: %zu of %zu files are named after no known "
+			 "state (see 'olhar emotion list'); nothing was imported",
+			 unknown, list->count);
+}
+
+/* Stores every file as its state's authored expression, in one
+ * transaction. */
+static int store_all(struct db *db, const struct import_list *list,
+		     struct olhar_error *err)
+{
+	if (db_begin(db, err))
+		return err->status;
+	int status = OLHAR_OK;
+	for (size_t i = 0; status == OLHAR_OK && i < list->count; i++) {
 		struct db_expression expression = { 0 };
-		expression.name = *canonical;
+		expression.name = list->files[i].state;
 		expression.source = DB_SOURCE_AUTHORED;
-		expression.gdl = (char *)text;
+		expression.gdl = list->files[i].canonical;
 		status = db_expression_put(db, &expression, err);
 	}
-	db_close(db);
+	if (status == OLHAR_OK)
+		return db_commit(db, err);
+	db_rollback(db);
 	return status;
 }
 
@@ -245,65 +419,74 @@ static const struct cmd_option import_options[] = {
 	{ 0 },
 };
 
-/* olhar gdl import FILE [--as NAME]: validates, then stores the
- * canonical text as the state's authored expression. */
+/* olhar gdl import FILE|DIR... [--as NAME]: validates every file, then
+ * stores each canonical text as its state's authored expression, all in
+ * one transaction. */
 static int gdl_import_exec(struct cli_context *context, struct olhar_error *err)
 {
 	const char *as_name = cli_option_value(context, IMPORT_AS);
-	const char *path = context->operands[0];
-	if (strcmp(path, "-") == 0 && as_name == NULL)
-		return cli_usage_error(context, err,
-				       "importing standard input needs --as NAME");
-	char *text = NULL;
-	size_t length = 0;
-	int status = file_read_all(path, GDL_FILE_LIMIT, &text, &length, err);
-	if (status != OLHAR_OK)
-		return status;
-	struct strbuf canonical = {0};
-	struct gdl_problems problems;
-	status = gdl_format(path, text, length, 1u << GDL_DOCUMENT_EXPRESSION,
-			    &canonical, &problems, err);
-	free(text);
-	if (status != OLHAR_OK) {
-		print_problems(&problems);
-		gdl_problems_free(&problems);
-		strbuf_free(&canonical);
-		return error_set(err, status,
-				 "%s: not imported: the file is invalid; the "
-				 "database was not changed",
-				 path);
+	int count = context->operand_count;
+	char **operands = context->operands;
+	struct import_list list = { 0 };
+	int status = OLHAR_OK;
+	for (int i = 0; status == OLHAR_OK && i < count; i++) {
+		struct stat info;
+		if (strcmp(operands[i], "-") != 0 && stat(operands[i], &info) == 0 &&
+		    S_ISDIR(info.st_mode))
+			status = add_folder(&list, operands[i], err);
+		else
+			import_list_add(&list, operands[i]);
 	}
-	char *name = as_name ? xstrdup(as_name) : name_from_path(path);
-	char *state = NULL;
-	status = store_authored(context->database_path, name, canonical.data,
-				&state, err);
+	bool from_stdin = false;
+	for (size_t i = 0; i < list.count; i++)
+		from_stdin = from_stdin || strcmp(list.files[i].path, "-") == 0;
+	if (status == OLHAR_OK && as_name && list.count != 1)
+		status = cli_usage_error(context, err,
+					 "--as NAME names the state of one file; %zu "
+					 "are given",
+					 list.count);
+	if (status == OLHAR_OK && from_stdin && as_name == NULL)
+		status = cli_usage_error(context, err,
+					 "importing standard input needs --as NAME");
 	if (status == OLHAR_OK)
-		printf("%s: imported as the authored expression of '%s'\n", path,
-		       state);
-	free(state);
-	free(name);
-	strbuf_free(&canonical);
+		status = validate_files(&list, err);
+	struct db *db = NULL;
+	if (status == OLHAR_OK)
+		status = cli_open_database(context, false, false, &db, err);
+	if (status == OLHAR_OK)
+		status = resolve_states(db, &list, as_name, err);
+	if (status == OLHAR_OK)
+		status = store_all(db, &list, err);
+	for (size_t i = 0; status == OLHAR_OK && i < list.count; i++)
+		printf("%s: imported as the authored expression of '%s'\n",
+		       list.files[i].path, list.files[i].state);
+	if (db)
+		db_close(db);
+	import_list_free(&list);
 	return status;
 }
 
 const struct cmd_entry cmd_gdl_import_entry = {
 	.group = "gdl",
 	.name = "import",
-	.operands = "FILE",
+	.operands = "FILE|DIR...",
 	.minimum_operands = 1,
-	.maximum_operands = 1,
+	.maximum_operands = -1,
 	.options = import_options,
-	.summary = "store a hand-authored expression in the behavioural database",
+	.summary = "store hand-authored expressions in the behavioural database",
 	.help =
-		"Validates FILE (an expression, Animation = {...}) and stores its\n"
-		"canonical text (as 'gdl fmt' prints it) as the authored expression of\n"
-		"the affective state it is named after: its base name without '.gdl'\n"
-		"(anger.gdl is anger), or NAME. The name may be an alias or differ in\n"
-		"case and accents ('Raiva' is anger); it must be a known state (see\n"
-		"'olhar emotion list'). An authored expression replaces the state's\n"
-		"previous authored one; 'olhar compile' never overwrites it. An invalid\n"
-		"file changes nothing.\n\n"
-		"  --as NAME    the affective state to store it for\n",
+		"Validates each FILE (an expression, Animation = {...}), or each\n"
+		"NAME.gdl file of a folder DIR (what 'olhar gdl export' writes), and\n"
+		"stores its canonical text (as 'gdl fmt' prints it) as the authored\n"
+		"expression of the affective state it is named after: its base name\n"
+		"without '.gdl' (anger.gdl is anger), or NAME. The name may be an alias\n"
+		"or differ in case and accents ('Raiva' is anger); it must be a known\n"
+		"state (see 'olhar emotion list'). An authored expression replaces the\n"
+		"state's previous authored one; 'olhar compile' never overwrites it.\n\n"
+		"All or nothing: every file is checked first, and one invalid file, one\n"
+		"unknown name or two files for one state import none; the rest are\n"
+		"stored in one transaction.\n\n"
+		"  --as NAME    the affective state to store one FILE for\n",
 	.exec = gdl_import_exec,
 };
 

@@ -467,6 +467,112 @@ static void test_export_round_trip(void **state)
 	free(out_dir);
 }
 
+/* Several files, or a folder of NAME.gdl files, import all or nothing. */
+static void test_import_many_files_or_a_folder(void **state)
+{
+	struct fixture *f = *state;
+	char *anger = source_path("examples/gdl/anger.gdl");
+	char *shame = source_path("examples/gdl/shame.gdl");
+	char *folder = source_path("examples/gdl");
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   anger, shame, NULL),
+			 0);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected,
+		      "%s: imported as the authored expression of 'anger'\n"
+		      "%s: imported as the authored expression of 'shame'\n",
+		      anger, shame);
+	assert_string_equal(result.out, expected.data);
+	run_result_free(&result);
+	assert_int_equal(expression_count(f), 2);
+	/* A folder with one invalid file (a storyboard) imports nothing. */
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   folder, NULL),
+			 1);
+	assert_non_null(strstr(result.err, "gdl import: 1 of 6 files are invalid; "
+					   "nothing was imported and the database "
+					   "was not changed\n"));
+	assert_string_equal(result.out, "");
+	run_result_free(&result);
+	assert_int_equal(expression_count(f), 2);
+	/* What gdl export writes imports back, whole. */
+	char *exported = path_join(f->dir, "exported");
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "export",
+				   "--out-dir", exported, NULL),
+			 0);
+	run_result_free(&result);
+	char *other = path_join(f->dir, "other.db");
+	assert_int_equal(run_olhar(&result, NULL, "--db", other, "db", "init", NULL),
+			 0);
+	run_result_free(&result);
+	assert_int_equal(run_olhar(&result, NULL, "--db", other, "gdl", "import",
+				   exported, NULL),
+			 0);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected,
+		      "%s/anger.gdl: imported as the authored expression of "
+		      "'anger'\n%s/shame.gdl: imported as the authored "
+		      "expression of 'shame'\n",
+		      exported, exported);
+	assert_string_equal(result.out, expected.data);
+	run_result_free(&result);
+	/* Two files for one state, an unknown name, --as with two files. */
+	char *raiva = path_join(f->dir, "Raiva.gdl");
+	char *text = file_read(anger);
+	file_write(raiva, text);
+	free(text);
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   anger, raiva, NULL),
+			 1);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "olhar: %s and %s are both for 'anger'; give one "
+		      "expression per state; nothing was imported\n", anger, raiva);
+	assert_string_equal(result.err, expected.data);
+	run_result_free(&result);
+	char *furious = path_join(f->dir, "furious.gdl");
+	text = file_read(anger);
+	file_write(furious, text);
+	free(text);
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   shame, furious, NULL),
+			 1);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "%s: unknown emotion 'furious' (see 'olhar emotion "
+		      "list')\nolhar: gdl import: 1 of 2 files are named after no "
+		      "known state (see 'olhar emotion list'); nothing was "
+		      "imported\n", furious);
+	assert_string_equal(result.err, expected.data);
+	run_result_free(&result);
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   anger, shame, "--as", "anger", NULL),
+			 2);
+	assert_string_equal(result.err, "olhar: --as NAME names the state of one "
+					"file; 2 are given (usage: olhar gdl import "
+					"FILE|DIR... [--as NAME])\n");
+	run_result_free(&result);
+	char *empty = path_join(f->dir, "empty");
+	assert_int_equal(shell(NULL, "mkdir '%s'", empty), 0);
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
+				   empty, NULL),
+			 1);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "olhar: %s: the folder holds no NAME.gdl file\n",
+		      empty);
+	assert_string_equal(result.err, expected.data);
+	run_result_free(&result);
+	assert_int_equal(expression_count(f), 2);
+	strbuf_free(&expected);
+	free(empty);
+	free(furious);
+	free(raiva);
+	free(other);
+	free(exported);
+	free(folder);
+	free(shame);
+	free(anger);
+}
+
 static void test_help(void **state)
 {
 	(void)state;
@@ -497,6 +603,8 @@ int main(void)
 						setup, teardown),
 		cmocka_unit_test_setup_teardown(test_export_round_trip, setup,
 						teardown),
+		cmocka_unit_test_setup_teardown(test_import_many_files_or_a_folder,
+						setup, teardown),
 		cmocka_unit_test(test_help),
 	};
 	return cmocka_run_group_tests_name("gdl cli", tests, NULL, NULL);
