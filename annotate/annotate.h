@@ -76,6 +76,13 @@ enum annotate_column {
 	ANNOTATE_COLUMN_INTENSITY,
 	ANNOTATE_COLUMN_KEYS,
 	ANNOTATE_COLUMN_NOTES = ANNOTATE_COLUMN_KEYS + DB_KEY_COUNT,
+	/* Written by exports for analysis; read and ignored by imports. */
+	ANNOTATE_COLUMN_START_S,
+	ANNOTATE_COLUMN_END_S,
+	ANNOTATE_COLUMN_SCENE_ID,
+	ANNOTATE_COLUMN_FILM_YEAR,
+	ANNOTATE_COLUMN_FILM_STUDIO,
+	ANNOTATE_COLUMN_FILM_STYLE,
 	ANNOTATE_COLUMN_COUNT
 };
 
@@ -90,9 +97,28 @@ const char *annotate_column_name(enum annotate_column column);
 int annotate_column_find(const char *name, enum annotate_column *column,
 			 struct olhar_error *err);
 
-/* True for the columns KEY=VALUE may set: all but id, uuid, start_frame
- * and end_frame. */
+/* True for the columns KEY=VALUE may set: all but id, uuid and the
+ * columns an export derives (frames, seconds, scene id, the film's year,
+ * studio and style). */
 bool annotate_column_is_settable(enum annotate_column column);
+
+/* True for the columns an import reads and ignores: id and the derived
+ * ones (a uuid is kept). */
+bool annotate_column_is_derived(enum annotate_column column);
+
+/*
+ * Finds a column of a file's header: a column as annotate_column_find
+ * does, or a key without its side ("brows.inner", "lids_upper"), which
+ * gives both sides: then *column is the left side's and *both_sides is
+ * true. Fails (OLHAR_INVALID) with "unknown column 'X'; did you mean
+ * 'Y'?".
+ */
+int annotate_header_find(const char *name, enum annotate_column *column,
+			 bool *both_sides, struct olhar_error *err);
+
+/* Appends the names a header may use, for messages: "id, uuid, film,
+ * ..., and a key without its side (brows.inner, ...) for both sides". */
+void annotate_columns_allowed(struct strbuf *text);
 
 /*
  * The text values of one observation by column, as a file or the command
@@ -205,6 +231,12 @@ struct annotate_record {
 	struct annotate_fields fields;
 	size_t problem_count;
 	char **problems;
+	/* A CSV header with several problems: they are its problems, handed
+	 * over before the reading fails (item 0, no fields). */
+	bool header;
+	/* Names in it that are no column (JSON), so that a report can list
+	 * the columns once. */
+	size_t unknown_columns;
 };
 
 /* Called for each record; a non-zero return stops the reading and is
@@ -224,6 +256,19 @@ int annotate_csv_read(FILE *stream, const char *name, annotate_record_fn *visit,
 		      void *data, struct olhar_error *err);
 
 /*
+ * annotate_csv_read with the fields separated by delimiter (',', ';' or
+ * '\t'), or, with 0, by the one the header uses: the first of ',', ';'
+ * and tab in its first line (a header using two is refused, naming
+ * them). Names in the header may also be keys without their side
+ * ("brows.inner"), which give both sides; every problem of the header is
+ * reported (one: the error; several: a record with `header` set, then an
+ * error counting them).
+ */
+int annotate_csv_read_separated(FILE *stream, const char *name, char delimiter,
+				annotate_record_fn *visit, void *data,
+				struct olhar_error *err);
+
+/*
  * Reads a JSON array of objects whose names are the columns from stream,
  * one object at a time (memory bounded by the largest object). Values are
  * strings, numbers (for intensity, id and the frames) or null (not given).
@@ -241,6 +286,11 @@ struct annotate_import_options {
 	enum annotate_format format;
 	bool skip_invalid;   /* import the good rows, report the others */
 	bool create_film;    /* accept films the database does not have */
+	/* Import rows identical to a live observation (or to an earlier row)
+	 * instead of refusing them as duplicates. */
+	bool allow_duplicates;
+	/* CSV: the delimiter, ',', ';' or '\t'; 0 to take the header's. */
+	char delimiter;
 	/* Each problem of a bad row, as "NAME:LINE: column: message". */
 	void (*reject)(const char *message, void *data);
 	/* Called every few thousand rows with the count so far; may be NULL. */
@@ -259,7 +309,10 @@ struct annotate_import_result {
  * to options->reject. Without skip_invalid one bad row means nothing is
  * imported and the result is OLHAR_INVALID; with it, the good rows are
  * committed and the result is OLHAR_OK. A uuid that the database (or an
- * earlier row) already has is a bad row: an import never overwrites.
+ * earlier row) already has is a bad row: an import never overwrites. So
+ * is, unless allow_duplicates, a row identical in every field to a live
+ * observation or to an earlier row of the file (the message gives its
+ * id or line).
  */
 int annotate_import(struct db *db, const char *path,
 		    const struct annotate_import_options *options,

@@ -2,6 +2,7 @@
  * Column names, KEY=VALUE words and the matching of values against the
  * vocabulary (DESIGN.md §5), with suggestions for misspellings.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -13,6 +14,11 @@ static const char *const plain_column_names[ANNOTATE_COLUMN_KEYS] = {
 	"id",	     "uuid",	     "film",	  "character",
 	"start",     "end",	     "start_frame", "end_frame",
 	"annotator", "emotion",	     "role",	  "intensity",
+};
+
+/* Names of the columns after notes, by column. */
+static const char *const analysis_column_names[] = {
+	"start_s", "end_s", "scene_id", "film_year", "film_studio", "film_style",
 };
 
 /* Keys written without their side set both sides (brows.inner=up). */
@@ -27,14 +33,21 @@ const char *annotate_column_name(enum annotate_column column)
 		return plain_column_names[column];
 	if (column == ANNOTATE_COLUMN_NOTES)
 		return "notes";
+	if (column > ANNOTATE_COLUMN_NOTES)
+		return analysis_column_names[column - ANNOTATE_COLUMN_START_S];
 	return db_key_info((enum db_key)(column - ANNOTATE_COLUMN_KEYS))->name;
+}
+
+bool annotate_column_is_derived(enum annotate_column column)
+{
+	return column == ANNOTATE_COLUMN_ID ||
+	       column == ANNOTATE_COLUMN_START_FRAME ||
+	       column == ANNOTATE_COLUMN_END_FRAME || column > ANNOTATE_COLUMN_NOTES;
 }
 
 bool annotate_column_is_settable(enum annotate_column column)
 {
-	return column != ANNOTATE_COLUMN_ID && column != ANNOTATE_COLUMN_UUID &&
-	       column != ANNOTATE_COLUMN_START_FRAME &&
-	       column != ANNOTATE_COLUMN_END_FRAME;
+	return column != ANNOTATE_COLUMN_UUID && !annotate_column_is_derived(column);
 }
 
 /* Finds a column by name without messages; true when found. */
@@ -52,6 +65,71 @@ static bool column_match(const char *name, enum annotate_column *column)
 		}
 	}
 	return false;
+}
+
+/* Finds a key without its side, with '.' or '_' ("lids_upper"); sets
+ * *left to its left side's column. */
+static bool sideless_match(const char *name, enum annotate_column *left)
+{
+	for (size_t i = 0; i < SIDELESS_KEY_COUNT; i++) {
+		size_t length = strlen(sideless_keys[i]);
+		bool same = strlen(name) == length;
+		for (size_t j = 0; same && j < length; j++) {
+			char a = name[j], b = sideless_keys[i][j];
+			same = (a == '_' ? '.' : a) == b ||
+			       (a >= 'A' && a <= 'Z' && a - 'A' + 'a' == b);
+		}
+		if (!same)
+			continue;
+		char sided[64];
+		snprintf(sided, sizeof sided, "%s.l", sideless_keys[i]);
+		return column_match(sided, left);
+	}
+	return false;
+}
+
+/* The error for an unknown column: the nearest column or side-less key. */
+static int unknown_column(const char *name, struct olhar_error *err)
+{
+	const char *names[ANNOTATE_COLUMN_COUNT + SIDELESS_KEY_COUNT];
+	size_t count = 0;
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
+		names[count++] = annotate_column_name(c);
+	for (size_t i = 0; i < SIDELESS_KEY_COUNT; i++)
+		names[count++] = sideless_keys[i];
+	struct strbuf message = {0};
+	char shown[QUOTED_SIZE];
+	strbuf_printf(&message, "unknown column %s", text_quoted(name, shown));
+	suggestion_append(&message, name, names, count);
+	error_set(err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_INVALID;
+}
+
+int annotate_header_find(const char *name, enum annotate_column *column,
+			 bool *both_sides, struct olhar_error *err)
+{
+	char *trimmed = text_trimmed(name, strlen(name));
+	*both_sides = false;
+	int status = OLHAR_OK;
+	if (!column_match(trimmed, column)) {
+		if (sideless_match(trimmed, column))
+			*both_sides = true;
+		else
+			status = unknown_column(trimmed, err);
+	}
+	free(trimmed);
+	return status;
+}
+
+void annotate_columns_allowed(struct strbuf *text)
+{
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
+		strbuf_printf(text, "%s%s", c ? ", " : "", annotate_column_name(c));
+	strbuf_append(text, ", and a key without its side for both sides (");
+	for (size_t i = 0; i < SIDELESS_KEY_COUNT; i++)
+		strbuf_printf(text, "%s%s", i ? ", " : "", sideless_keys[i]);
+	strbuf_append(text, "); names in any case, a key also with '_' for '.'");
 }
 
 int annotate_column_find(const char *name, enum annotate_column *column,
@@ -227,11 +305,18 @@ int annotate_intensity_parse(const char *text, bool *has, double *value,
 
 void annotate_number_format(double value, char text[ANNOTATE_TIMECODE_SIZE])
 {
+	/* An exponent only for numbers that are very large or very small,
+	 * so that 100 is "100", not "1e+02". */
+	double magnitude = fabs(value);
+	bool plain = magnitude == 0 || (magnitude >= 1e-5 && magnitude < 1e15);
 	for (int digits = 1; digits <= 17; digits++) {
 		snprintf(text, ANNOTATE_TIMECODE_SIZE, "%.*g", digits, value);
+		if (plain && strchr(text, 'e') != NULL)
+			continue;
 		if (strtod(text, NULL) == value)
 			return;
 	}
+	snprintf(text, ANNOTATE_TIMECODE_SIZE, "%.17g", value);
 }
 
 int annotate_format_parse(const char *option, const char *text,

@@ -28,8 +28,10 @@ struct csv_reader {
 	int status;                /* non-zero: stop; returned by the reader */
 
 	bool header_read;
+	char delimiter;            /* ',', ';' or '\t' */
 	size_t column_count;       /* fields of the header */
 	enum annotate_column *columns; /* the column of each header field */
+	bool *both_sides;          /* a key without its side: two columns */
 
 	struct strbuf arena;       /* the current record's fields, NUL-ended */
 	size_t *offsets;           /* where each field starts in arena */
@@ -129,51 +131,118 @@ static void header_error(struct csv_reader *reader, const char *message)
 				   message);
 }
 
-/* Reads the header: every name a column, none twice, the required ones
- * there. */
+/* Notes a problem of the header in problems: "header: message". */
+static void header_problem(struct csv_reader *reader, const char *message)
+{
+	problem_list_add(&reader->problems, "header", message);
+}
+
+/* Checks that header field i, naming column (and with both_sides the
+ * column after it), gives a column no earlier field gave. giver[c] is
+ * the field that gave column c, or -1. */
+static void header_column_unique(struct csv_reader *reader, size_t i,
+				 enum annotate_column column, bool both_sides,
+				 long giver[ANNOTATE_COLUMN_COUNT])
+{
+	for (int side = 0; side < (both_sides ? 2 : 1); side++) {
+		enum annotate_column given = (enum annotate_column)(column + side);
+		if (giver[given] < 0) {
+			giver[given] = (long)i;
+			continue;
+		}
+		char message[QUOTED_SIZE * 2 + 160];
+		char first[QUOTED_SIZE], again[QUOTED_SIZE];
+		text_quoted(field_text(reader, (size_t)giver[given]), first);
+		text_quoted(field_text(reader, i), again);
+		if (strcmp(first, again) == 0 && !both_sides)
+			snprintf(message, sizeof message,
+				 "column '%s' appears twice",
+				 annotate_column_name(given));
+		else
+			snprintf(message, sizeof message,
+				 "%s and %s both give %s; keep one",
+				 first, again, annotate_column_name(given));
+		header_problem(reader, message);
+		return;
+	}
+}
+
+/* Reads the header: every name a column (or a key without its side),
+ * none given twice, the required ones there. Every problem is noted;
+ * one is the reading's error, several are handed to the visitor as a
+ * record of the header, then counted in the error. */
 static void read_header(struct csv_reader *reader)
 {
 	reader->column_count = reader->field_count;
 	reader->columns = xcalloc(reader->column_count, sizeof *reader->columns);
-	bool seen[ANNOTATE_COLUMN_COUNT] = { false };
+	reader->both_sides = xcalloc(reader->column_count,
+				     sizeof *reader->both_sides);
+	reader->header_read = true;
+	problem_list_clear(&reader->problems);
+	long giver[ANNOTATE_COLUMN_COUNT];
+	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++)
+		giver[c] = -1;
+	bool unknown = false;
 	struct olhar_error local;
-	for (size_t i = 0; i < reader->field_count && !reader->status; i++) {
+	for (size_t i = 0; i < reader->field_count; i++) {
 		const char *name = field_text(reader, i);
 		if (!utf8_valid(name, reader->lengths[i]) ||
 		    memchr(name, '\0', reader->lengths[i])) {
 			header_error(reader, "the header is not valid UTF-8 text");
-		} else if (annotate_column_find(name, &reader->columns[i], &local)) {
-			struct strbuf message = {0};
-			strbuf_printf(&message, "header: %s (the columns are those "
-				      "of 'olhar annotate export')",
-				      local.message);
-			header_error(reader, message.data);
-			strbuf_free(&message);
-		} else if (seen[reader->columns[i]]) {
-			char message[160];
-			snprintf(message, sizeof message,
-				 "header: column '%s' appears twice",
-				 annotate_column_name(reader->columns[i]));
-			header_error(reader, message);
-		} else {
-			seen[reader->columns[i]] = true;
+			return;
 		}
+		if (annotate_header_find(name, &reader->columns[i],
+					 &reader->both_sides[i], &local)) {
+			header_problem(reader, local.message);
+			unknown = true;
+			continue;
+		}
+		header_column_unique(reader, i, reader->columns[i],
+				     reader->both_sides[i], giver);
 	}
 	static const enum annotate_column required[] = {
 		ANNOTATE_COLUMN_FILM, ANNOTATE_COLUMN_START, ANNOTATE_COLUMN_END,
 		ANNOTATE_COLUMN_EMOTION,
 	};
-	for (size_t i = 0; i < 4 && !reader->status; i++) {
-		if (seen[required[i]])
+	/* A required column missing beside an unknown one is most likely
+	 * that one misspelt, already reported. */
+	for (size_t i = 0; i < 4 && !unknown; i++) {
+		if (giver[required[i]] >= 0)
 			continue;
 		char message[160];
 		snprintf(message, sizeof message,
-			 "header: the required column '%s' is missing "
+			 "the required column '%s' is missing "
 			 "(required: film, start, end, emotion)",
 			 annotate_column_name(required[i]));
-		header_error(reader, message);
+		header_problem(reader, message);
 	}
-	reader->header_read = true;
+	if (reader->problems.count == 0)
+		return;
+	struct strbuf message = {0};
+	if (reader->problems.count == 1) {
+		strbuf_append(&message, reader->problems.messages[0]);
+	} else {
+		struct annotate_record record = { 0 };
+		record.line = reader->record_line;
+		record.header = true;
+		record.problem_count = reader->problems.count;
+		record.problems = reader->problems.messages;
+		reader->status = reader->visit(&record, reader->data);
+		if (reader->status) {
+			strbuf_free(&message);
+			return;
+		}
+		strbuf_printf(&message, "the header has %zu problems; nothing was "
+			      "read", reader->problems.count);
+	}
+	if (unknown) {
+		strbuf_append(&message, " (the columns are those of 'olhar annotate "
+			      "export': ");
+		annotate_columns_allowed(&message);
+		strbuf_append(&message, ")");
+	}
+	header_error(reader, message.data);
+	strbuf_free(&message);
 }
 
 /* True when the record is one field of nothing but spaces: a blank line. */
@@ -187,6 +256,27 @@ static bool blank_record(const struct csv_reader *reader)
 	return true;
 }
 
+/* True when, in a file separated by commas, two neighbouring fields of
+ * the current record look like the halves of a number split at its
+ * decimal comma ("0" and "7" of 0,7; "00:01:02" and "5" of 00:01:02,5). */
+static bool split_number(const struct csv_reader *reader)
+{
+	if (reader->delimiter != ',')
+		return false;
+	for (size_t i = 0; i + 1 < reader->field_count; i++) {
+		const char *left = field_text(reader, i);
+		const char *right = field_text(reader, i + 1);
+		bool number = left[0] != '\0' && right[0] != '\0' &&
+			      left[strspn(left, "0123456789:.+-")] == '\0' &&
+			      right[strspn(right, "0123456789")] == '\0' &&
+			      left[strlen(left) - 1] >= '0' &&
+			      left[strlen(left) - 1] <= '9';
+		if (number)
+			return true;
+	}
+	return false;
+}
+
 /* Hands one data record to the visitor. */
 static void read_record(struct csv_reader *reader)
 {
@@ -195,19 +285,29 @@ static void read_record(struct csv_reader *reader)
 	record.item = ++reader->items;
 	problem_list_clear(&reader->problems);
 	if (reader->field_count != reader->column_count) {
-		char message[160];
+		char message[320];
 		snprintf(message, sizeof message,
-			 "row has %zu field%s; the header has %zu",
+			 "row has %zu field%s; the header has %zu%s",
 			 reader->field_count, reader->field_count == 1 ? "" : "s",
-			 reader->column_count);
+			 reader->column_count,
+			 reader->field_count > reader->column_count &&
+					 split_number(reader)
+				 ? " (a decimal comma such as 0,7 splits a field "
+				   "in a file separated by commas: use a point, "
+				   "quote the field, or separate the fields with "
+				   "';')"
+				 : "");
 		problem_list_add(&reader->problems, NULL, message);
 	} else {
 		for (size_t i = 0; i < reader->field_count; i++) {
 			enum annotate_column column = reader->columns[i];
 			const char *text = field_text(reader, i);
-			if (field_text_check(&reader->problems, column, text,
-					     reader->lengths[i]))
-				record.fields.values[column] = text;
+			if (!field_text_check(&reader->problems, column, text,
+					      reader->lengths[i]))
+				continue;
+			record.fields.values[column] = text;
+			if (reader->both_sides[i])
+				record.fields.values[column + 1] = text;
 		}
 	}
 	record.problem_count = reader->problems.count;
@@ -255,6 +355,7 @@ static int csv_no_space(unsigned char c)
 static void reader_free(struct csv_reader *reader)
 {
 	free(reader->columns);
+	free(reader->both_sides);
 	free(reader->offsets);
 	free(reader->lengths);
 	strbuf_free(&reader->arena);
@@ -279,6 +380,77 @@ static int malformed(struct csv_reader *reader, uint64_t line,
 			 (unsigned long long)line, what);
 }
 
+/* The name of a delimiter, for messages. */
+static const char *delimiter_name(char delimiter)
+{
+	return delimiter == '\t' ? "a tab" : delimiter == ';' ? "';'" : "','";
+}
+
+/*
+ * Chooses the delimiter from the header: the first line of bytes that is
+ * not blank, up to its end or the end of the first chunk. The one of ',',
+ * ';' and tab found there outside quotes is it (',' when there is none);
+ * a header that has two of them is refused, since column names hold
+ * none. Returns non-zero (reader->status set) on refusal.
+ */
+static int detect_delimiter(struct csv_reader *reader, const char *bytes,
+			    size_t length)
+{
+	size_t at = 0;
+	uint64_t line = 1;
+	/* Blank lines before the header. */
+	for (;;) {
+		size_t end = at;
+		while (end < length && (bytes[end] == ' ' || bytes[end] == '\t'))
+			end++;
+		if (end < length && (bytes[end] == '\n' || bytes[end] == '\r')) {
+			if (bytes[end] == '\r' && end + 1 < length && bytes[end + 1] == '\n')
+				end++;
+			at = end + 1;
+			line++;
+			continue;
+		}
+		break;
+	}
+	size_t counts[3] = { 0, 0, 0 };
+	static const char candidates[3] = { ',', ';', '\t' };
+	bool quoted = false;
+	for (size_t i = at; i < length; i++) {
+		char c = bytes[i];
+		if (c == '"')
+			quoted = !quoted;
+		if (quoted)
+			continue;
+		if (c == '\n' || c == '\r')
+			break;
+		for (int k = 0; k < 3; k++)
+			counts[k] += c == candidates[k];
+	}
+	int found = -1, kinds = 0;
+	for (int k = 0; k < 3; k++)
+		if (counts[k]) {
+			kinds++;
+			if (found < 0)
+				found = k;
+		}
+	reader->delimiter = found < 0 ? ',' : candidates[found];
+	if (kinds < 2)
+		return 0;
+	struct strbuf message = {0};
+	strbuf_printf(&message, "%s:%llu: the header separates its names with",
+		      reader->name, (unsigned long long)line);
+	int said = 0;
+	for (int k = 0; k < 3; k++)
+		if (counts[k])
+			strbuf_printf(&message, "%s %s", said++ ? " and" : "",
+				      delimiter_name(candidates[k]));
+	strbuf_append(&message, "; say which separates the fields with "
+		      "--delimiter (',', ';' or tab)");
+	reader->status = error_set(reader->err, OLHAR_INVALID, "%s", message.data);
+	strbuf_free(&message);
+	return reader->status;
+}
+
 /* Feeds the stream through the parser chunk by chunk, skipping a BOM. */
 static int parse_stream(struct csv_parser *parser, FILE *stream,
 			struct csv_reader *reader)
@@ -292,6 +464,13 @@ static int parse_stream(struct csv_parser *parser, FILE *stream,
 		size_t skip = 0;
 		if (first && got >= 3 && memcmp(chunk, "\xEF\xBB\xBF", 3) == 0)
 			skip = 3;
+		if (first && reader->delimiter == 0 &&
+		    detect_delimiter(reader, chunk + skip, got - skip)) {
+			free(chunk);
+			return reader->status;
+		}
+		if (first)
+			csv_set_delim(parser, reader->delimiter);
 		first = false;
 		size_t used = csv_parse(parser, chunk + skip, got - skip, csv_field,
 					csv_record_end, reader);
@@ -337,7 +516,15 @@ static int parse_stream(struct csv_parser *parser, FILE *stream,
 int annotate_csv_read(FILE *stream, const char *name, annotate_record_fn *visit,
 		      void *data, struct olhar_error *err)
 {
+	return annotate_csv_read_separated(stream, name, 0, visit, data, err);
+}
+
+int annotate_csv_read_separated(FILE *stream, const char *name, char delimiter,
+				annotate_record_fn *visit, void *data,
+				struct olhar_error *err)
+{
 	struct csv_reader reader = { 0 };
+	reader.delimiter = delimiter;
 	reader.name = name;
 	reader.visit = visit;
 	reader.data = data;

@@ -70,6 +70,32 @@ static void texts_fill(struct observation_texts *texts,
 		case ANNOTATE_COLUMN_NOTES:
 			strbuf_append(&text, observation->notes);
 			break;
+		case ANNOTATE_COLUMN_START_S:
+		case ANNOTATE_COLUMN_END_S:
+			annotate_number_format((double)(c == ANNOTATE_COLUMN_START_S
+								? observation->start_ms
+								: observation->end_ms) /
+						       1000.0,
+					       buffer);
+			strbuf_append(&text, buffer);
+			break;
+		case ANNOTATE_COLUMN_SCENE_ID:
+			strbuf_printf(&text, "%lld", (long long)observation->scene_id);
+			break;
+		case ANNOTATE_COLUMN_FILM_YEAR:
+			if (observation->film_year)
+				strbuf_printf(&text, "%d", observation->film_year);
+			break;
+		case ANNOTATE_COLUMN_FILM_STUDIO:
+			strbuf_append(&text, observation->film_studio
+						     ? observation->film_studio
+						     : "");
+			break;
+		case ANNOTATE_COLUMN_FILM_STYLE:
+			strbuf_append(&text, observation->film_style
+						     ? observation->film_style
+						     : "");
+			break;
 		default: {
 			enum db_key key = (enum db_key)(c - ANNOTATE_COLUMN_KEYS);
 			strbuf_append(&text, db_key_info(key)->values
@@ -129,7 +155,19 @@ static bool json_numeric(int column)
 	return column == ANNOTATE_COLUMN_ID ||
 	       column == ANNOTATE_COLUMN_START_FRAME ||
 	       column == ANNOTATE_COLUMN_END_FRAME ||
-	       column == ANNOTATE_COLUMN_INTENSITY;
+	       column == ANNOTATE_COLUMN_INTENSITY ||
+	       column == ANNOTATE_COLUMN_START_S || column == ANNOTATE_COLUMN_END_S ||
+	       column == ANNOTATE_COLUMN_SCENE_ID ||
+	       column == ANNOTATE_COLUMN_FILM_YEAR;
+}
+
+/* True for the columns JSON writes as null when they are empty: an
+ * intensity, a year or a studio not known. */
+static bool json_null_when_empty(int column)
+{
+	return column == ANNOTATE_COLUMN_INTENSITY ||
+	       column == ANNOTATE_COLUMN_FILM_YEAR ||
+	       column == ANNOTATE_COLUMN_FILM_STUDIO;
 }
 
 /* Writes one observation as a JSON object on one line. */
@@ -143,7 +181,7 @@ static void json_write_object(FILE *stream,
 		const char *name = annotate_column_name(c);
 		/* Numbers are written as the CSV writes them: the fewest
 		 * digits that read back exactly. */
-		if (c == ANNOTATE_COLUMN_INTENSITY && !observation->has_intensity)
+		if (json_null_when_empty(c) && texts.values[c][0] == '\0')
 			cJSON_AddNullToObject(object, name);
 		else if (json_numeric(c))
 			cJSON_AddRawToObject(object, name, texts.values[c]);
@@ -301,7 +339,8 @@ void annotate_show(const struct db_observation *observation, FILE *stream)
 	struct observation_texts texts;
 	texts_fill(&texts, observation);
 	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++) {
-		if (c == ANNOTATE_COLUMN_START_FRAME || c == ANNOTATE_COLUMN_END_FRAME)
+		if (c == ANNOTATE_COLUMN_START_FRAME || c == ANNOTATE_COLUMN_END_FRAME ||
+		    c > ANNOTATE_COLUMN_NOTES)
 			continue;
 		if (c == ANNOTATE_COLUMN_START || c == ANNOTATE_COLUMN_END) {
 			int frame = c == ANNOTATE_COLUMN_START

@@ -21,6 +21,7 @@ struct import_state {
 	struct olhar_error *err;
 	uint64_t line;        /* the current record's line */
 	int problems;         /* the current record's problems so far */
+	bool unknown_columns; /* some record named no column */
 	struct strbuf message;
 };
 
@@ -45,6 +46,31 @@ static void column_problem(enum annotate_column column, const char *message,
 			   void *data)
 {
 	reject(data, annotate_column_name(column), message);
+}
+
+/* Reports a row identical to the live observation same_as: one already in
+ * the database, or one an earlier row of this file made. Returns
+ * OLHAR_INVALID, or OLHAR_IO (err set) when the database failed. */
+static int duplicate(struct import_state *state, int64_t same_as)
+{
+	uint64_t line = 0;
+	if (db_import_line_find(state->db, same_as, &line, state->err))
+		return OLHAR_IO;
+	struct strbuf text = {0};
+	if (line)
+		strbuf_printf(&text, "the same observation as line %llu of this "
+			      "file (same scene, annotator, state, keys and "
+			      "notes); --allow-duplicates imports both",
+			      (unsigned long long)line);
+	else
+		strbuf_printf(&text, "the same observation is already in the "
+			      "database as id %lld (same scene, annotator, state, "
+			      "keys and notes: was this file imported before?); "
+			      "--allow-duplicates imports it anyway",
+			      (long long)same_as);
+	reject(state, NULL, text.data);
+	strbuf_free(&text);
+	return OLHAR_INVALID;
 }
 
 /* Checks and inserts one good record. Returns OLHAR_IO (err set) when the
@@ -74,13 +100,25 @@ static int import_fields(struct import_state *state,
 	if (status == OLHAR_OK && state->problems == 0) {
 		struct olhar_error refused;
 		error_clear(&refused);
-		status = db_observation_insert(state->db, &observation,
-					       state->options->create_film,
-					       &refused);
-		if (status == OLHAR_INVALID)
+		int64_t same_as = 0;
+		if (state->options->allow_duplicates)
+			status = db_observation_insert(state->db, &observation,
+						       state->options->create_film,
+						       &refused);
+		else
+			status = db_observation_insert_new(
+				state->db, &observation, state->options->create_film,
+				&same_as, &refused);
+		if (status == OLHAR_INVALID && same_as)
+			status = duplicate(state, same_as);
+		else if (status == OLHAR_INVALID)
 			reject(state, NULL, refused.message);
 		else if (status != OLHAR_OK)
 			*state->err = refused;
+		if (status == OLHAR_OK && !state->options->allow_duplicates &&
+		    db_import_line_note(state->db, observation.id, state->line,
+					state->err))
+			status = state->err->status;
 	}
 	db_observation_free(&observation);
 	return status == OLHAR_IO || status == OLHAR_USAGE ? OLHAR_IO : OLHAR_OK;
@@ -90,11 +128,16 @@ static int import_fields(struct import_state *state,
 static int import_record(const struct annotate_record *record, void *data)
 {
 	struct import_state *state = data;
-	state->result->rows++;
 	state->line = record->line;
 	state->problems = 0;
+	if (record->unknown_columns)
+		state->unknown_columns = true;
 	for (size_t i = 0; i < record->problem_count; i++)
 		reject(state, NULL, record->problems[i]);
+	/* A header's problems are reported; the reader then stops. */
+	if (record->header)
+		return OLHAR_OK;
+	state->result->rows++;
 	if (record->problem_count == 0 &&
 	    import_fields(state, &record->fields) != OLHAR_OK)
 		return OLHAR_IO;
@@ -113,8 +156,29 @@ static int import_stream(struct import_state *state, FILE *stream)
 	if (state->options->format == ANNOTATE_FORMAT_JSON)
 		return annotate_json_read(stream, state->name, import_record,
 					  state, state->err);
-	return annotate_csv_read(stream, state->name, import_record, state,
-				 state->err);
+	return annotate_csv_read_separated(stream, state->name,
+					   state->options->delimiter,
+					   import_record, state, state->err);
+}
+
+/* The error of an import whose bad rows leave it undone; when some row
+ * named no column, it lists the columns once. */
+static int invalid_rows(struct import_state *state)
+{
+	struct strbuf text = {0};
+	strbuf_printf(&text, "%s: %llu of %llu rows are invalid; nothing was "
+		      "imported (fix them, or import the others with "
+		      "--skip-invalid)",
+		      state->name, (unsigned long long)state->result->rejected,
+		      (unsigned long long)state->result->rows);
+	if (state->unknown_columns) {
+		strbuf_append(&text, "; the columns are those of 'olhar annotate "
+			      "export': ");
+		annotate_columns_allowed(&text);
+	}
+	int status = error_set(state->err, OLHAR_INVALID, "%s", text.data);
+	strbuf_free(&text);
+	return status;
 }
 
 int annotate_import(struct db *db, const char *path,
@@ -136,17 +200,12 @@ int annotate_import(struct db *db, const char *path,
 	state.lookup = annotate_lookup_new(db, options->create_film);
 	state.err = err;
 	int status = db_begin(db, err);
+	if (status == OLHAR_OK && !options->allow_duplicates)
+		status = db_import_lines_begin(db, err);
 	if (status == OLHAR_OK) {
 		status = import_stream(&state, stream);
 		if (status == OLHAR_OK && result->rejected && !options->skip_invalid)
-			status = error_set(err, OLHAR_INVALID,
-					   "%s: %llu of %llu rows are invalid; "
-					   "nothing was imported (fix them, or "
-					   "import the others with "
-					   "--skip-invalid)",
-					   state.name,
-					   (unsigned long long)result->rejected,
-					   (unsigned long long)result->rows);
+			status = invalid_rows(&state);
 		if (status == OLHAR_OK)
 			status = db_commit(db, err);
 		else
@@ -154,6 +213,7 @@ int annotate_import(struct db *db, const char *path,
 	}
 	if (status != OLHAR_OK)
 		result->imported = 0;
+	db_import_lines_end(db);
 	annotate_lookup_free(state.lookup);
 	strbuf_free(&state.message);
 	if (!from_stdin)

@@ -170,32 +170,55 @@ static bool numeric_column(enum annotate_column column)
 {
 	return column == ANNOTATE_COLUMN_INTENSITY || column == ANNOTATE_COLUMN_ID ||
 	       column == ANNOTATE_COLUMN_START_FRAME ||
-	       column == ANNOTATE_COLUMN_END_FRAME;
+	       column == ANNOTATE_COLUMN_END_FRAME ||
+	       column == ANNOTATE_COLUMN_START_S || column == ANNOTATE_COLUMN_END_S ||
+	       column == ANNOTATE_COLUMN_SCENE_ID ||
+	       column == ANNOTATE_COLUMN_FILM_YEAR;
 }
 
-/* Sets the field of one member of an object, or adds its problem. */
+/* Sets the field of one member of an object, or adds its problem. A key
+ * without its side ("brows.inner") sets both sides. seen[c] is the member
+ * that gave column c, or NULL. */
 static void read_member(struct json_reader *reader, const cJSON *member,
-			struct annotate_record *record, bool seen[])
+			struct annotate_record *record, const char *seen[])
 {
 	enum annotate_column column;
+	bool both_sides = false;
 	struct olhar_error local;
-	if (annotate_column_find(member->string, &column, &local)) {
+	if (annotate_header_find(member->string, &column, &both_sides, &local)) {
 		problem_list_add(&reader->problems, NULL, local.message);
+		record->unknown_columns++;
 		return;
 	}
 	const char *name = annotate_column_name(column);
-	if (seen[column]) {
-		problem_list_add(&reader->problems, name, "given twice");
+	for (int side = 0; side < (both_sides ? 2 : 1); side++) {
+		const char *earlier = seen[column + side];
+		if (earlier == NULL)
+			continue;
+		char message[QUOTED_SIZE * 2 + 96];
+		char first[QUOTED_SIZE], again[QUOTED_SIZE];
+		if (strcmp(earlier, member->string) == 0) {
+			problem_list_add(&reader->problems, name, "given twice");
+		} else {
+			snprintf(message, sizeof message, "%s and %s both give %s; "
+				 "keep one", text_quoted(earlier, first),
+				 text_quoted(member->string, again),
+				 annotate_column_name(column + side));
+			problem_list_add(&reader->problems, NULL, message);
+		}
 		return;
 	}
-	seen[column] = true;
+	seen[column] = member->string;
+	if (both_sides)
+		seen[column + 1] = member->string;
+	const char *value = NULL;
 	if (cJSON_IsString(member)) {
 		const char *text = member->valuestring;
 		if (field_text_check(&reader->problems, column, text, strlen(text)))
-			record->fields.values[column] = text;
+			value = text;
 	} else if (cJSON_IsNumber(member) && numeric_column(column)) {
 		annotate_number_format(member->valuedouble, reader->numbers[column]);
-		record->fields.values[column] = reader->numbers[column];
+		value = reader->numbers[column];
 	} else if (!cJSON_IsNull(member)) {
 		char message[96];
 		snprintf(message, sizeof message, "expected %s, found %s",
@@ -204,6 +227,9 @@ static void read_member(struct json_reader *reader, const cJSON *member,
 			 json_type_name(member));
 		problem_list_add(&reader->problems, name, message);
 	}
+	record->fields.values[column] = value;
+	if (both_sides)
+		record->fields.values[column + 1] = value;
 }
 
 /* Parses the captured item and hands it to the visitor. */
@@ -223,7 +249,7 @@ static int read_item(struct json_reader *reader, uint64_t line, uint64_t item,
 		value = cJSON_ParseWithLengthOpts(reader->item.data,
 						  reader->item.length + 1, &end,
 						  true);
-	bool seen[ANNOTATE_COLUMN_COUNT] = { false };
+	const char *seen[ANNOTATE_COLUMN_COUNT] = { NULL };
 	if (reader->item_depth > CJSON_NESTING_LIMIT) {
 		char message[160];
 		snprintf(message, sizeof message,

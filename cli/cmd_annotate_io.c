@@ -48,13 +48,39 @@ static void print_progress(uint64_t rows, void *data)
 	output->progress_shown = true;
 }
 
+/* Reads --delimiter: ',', ';' or a tab ("tab" or "\t" as typed). */
+static int parse_delimiter(const char *text, char *delimiter,
+			   struct olhar_error *err)
+{
+	static const char *const names[] = { ",", ";", "tab" };
+	static const char values[] = { ',', ';', '\t' };
+	if (strcmp(text, "\t") == 0 || strcmp(text, "\\t") == 0) {
+		*delimiter = '\t';
+		return OLHAR_OK;
+	}
+	size_t index;
+	if (cli_parse_choice("--delimiter", "delimiter", text, names, 3, &index,
+			     err))
+		return err->status;
+	*delimiter = values[index];
+	return OLHAR_OK;
+}
+
 /* The options of annotate import. */
-enum import_option { IMPORT_FORMAT = 1, IMPORT_SKIP_INVALID, IMPORT_CREATE_FILM };
+enum import_option {
+	IMPORT_FORMAT = 1,
+	IMPORT_DELIMITER,
+	IMPORT_SKIP_INVALID,
+	IMPORT_CREATE_FILM,
+	IMPORT_ALLOW_DUPLICATES,
+};
 
 static const struct cmd_option import_options[] = {
 	{ "format", 0, "csv|json", IMPORT_FORMAT, 0 },
+	{ "delimiter", 0, "D", IMPORT_DELIMITER, 0 },
 	{ "skip-invalid", 0, NULL, IMPORT_SKIP_INVALID, 0 },
 	{ "create-film", 0, NULL, IMPORT_CREATE_FILM, 0 },
+	{ "allow-duplicates", 0, NULL, IMPORT_ALLOW_DUPLICATES, 0 },
 	{ 0 },
 };
 
@@ -65,10 +91,15 @@ static int import_arguments(const struct cli_context *context,
 			    struct olhar_error *err)
 {
 	const char *format = cli_option_value(context, IMPORT_FORMAT);
+	const char *delimiter = cli_option_value(context, IMPORT_DELIMITER);
 	options->skip_invalid =
 		cli_option_value(context, IMPORT_SKIP_INVALID) != NULL;
 	options->create_film =
 		cli_option_value(context, IMPORT_CREATE_FILM) != NULL;
+	options->allow_duplicates =
+		cli_option_value(context, IMPORT_ALLOW_DUPLICATES) != NULL;
+	if (delimiter && parse_delimiter(delimiter, &options->delimiter, err))
+		return err->status;
 	if (format)
 		return annotate_format_parse("--format", format, &options->format,
 					     err);
@@ -119,21 +150,31 @@ const struct cmd_entry cmd_annotate_import_entry = {
 	.summary = "add the observations of a CSV or JSON file, all or nothing",
 	.help =
 		"FILE ('-' for standard input) is CSV (RFC 4180, UTF-8; a BOM and CRLF\n"
-		"are fine) whose header names the columns, in any order, or a JSON array\n"
-		"of objects with the same names. The columns are those 'olhar annotate\n"
+		"are fine; fields separated by ',', ';' or tabs, as the header shows)\n"
+		"whose header names the columns, in any order, or a JSON array of\n"
+		"objects with the same names. The columns are those 'olhar annotate\n"
 		"export' writes: film, start, end and emotion are required; character,\n"
-		"annotator, role, intensity, the 19 keys (brows.inner.l ...), notes and\n"
-		"uuid are optional; id, start_frame and end_frame are ignored (the ids\n"
-		"are the database's own; the frames follow from the timecodes).\n\n"
+		"annotator, role, intensity, the 19 keys (brows.inner.l ...; a key\n"
+		"without its side, brows.inner, gives both sides), notes and uuid are\n"
+		"optional; id and the columns an export derives (start_frame, start_s,\n"
+		"scene_id, film_year ...) are ignored. A decimal comma is read as a\n"
+		"point (0,7; 01:02:03,5).\n\n"
 		"Every bad row is reported as FILE:LINE: column: message, and then\n"
 		"nothing is imported. The import is one transaction.\n\n"
-		"  --format F       csv or json (default: json for *.json, else csv)\n"
-		"  --skip-invalid   import the good rows and report the bad ones\n"
-		"  --create-film    add films the database does not have (24 fps);\n"
-		"                   otherwise an unknown film is a bad row\n\n"
+		"  --format F        csv or json (default: json for *.json, else csv)\n"
+		"  --delimiter D     the CSV's separator: ',', ';' or tab (default: the\n"
+		"                    one its header uses)\n"
+		"  --skip-invalid    import the good rows and report the bad ones\n"
+		"  --create-film     add films the database does not have (24 fps);\n"
+		"                    otherwise an unknown film is a bad row\n"
+		"  --allow-duplicates  import rows identical to a live observation too\n\n"
 		"An observation keeps its uuid; a row whose uuid the database already\n"
 		"has is a bad row (an import never overwrites), so importing the same\n"
-		"export twice fails instead of doubling the observations.\n",
+		"export twice fails instead of doubling the observations. A row\n"
+		"identical in every field to a live observation (same scene, annotator,\n"
+		"state, keys and notes) or to an earlier row of the file is a bad row\n"
+		"too, naming the observation's id or the row's line, so importing the\n"
+		"same hand-made spreadsheet twice fails as well.\n",
 	.exec = annotate_import_exec,
 };
 

@@ -399,15 +399,47 @@ static int uuid_check(struct db *db, const struct db_observation *observation,
 				     : db_fail(db, "looking the uuid up", err);
 }
 
-/* The body of db_observation_insert, inside a transaction. */
+/* Looks for a live observation with the ids and values of observation;
+ * *same_as is its id, or 0. */
+static int same_observation(struct db *db, const struct resolved *ids,
+			    const struct db_observation *observation,
+			    int64_t *same_as, struct olhar_error *err)
+{
+	*same_as = 0;
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_OBSERVATION_SAME, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, ids->scene);
+	sqlite3_bind_int64(statement, 2, ids->annotator);
+	sqlite3_bind_int64(statement, 3, ids->emotion);
+	bind_values(statement, 4, observation);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW)
+		*same_as = sqlite3_column_int64(statement, 0);
+	sqlite3_reset(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "looking for the same observation", err);
+	return OLHAR_OK;
+}
+
+/* The body of db_observation_insert, inside a transaction; with same_as,
+ * an observation identical to a live one is refused. */
 static int observation_insert(struct db *db, struct db_observation *observation,
-			      bool create_film, struct olhar_error *err)
+			      bool create_film, int64_t *same_as,
+			      struct olhar_error *err)
 {
 	if (observation->uuid[0] != '\0' && uuid_check(db, observation, err))
 		return err->status;
 	struct resolved ids;
 	if (observation_resolve(db, observation, create_film, &ids, err))
 		return err->status;
+	if (same_as && same_observation(db, &ids, observation, same_as, err))
+		return err->status;
+	if (same_as && *same_as)
+		return error_set(err, OLHAR_INVALID,
+				 "the same observation is already in the database "
+				 "(id %lld)",
+				 (long long)*same_as);
 	if (observation->uuid[0] == '\0')
 		db_uuid_new(db, observation->uuid);
 	char now[40];
@@ -435,8 +467,73 @@ int db_observation_insert(struct db *db, struct db_observation *observation,
 	bool own = !db_in_transaction(db);
 	if (own && db_begin(db, err))
 		return err->status;
-	int status = observation_insert(db, observation, create_film, err);
+	int status = observation_insert(db, observation, create_film, NULL, err);
 	return db_change_finish(db, own, status, err);
+}
+
+int db_observation_insert_new(struct db *db, struct db_observation *observation,
+			      bool create_film, int64_t *same_as,
+			      struct olhar_error *err)
+{
+	*same_as = 0;
+	bool own = !db_in_transaction(db);
+	if (own && db_begin(db, err))
+		return err->status;
+	int status = observation_insert(db, observation, create_film, same_as, err);
+	return db_change_finish(db, own, status, err);
+}
+
+int db_import_lines_begin(struct db *db, struct olhar_error *err)
+{
+	return db_exec(db,
+		       "CREATE TEMP TABLE IF NOT EXISTS import_line (observation_id "
+		       "INTEGER PRIMARY KEY, line INTEGER NOT NULL); DELETE FROM "
+		       "temp.import_line",
+		       "noting the lines of the import", err);
+}
+
+int db_import_line_note(struct db *db, int64_t id, uint64_t line,
+			struct olhar_error *err)
+{
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_IMPORT_LINE_NOTE, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	sqlite3_bind_int64(statement, 2, (sqlite3_int64)line);
+	int result = sqlite3_step(statement);
+	sqlite3_reset(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "noting the lines of the import", err);
+	return OLHAR_OK;
+}
+
+int db_import_line_find(struct db *db, int64_t id, uint64_t *line,
+			struct olhar_error *err)
+{
+	*line = 0;
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_IMPORT_LINE_FIND, &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW)
+		*line = (uint64_t)sqlite3_column_int64(statement, 0);
+	sqlite3_reset(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "reading the lines of the import", err);
+	return OLHAR_OK;
+}
+
+void db_import_lines_end(struct db *db)
+{
+	/* The cached statements name the table: finalize them first. */
+	for (int id = STATEMENT_IMPORT_LINE_NOTE; id <= STATEMENT_IMPORT_LINE_FIND;
+	     id++) {
+		sqlite3_finalize(db->statements[id]);
+		db->statements[id] = NULL;
+	}
+	sqlite3_exec(db->handle, "DROP TABLE IF EXISTS temp.import_line", NULL,
+		     NULL, NULL);
 }
 
 int db_observation_get(struct db *db, int64_t id,

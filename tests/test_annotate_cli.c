@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "annotate/annotate.h"
 #include "base/base.h"
 #include "tests/harness.h"
 
@@ -652,7 +653,7 @@ static void test_sql_looking_text_is_stored_verbatim(void **state)
 		   "'); DROP TABLE observation;--\n");
 	expect_sql(fixture, "SELECT count(*) FROM film", "2\n");
 	char *list = olhar_ok(fixture, "annotate", "list", "--format", "csv", NULL);
-	assert_non_null(strstr(list, ",'); DROP TABLE observation;--\n"));
+	assert_non_null(strstr(list, ",'); DROP TABLE observation;--,"));
 	free(list);
 	char *check = olhar_ok(fixture, "db", "check", NULL);
 	free(check);
@@ -935,29 +936,54 @@ static void test_import_from_stdin_and_json(void **state)
 	run_result_free(&result);
 	olhar(&result, fixture, "[\n{\"film\": \"Ice Age\", \"emotoin\": \"x\"}\n]",
 	      "annotate", "import", "-", "--format", "json", NULL);
-	expect_failure(&result, 1,
-		       "stdin:2: unknown column 'emotoin'; did you mean 'emotion'?\n"
-		       "olhar: stdin: 1 of 1 rows are invalid; nothing was "
-		       "imported (fix them, or import the others with "
-		       "--skip-invalid)\n");
+	struct strbuf wanted = {0};
+	strbuf_append(&wanted, "stdin:2: unknown column 'emotoin'; did you mean "
+		      "'emotion'?\nolhar: stdin: 1 of 1 rows are invalid; nothing "
+		      "was imported (fix them, or import the others with "
+		      "--skip-invalid); the columns are those of 'olhar annotate "
+		      "export': ");
+	annotate_columns_allowed(&wanted);
+	strbuf_append(&wanted, "\n");
+	expect_failure(&result, 1, wanted.data);
+	strbuf_free(&wanted);
 	expect_sql(fixture, "SELECT group_concat(name) FROM (SELECT e.name FROM "
 			    "observation o JOIN emotion e ON e.id = o.emotion_id "
 			    "ORDER BY o.id)",
 		   "anger,fear\n");
 }
 
-/* Removes the id column ("N," at the start of each row) of a CSV export
- * without line breaks in its fields. */
+/* Removes the columns a database numbers afresh from a CSV export without
+ * line breaks in its fields: id (the first) and scene_id (the fourth from
+ * the end; the film's year, studio and style, after it, hold no comma
+ * here). */
 static char *without_ids(const char *csv)
 {
 	struct strbuf out = {0};
 	for (const char *line = csv; *line;) {
 		const char *end = strchr(line, '\n');
 		const char *comma = strchr(line, ',');
-		strbuf_append_bytes(&out, comma + 1, (size_t)(end - comma));
+		const char *cut = end;
+		for (int field = 0; field < 4; field++)
+			while (cut > comma && *--cut != ',')
+				;
+		const char *after = cut + 1;
+		while (*after != ',')
+			after++;
+		strbuf_append_bytes(&out, comma + 1, (size_t)(cut - comma - 1));
+		strbuf_append_bytes(&out, after, (size_t)(end - after + 1));
 		line = end + 1;
 	}
 	return strbuf_take(&out);
+}
+
+/* Adds the fixture's films, and the Meltdown, as the fixture has them. */
+static void add_the_films(const struct fixture *copy)
+{
+	free(olhar_ok(copy, "film", "add", "The Incredibles", "--year", "2004",
+		      "--studio", "Pixar", "--style", "cartoon-human", NULL));
+	free(olhar_ok(copy, "film", "add", "Ice Age", "--year", "2002", "--studio",
+		      "Blue Sky", "--style", "cartoon-nonhuman", "--fps", "25", NULL));
+	free(olhar_ok(copy, "film", "add", "Ice Age: The Meltdown", NULL));
 }
 
 static void test_export_import_export_round_trip(void **state)
@@ -988,9 +1014,7 @@ static void test_export_import_export_round_trip(void **state)
 		struct fixture copy = { fixture->dir, NULL };
 		copy.db = path_join(fixture->dir, f ? "copy-json.db" : "copy-csv.db");
 		free(olhar_ok(&copy, "db", "init", NULL));
-		free(olhar_ok(&copy, "film", "add", "The Incredibles", NULL));
-		free(olhar_ok(&copy, "film", "add", "Ice Age", "--fps", "25", NULL));
-		free(olhar_ok(&copy, "film", "add", "Ice Age: The Meltdown", NULL));
+		add_the_films(&copy);
 		free(olhar_ok(&copy, "annotate", "import", file, NULL));
 		char *second = olhar_ok(&copy, "annotate", "export", "--format",
 					formats[f], NULL);
@@ -1011,9 +1035,7 @@ static void test_export_import_export_round_trip(void **state)
 	char *before = olhar_ok(fixture, "annotate", "export", NULL);
 	struct fixture copy = { fixture->dir, path_join(fixture->dir, "copy.db") };
 	free(olhar_ok(&copy, "db", "init", NULL));
-	free(olhar_ok(&copy, "film", "add", "The Incredibles", NULL));
-	free(olhar_ok(&copy, "film", "add", "Ice Age", "--fps", "25", NULL));
-	free(olhar_ok(&copy, "film", "add", "Ice Age: The Meltdown", NULL));
+	add_the_films(&copy);
 	struct run_result result;
 	assert_int_equal(olhar(&result, &copy, before, "annotate", "import", "-",
 			       NULL), 0);
@@ -1107,8 +1129,9 @@ static void test_import_progress_shows_on_a_terminal_only(void **state)
 	struct strbuf rows = {0};
 	strbuf_append(&rows, "film,start,end,emotion,annotator\n");
 	for (int i = 0; i < 25000; i++)
-		strbuf_printf(&rows, "Ice Age,%d:%02d,%d:%02d,anger,a%d\n", i / 60 % 60,
-			      i % 60, i / 60 % 60, i % 60, i % 5);
+		strbuf_printf(&rows, "Ice Age,%d:%02d:%02d,%d:%02d:%02d,anger,a%d\n",
+			      i / 3600, i / 60 % 60, i % 60, i / 3600, i / 60 % 60,
+			      i % 60, i % 5);
 	file_write(file, rows.data);
 	strbuf_free(&rows);
 	int status = -1;

@@ -127,19 +127,33 @@ static void test_the_export_columns_are_all_accepted(void **state)
 	struct olhar_error err;
 	assert_int_equal(read_csv(text.data, text.length, &dump, &err), OLHAR_OK);
 	assert_non_null(strstr(dump, "L2 #1 id=[v0] uuid=[v1] film=[v2] "));
-	assert_non_null(strstr(dump, " head.roll=[v30] notes=[v31]\n"));
+	assert_non_null(strstr(dump, " head.roll=[v30] notes=[v31] start_s=[v32] "
+				     "end_s=[v33] scene_id=[v34] film_year=[v35] "
+				     "film_studio=[v36] film_style=[v37]\n"));
 	free(dump);
 	strbuf_free(&text);
+}
+
+/* The allowed columns as the header's message lists them (caller
+ * frees). */
+static char *allowed_columns(void)
+{
+	struct strbuf text = {0};
+	strbuf_append(&text, " (the columns are those of 'olhar annotate export': ");
+	annotate_columns_allowed(&text);
+	strbuf_append(&text, ")");
+	return strbuf_take(&text);
 }
 
 static void test_bad_headers_are_refused(void **state)
 {
 	(void)state;
+	char *allowed = allowed_columns();
+	struct strbuf wanted = {0};
 	const char *text = "film,start,end,emotoin\nIce Age,1,2,x\n";
-	expect_refusal(text, strlen(text),
-		       "in.csv:1: header: unknown column 'emotoin'; did you mean "
-		       "'emotion'? (the columns are those of 'olhar annotate "
-		       "export')");
+	strbuf_printf(&wanted, "in.csv:1: header: unknown column 'emotoin'; did "
+		      "you mean 'emotion'?%s", allowed);
+	expect_refusal(text, strlen(text), wanted.data);
 	text = "film,start,end,emotion,film\n";
 	expect_refusal(text, strlen(text),
 		       "in.csv:1: header: column 'film' appears twice");
@@ -148,10 +162,10 @@ static void test_bad_headers_are_refused(void **state)
 		       "in.csv:1: header: the required column 'start' is missing "
 		       "(required: film, start, end, emotion)");
 	text = "\n\nfilm,start,end,emotoin\n";
-	expect_refusal(text, strlen(text),
-		       "in.csv:3: header: unknown column 'emotoin'; did you mean "
-		       "'emotion'? (the columns are those of 'olhar annotate "
-		       "export')");
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "in.csv:3: header: unknown column 'emotoin'; did "
+		      "you mean 'emotion'?%s", allowed);
+	expect_refusal(text, strlen(text), wanted.data);
 	expect_refusal("", 0, "in.csv:1: empty file; the first line must be the "
 			      "header, e.g. film,start,end,emotion");
 	expect_refusal("\xEF\xBB\xBF", 3,
@@ -160,6 +174,72 @@ static void test_bad_headers_are_refused(void **state)
 	text = "film,start,end,emotion,not\xFF\n";
 	expect_refusal(text, strlen(text),
 		       "in.csv:1: the header is not valid UTF-8 text");
+	/* Every bad column is reported, then counted. */
+	text = "Filme,start,fim,emotion,notes,brows.inner,brows_inner_r,notes\n";
+	char *dump;
+	struct olhar_error err;
+	assert_int_equal(read_csv(text, strlen(text), &dump, &err), OLHAR_INVALID);
+	assert_string_equal(dump, "L1 #0 !header: unknown column 'Filme'; did you "
+				  "mean 'film'? !header: unknown column 'fim'; "
+				  "did you mean 'film'? !header: 'brows.inner' "
+				  "and 'brows_inner_r' both give brows.inner.r; "
+				  "keep one !header: column 'notes' appears "
+				  "twice\n");
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "in.csv:1: the header has 4 problems; nothing was "
+		      "read%s", allowed);
+	assert_string_equal(err.message, wanted.data);
+	free(dump);
+	strbuf_free(&wanted);
+	free(allowed);
+}
+
+/* A header separated by ';' or tabs is read so; a header that uses two
+ * separators is refused, naming them. */
+static void test_the_delimiter_comes_from_the_header(void **state)
+{
+	(void)state;
+	expect_records("\xEF\xBB\xBF" "film;start;end;emotion;intensity;notes\r\n"
+		       "Ice Age;01:02:03,5;01:02:04;Vergonha;0,7;\"a; b, c\"\r\n",
+		       "L2 #1 film=[Ice Age] start=[01:02:03,5] end=[01:02:04] "
+		       "emotion=[Vergonha] intensity=[0,7] notes=[a; b, c]\n");
+	expect_records("\n" "film\tstart\tend\temotion\n"
+		       "Ice Age\t1:00\t1:01\tRaiva\n",
+		       "L3 #1 film=[Ice Age] start=[1:00] end=[1:01] "
+		       "emotion=[Raiva]\n");
+	const char *text = "film;start,end;emotion\n";
+	expect_refusal(text, strlen(text),
+		       "in.csv:1: the header separates its names with ',' and "
+		       "';'; say which separates the fields with --delimiter "
+		       "(',', ';' or tab)");
+	/* Given, the delimiter is not guessed. */
+	FILE *stream = fmemopen((void *)"film,start;end,emotion\nA,1;2,x\n", 31,
+				"r");
+	struct strbuf records = {0};
+	struct olhar_error err;
+	assert_int_equal(annotate_csv_read_separated(stream, "in.csv", ';',
+						     record_dump, &records, &err),
+			 OLHAR_INVALID);
+	assert_non_null(strstr(records.data, "!header: unknown column 'film,start'"));
+	assert_non_null(strstr(err.message, "in.csv:1: the header has 2 problems"));
+	fclose(stream);
+	strbuf_free(&records);
+}
+
+/* A key without its side gives both sides; a sided column beside it is
+ * refused. */
+static void test_sideless_columns(void **state)
+{
+	(void)state;
+	expect_records("film,start,end,emotion,brows.inner,Lids_Upper\n"
+		       "a,1,2,x,up,raised\n",
+		       "L2 #1 film=[a] start=[1] end=[2] emotion=[x] "
+		       "brows.inner.l=[up] brows.inner.r=[up] lids.upper.l=[raised] "
+		       "lids.upper.r=[raised]\n");
+	const char *text = "film,start,end,emotion,brows.inner.l,brows.inner\n";
+	expect_refusal(text, strlen(text),
+		       "in.csv:1: header: 'brows.inner.l' and 'brows.inner' both "
+		       "give brows.inner.l; keep one");
 }
 
 static void test_malformed_csv_is_refused_with_its_line(void **state)
@@ -200,7 +280,10 @@ static void test_a_record_s_own_faults_are_its_problems(void **state)
 	assert_int_equal(read_csv(text, sizeof text - 1, &dump, &err), OLHAR_OK);
 	assert_string_equal(dump,
 			    "L2 #1 !row has 3 fields; the header has 5\n"
-			    "L3 #2 !row has 6 fields; the header has 5\n"
+			    "L3 #2 !row has 6 fields; the header has 5 (a decimal "
+			    "comma such as 0,7 splits a field in a file "
+			    "separated by commas: use a point, quote the field, "
+			    "or separate the fields with ';')\n"
 			    "L4 #3 film=[a] start=[1] end=[2] emotion=[x] "
 			    "!notes: not valid UTF-8\n"
 			    "L5 #4 film=[a] start=[1] end=[2] emotion=[x] "
@@ -307,10 +390,13 @@ static int import_text(struct fixture *fixture, const char *content,
 {
 	file_write(fixture->file, content);
 	strbuf_reset(&fixture->rejects);
-	struct annotate_import_options options = {
-		ANNOTATE_FORMAT_CSV, skip_invalid, create_film, keep_reject,
-		count_progress, fixture,
-	};
+	struct annotate_import_options options = { 0 };
+	options.format = ANNOTATE_FORMAT_CSV;
+	options.skip_invalid = skip_invalid;
+	options.create_film = create_film;
+	options.reject = keep_reject;
+	options.progress = count_progress;
+	options.data = fixture;
 	error_clear(err);
 	return annotate_import(fixture->db, fixture->file, &options, result, err);
 }
@@ -489,9 +575,9 @@ static void test_uuids_are_kept_and_never_overwritten(void **state)
 	assert_int_equal(import_text(fixture,
 				     "uuid,film,start,end,emotion\n"
 				     "aaaaaaaa-1111-4222-8333-444455556666,Ice Age,"
-				     "1:00,1:01,anger\n"
+				     "3:00,3:01,anger\n"
 				     "aaaaaaaa-1111-4222-8333-444455556666,Ice Age,"
-				     "1:00,1:01,anger\n",
+				     "3:00,3:01,anger\n",
 				     true, false, &result, &err),
 			 OLHAR_OK);
 	assert_int_equal(result.imported, 1);
@@ -502,6 +588,68 @@ static void test_uuids_are_kept_and_never_overwritten(void **state)
 	assert_string_equal(fixture->rejects.data, expected.data);
 	strbuf_free(&expected);
 	assert_int_equal(observation_count(fixture->db), 2);
+}
+
+/* A row identical to a live observation, or to an earlier row, is a bad
+ * row naming it, unless duplicates are allowed. */
+static void test_duplicate_rows_are_refused(void **state)
+{
+	struct fixture *fixture = *state;
+	struct annotate_import_result result;
+	struct olhar_error err;
+	const char *file = "film,start,end,emotion,annotator,notes,eyes.direction\n"
+			   "Ice Age,1:00,1:05,anger,ana,,up\n"
+			   "ice age,01:00,01:05,Raiva,ANA,,Up\n"
+			   "Ice Age,1:00,1:05,anger,ana,other notes,up\n";
+	assert_int_equal(import_text(fixture, file, false, false, &result, &err),
+			 OLHAR_INVALID);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "%s:3: the same observation as line 2 of this "
+		      "file (same scene, annotator, state, keys and notes); "
+		      "--allow-duplicates imports both\n", fixture->file);
+	assert_string_equal(fixture->rejects.data, expected.data);
+	assert_int_equal(observation_count(fixture->db), 0);
+	/* Without the second row it imports; again, every row is one the
+	 * database has. */
+	file = "film,start,end,emotion,annotator,notes,eyes.direction\n"
+	       "Ice Age,1:00,1:05,anger,ana,,up\n"
+	       "Ice Age,1:00,1:05,anger,ana,other notes,up\n";
+	assert_int_equal(import_text(fixture, file, false, false, &result, &err),
+			 OLHAR_OK);
+	assert_int_equal(import_text(fixture, file, false, false, &result, &err),
+			 OLHAR_INVALID);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected,
+		      "%s:2: the same observation is already in the database as "
+		      "id 1 (same scene, annotator, state, keys and notes: was "
+		      "this file imported before?); --allow-duplicates imports it "
+		      "anyway\n"
+		      "%s:3: the same observation is already in the database as "
+		      "id 2 (same scene, annotator, state, keys and notes: was "
+		      "this file imported before?); --allow-duplicates imports it "
+		      "anyway\n",
+		      fixture->file, fixture->file);
+	assert_string_equal(fixture->rejects.data, expected.data);
+	assert_int_equal(observation_count(fixture->db), 2);
+	/* A deleted observation is no longer there to be doubled. */
+	assert_int_equal(shell(NULL, "sqlite3 '%s/test.db' 'UPDATE observation SET "
+				     "deleted = 1, updated_at = 9 WHERE id = 1'",
+			       fixture->dir),
+			 0);
+	assert_int_equal(import_text(fixture, file, true, false, &result, &err),
+			 OLHAR_OK);
+	assert_int_equal(result.imported, 1);
+	assert_int_equal(result.rejected, 1);
+	/* Allowed, they are imported. */
+	file_write(fixture->file, file);
+	struct annotate_import_options options = { 0 };
+	options.allow_duplicates = true;
+	assert_int_equal(annotate_import(fixture->db, fixture->file, &options,
+					 &result, &err),
+			 OLHAR_OK);
+	assert_int_equal(result.imported, 2);
+	assert_int_equal(observation_count(fixture->db), 5);
+	strbuf_free(&expected);
 }
 
 static void test_unknown_films_need_create_film(void **state)
@@ -550,7 +698,7 @@ static void test_malformed_files_import_nothing(void **state)
 				     false, &result, &err),
 			 OLHAR_INVALID);
 	assert_non_null(strstr(err.message, ":1: header: unknown column 'emotoin'; "
-					    "did you mean 'emotion'?"));
+					    "did you mean 'emotion'? (the columns are"));
 }
 
 static void test_a_missing_file_is_an_io_error(void **state)
@@ -598,6 +746,8 @@ int main(void)
 		cmocka_unit_test(test_spaces_and_empty_fields_are_kept),
 		cmocka_unit_test(test_the_export_columns_are_all_accepted),
 		cmocka_unit_test(test_bad_headers_are_refused),
+		cmocka_unit_test(test_the_delimiter_comes_from_the_header),
+		cmocka_unit_test(test_sideless_columns),
 		cmocka_unit_test(test_malformed_csv_is_refused_with_its_line),
 		cmocka_unit_test(test_a_record_s_own_faults_are_its_problems),
 		cmocka_unit_test(test_long_fields_span_chunks),
@@ -611,6 +761,8 @@ int main(void)
 		cmocka_unit_test_setup_teardown(
 			test_uuids_are_kept_and_never_overwritten, fixture_setup,
 			fixture_teardown),
+		cmocka_unit_test_setup_teardown(test_duplicate_rows_are_refused,
+						fixture_setup, fixture_teardown),
 		cmocka_unit_test_setup_teardown(test_unknown_films_need_create_film,
 						fixture_setup, fixture_teardown),
 		cmocka_unit_test_setup_teardown(test_malformed_files_import_nothing,

@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "annotate/annotate.h"
 #include "base/base.h"
 #include "tests/harness.h"
 
@@ -179,8 +180,10 @@ static void test_long_csv_names_and_values_are_quoted_short(void **state)
 	char *err = refused_import(fixture, path);
 	struct strbuf expected = {0};
 	strbuf_printf(&expected, "olhar: %s:1: header: unknown column %s (the "
-		      "columns are those of 'olhar annotate export')\n",
+		      "columns are those of 'olhar annotate export': ",
 		      path, shown);
+	annotate_columns_allowed(&expected);
+	strbuf_append(&expected, ")\n");
 	assert_string_equal(err, expected.data);
 	free(err);
 	/* An unknown emotion, film, and value of a key, each 10 MB. */
@@ -563,7 +566,7 @@ static void test_control_characters_are_escaped_where_printed(void **state)
 				   "export", NULL),
 			 0);
 	strbuf_reset(&wanted);
-	strbuf_printf(&wanted, ",\"%s\"\n", notes);
+	strbuf_printf(&wanted, ",\"%s\",", notes);
 	assert_non_null(strstr(result.out, wanted.data));
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", fixture->db, "annotate",

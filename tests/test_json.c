@@ -201,8 +201,10 @@ static int import_file(struct fixture *fixture, struct db *db, const char *name,
 	char *path = path_join(fixture->dir, name);
 	file_write(path, content);
 	strbuf_reset(&fixture->rejects);
-	struct annotate_import_options options = { format, false, false,
-						   keep_reject, NULL, fixture };
+	struct annotate_import_options options = { 0 };
+	options.format = format;
+	options.reject = keep_reject;
+	options.data = fixture;
 	error_clear(err);
 	int status = annotate_import(db, path, &options, result, err);
 	free(path);
@@ -327,18 +329,22 @@ static void test_the_json_export_is_exact(void **state)
 		"\"start_frame\":91237,\"end_frame\":91300,\"annotator\":\"rui\","
 		"\"emotion\":\"fears-confirmed\",\"role\":\"listening\","
 		"\"intensity\":null,\"brows.inner.l\":\"up\",\"brows.inner.r\":\"up\","));
-	assert_non_null(strstr(exported, "\"notes\":\"quote \\\" and\\nnewline\"}"));
+	assert_non_null(strstr(exported, "\"notes\":\"quote \\\" and\\nnewline\","
+					 "\"start_s\":"));
 	assert_non_null(strstr(exported, "\"intensity\":0.3333333333333333,"));
-	assert_non_null(strstr(exported, "\"notes\":\"'); DROP TABLE observation;--\"}"));
+	assert_non_null(strstr(exported, "\"notes\":\"'); DROP TABLE observation;--\","));
 	assert_int_equal(strncmp(exported, "[\n{\"id\":1,", 10), 0);
 	assert_string_equal(exported + strlen(exported) - 5, "\"}\n]\n");
+	assert_non_null(strstr(exported, "\"start_s\":3649.48,\"end_s\":3652,"
+					 "\"scene_id\":2,\"film_year\":null,"
+					 "\"film_studio\":null,\"film_style\":"));
 	free(exported);
 	char *csv = export_all(fixture->db, ANNOTATE_FORMAT_CSV);
 	assert_int_equal(strncmp(csv, "id,uuid,film,character,start,end,start_frame,"
 				      "end_frame,annotator,emotion,role,intensity,"
 				      "brows.inner.l,", 89), 0);
-	assert_non_null(strstr(csv, ",\"quote \"\" and\nnewline\"\n"));
-	assert_non_null(strstr(csv, ",\"Bob, angry\"\n"));
+	assert_non_null(strstr(csv, ",\"quote \"\" and\nnewline\",3649.48,3652,2,,,"));
+	assert_non_null(strstr(csv, ",\"Bob, angry\","));
 	free(csv);
 }
 

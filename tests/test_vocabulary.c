@@ -140,7 +140,11 @@ static void test_column_names(void **state)
 {
 	(void)state;
 	struct olhar_error err = { OLHAR_OK, "" };
-	assert_int_equal(ANNOTATE_COLUMN_COUNT, 32);
+	assert_int_equal(ANNOTATE_COLUMN_COUNT, 38);
+	assert_string_equal(annotate_column_name(ANNOTATE_COLUMN_START_S),
+			    "start_s");
+	assert_string_equal(annotate_column_name(ANNOTATE_COLUMN_FILM_STYLE),
+			    "film_style");
 	assert_string_equal(annotate_column_name(ANNOTATE_COLUMN_FILM), "film");
 	assert_string_equal(annotate_column_name(ANNOTATE_COLUMN_KEYS),
 			    "brows.inner.l");
@@ -168,6 +172,22 @@ static void test_column_names(void **state)
 			    "unknown column 'emotoin'; did you mean 'emotion'?");
 	assert_false(annotate_column_is_settable(ANNOTATE_COLUMN_ID));
 	assert_false(annotate_column_is_settable(ANNOTATE_COLUMN_UUID));
+	assert_false(annotate_column_is_settable(ANNOTATE_COLUMN_SCENE_ID));
+	assert_true(annotate_column_is_derived(ANNOTATE_COLUMN_FILM_YEAR));
+	assert_false(annotate_column_is_derived(ANNOTATE_COLUMN_UUID));
+	/* A header may name a key without its side: both sides. */
+	bool both = false;
+	assert_int_equal(annotate_header_find("Lids_Lower", &column, &both, &err),
+			 OLHAR_OK);
+	assert_true(both);
+	assert_int_equal(column, ANNOTATE_COLUMN_KEYS + DB_KEY_LIDS_LOWER_L);
+	assert_int_equal(annotate_header_find("lids.lower.r", &column, &both, &err),
+			 OLHAR_OK);
+	assert_false(both);
+	assert_int_equal(annotate_header_find("brows.iner", &column, &both, &err),
+			 OLHAR_INVALID);
+	assert_string_equal(err.message,
+			    "unknown column 'brows.iner'; did you mean 'brows.inner'?");
 	assert_false(annotate_column_is_settable(ANNOTATE_COLUMN_START_FRAME));
 	assert_true(annotate_column_is_settable(ANNOTATE_COLUMN_NOTES));
 }
