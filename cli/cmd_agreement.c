@@ -1,8 +1,11 @@
 /*
- * olhar agreement: Krippendorff's alpha (nominal) per key, for the role
- * and for the emotion label, over the scenes two or more annotators
- * observed (DESIGN.md §7, docs/compile.md).
+ * olhar agreement: how far the annotators agree, per key, the role and the
+ * emotion label, over the scenes two or more annotators logged: alpha,
+ * its bootstrap interval, Fleiss' and Cohen's kappas, the unpaired
+ * observations and the disagreements (DESIGN.md §7, docs/compile.md).
  */
+#include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -38,25 +41,81 @@ static int find_format(const char *name, const struct agreement_format **format,
 	return OLHAR_OK;
 }
 
-/* The option of agreement. */
-enum agreement_option { OPTION_FORMAT = 1 };
+/* Reads --min-overlap: a number in (0, 1]. */
+static int parse_overlap(const char *text, double *value, struct olhar_error *err)
+{
+	if (cli_parse_double("--min-overlap", text, value, err))
+		return err->status;
+	if (!(*value > 0 && *value <= 1))
+		return error_set(err, OLHAR_USAGE,
+				 "--min-overlap: %s is out of range; allowed: more "
+				 "than 0 and at most 1 (the share of two spans' union "
+				 "they must share, such as 0.5)",
+				 text);
+	return OLHAR_OK;
+}
+
+/* The options of agreement. */
+enum agreement_option {
+	OPTION_FORMAT = 1,
+	OPTION_MIN_OVERLAP,
+	OPTION_KEY,
+	OPTION_BOOTSTRAP,
+	OPTION_SEED,
+};
 
 static const struct cmd_option agreement_options[] = {
 	{ "format", 0, "table|csv|json", OPTION_FORMAT, 0 },
+	{ "min-overlap", 0, "X", OPTION_MIN_OVERLAP, 0 },
+	{ "key", 0, "KEY", OPTION_KEY, 0 },
+	{ "bootstrap", 0, "N", OPTION_BOOTSTRAP, 0 },
+	{ "seed", 0, "S", OPTION_SEED, 0 },
 	{ 0 },
 };
+
+/* Reads agreement's options into *format and agreement. */
+static int agreement_arguments(const struct cli_context *context,
+			       const struct agreement_format **format,
+			       struct agreement_options *agreement,
+			       struct olhar_error *err)
+{
+	const char *format_name = cli_option_value(context, OPTION_FORMAT);
+	const char *overlap = cli_option_value(context, OPTION_MIN_OVERLAP);
+	const char *key = cli_option_value(context, OPTION_KEY);
+	const char *resamples = cli_option_value(context, OPTION_BOOTSTRAP);
+	const char *seed = cli_option_value(context, OPTION_SEED);
+	long number;
+	if (format_name && find_format(format_name, format, err))
+		return err->status;
+	if (overlap && parse_overlap(overlap, &agreement->min_overlap, err))
+		return err->status;
+	if (key && agreement_field_find("--key", key, &agreement->key, err))
+		return err->status;
+	if (resamples) {
+		if (cli_parse_long("--bootstrap", resamples, 0, 1000000, &number, err))
+			return err->status;
+		agreement->resamples = number;
+	}
+	if (seed) {
+		if (cli_parse_long("--seed", seed, 0, LONG_MAX, &number, err))
+			return err->status;
+		agreement->seed = (uint64_t)number;
+	}
+	return OLHAR_OK;
+}
 
 static int agreement_exec(struct cli_context *context, struct olhar_error *err)
 {
 	const struct agreement_format *format = &agreement_formats[0];
-	const char *format_name = cli_option_value(context, OPTION_FORMAT);
-	if (format_name && find_format(format_name, &format, err))
+	struct agreement_options agreement;
+	agreement_options_default(&agreement);
+	if (agreement_arguments(context, &format, &agreement, err))
 		return err->status;
 	struct db *db = NULL;
 	if (cli_open_database(context, false, true, &db, err))
 		return err->status;
 	struct agreement_report report;
-	int status = agreement_collect(db, &report, err);
+	int status = agreement_collect(db, &agreement, &report, err);
 	db_close(db);
 	if (status)
 		return status;
@@ -64,6 +123,7 @@ static int agreement_exec(struct cli_context *context, struct olhar_error *err)
 	format->write(&report, &out);
 	fputs(out.data, stdout);
 	strbuf_free(&out);
+	agreement_report_free(&report);
 	return OLHAR_OK;
 }
 
@@ -71,17 +131,32 @@ const struct cmd_entry cmd_agreement_entry = {
 	.name = "agreement",
 	.maximum_operands = 0,
 	.options = agreement_options,
-	.summary = "show how far the annotators agree, per key (Krippendorff's alpha)",
+	.summary = "show how far the annotators agree, per key",
 	.help =
-		"Krippendorff's alpha for nominal data, for each of the 19 keys, the role\n"
-		"and the emotion label, over the scenes (film, character, start, end) that\n"
-		"two or more annotators observed. An annotator's value for a scene is its\n"
-		"latest live observation of it; observations without an annotator are left\n"
-		"out. Each figure comes with the scenes, pairable values and pairs it rests\n"
-		"on. alpha is 1 for perfect agreement, 0 for agreement no better than\n"
-		"chance; it is undefined (JSON null) when no value can be paired or when\n"
+		"Pairs the observations of each film and character into scenes: two\n"
+		"observations of different annotators are of one scene when the\n"
+		"intersection of their spans over their union is at least\n"
+		"--min-overlap (0.5), taken from the best overlap down, a scene holding\n"
+		"one observation per annotator that all overlap so. An annotator's\n"
+		"latest observation of a span counts; observations without an\n"
+		"annotator are left out. docs/compile.md gives the rule.\n\n"
+		"For each of the 19 keys, the role and the emotion label: Krippendorff's\n"
+		"alpha (nominal) with a 95% interval from Krippendorff's bootstrap,\n"
+		"Fleiss' kappa, and Cohen's kappa for each pair of annotators. Then the\n"
+		"observations that pair with nobody, and every scene whose annotators\n"
+		"disagree, with film, character and times, to watch again. alpha and\n"
+		"kappa are 1 for perfect agreement, 0 for agreement no better than\n"
+		"chance; undefined (JSON null) when no value can be paired or when\n"
 		"every value is the same.\n"
 		"\n"
-		"  --format F        table (default), csv or json\n",
+		"  --format F        table (default), csv (the figures per field) or json\n"
+		"                    (everything)\n"
+		"  --min-overlap X   the share of their union two spans must share\n"
+		"                    (more than 0, at most 1; default 0.5)\n"
+		"  --key KEY         one key (or role, emotion) only, with its matrix of\n"
+		"                    coincidences (which values were given together)\n"
+		"  --bootstrap N     resamples for the interval (default 1000; 0: none)\n"
+		"  --seed S          the resamples' random numbers (default 1): the same\n"
+		"                    database and seed give the same interval\n",
 	.exec = agreement_exec,
 };

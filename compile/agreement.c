@@ -1,64 +1,48 @@
 /*
- * olhar agreement: Krippendorff's alpha (nominal) per key, for the role and
- * for the emotion label, over the scenes (film, character, start, end) that
- * two or more annotators observed. A scene is a unit, an annotator a coder,
- * and the value an annotator gave is that of its latest live observation of
- * the scene (the highest id). Observations come in db_observation_each's
- * order (film, start, character, id), so the rows of one (film, start,
- * character) arrive together and are buffered only that long.
+ * olhar agreement: which observations are of the same scene, and the
+ * figures over those scenes. Observations arrive in db_observation_each's
+ * order (film, start, character, id) and are kept one film at a time.
+ * Within a film and character (docs/compile.md, "Which observations are of
+ * one scene"):
+ *
+ *  1. an annotator's observations of one span (start and end) are one: the
+ *     latest (highest id) counts, the others are superseded;
+ *  2. two observations of different annotators are a candidate pair when
+ *     the intersection of their spans over their union (IoU) is at least
+ *     min_overlap (two equal spans, even of no length, have IoU 1);
+ *  3. candidate pairs are taken from the best overlap down (then the
+ *     earlier start, then the lower ids), each joining the scenes of its
+ *     two observations when that scene would hold no annotator twice and
+ *     every two of its observations would still overlap by min_overlap;
+ *  4. a scene of two or more observations is a unit of every figure; an
+ *     observation alone is unpaired.
  */
 #include <stdlib.h>
 #include <string.h>
 
-#include <cjson/cJSON.h>
-
 #include "compile/compile.h"
 
-/* The field index of the role and of the emotion label. */
-#define FIELD_ROLE DB_KEY_COUNT
-#define FIELD_EMOTION (DB_KEY_COUNT + 1)
-
-/* What one buffered observation gave. */
-struct coded_row {
-	int64_t id, end_ms;
-	int32_t annotator;           /* interned */
-	int fields[AGREEMENT_FIELD_COUNT];
-};
-
-/* A growable list of interned names (small: emotions, annotators). */
+/* A growable list of interned names. */
 struct name_list {
 	char **names;
 	size_t count, capacity;
-	int32_t last;
+	size_t last;
 };
 
-struct agreement_builder {
-	struct agreement_accumulator fields[AGREEMENT_FIELD_COUNT];
-	struct name_list emotions, annotators;
-	bool *annotator_paired;      /* by annotator id */
-	size_t annotator_paired_capacity;
-	/* The group being buffered: one film, character and start. */
-	char *film, *character;
-	int64_t start_ms;
-	struct coded_row *rows;
-	size_t row_count, row_capacity;
-	int64_t scenes;
-};
-
-/* Returns the id of name in list, adding it when new. */
-static int32_t name_id(struct name_list *list, const char *name)
+/* Returns the index of name in list, adding it when new. */
+static size_t name_id(struct name_list *list, const char *name)
 {
-	if (list->last >= 0 && strcmp(list->names[list->last], name) == 0)
+	if (list->last < list->count && strcmp(list->names[list->last], name) == 0)
 		return list->last;
 	for (size_t i = 0; i < list->count; i++)
 		if (strcmp(list->names[i], name) == 0)
-			return list->last = (int32_t)i;
+			return list->last = i;
 	if (list->count == list->capacity) {
 		list->capacity = list->capacity ? list->capacity * 2 : 16;
 		list->names = xrealloc(list->names, list->capacity * sizeof *list->names);
 	}
 	list->names[list->count] = xstrdup(name);
-	return list->last = (int32_t)list->count++;
+	return list->last = list->count++;
 }
 
 static void name_list_free(struct name_list *list)
@@ -68,12 +52,103 @@ static void name_list_free(struct name_list *list)
 	free(list->names);
 }
 
-struct agreement_builder *agreement_builder_new(void)
+/* One observation while its film is being read. */
+struct coded {
+	int64_t id, start_ms, end_ms;
+	size_t character, annotator;
+	int fields[AGREEMENT_FIELD_COUNT];
+	size_t scene;            /* the first of its scene (an index of coded) */
+	size_t next;             /* the next of its scene, or NO_NEXT */
+	bool superseded;
+};
+
+/* The end of a scene's list of observations. */
+#define NO_NEXT SIZE_MAX
+
+/* A square table of counts or weights that grows with its values. */
+struct square {
+	size_t size;
+	double *cells;
+};
+
+static void square_add(struct square *square, size_t row, size_t column,
+		       double amount)
+{
+	size_t needed = (row > column ? row : column) + 1;
+	if (needed > square->size) {
+		size_t size = square->size ? square->size : 4;
+		while (size < needed)
+			size *= 2;
+		double *cells = xcalloc(size * size, sizeof *cells);
+		for (size_t r = 0; r < square->size; r++)
+			memcpy(cells + r * size, square->cells + r * square->size,
+			       square->size * sizeof *cells);
+		free(square->cells);
+		square->cells = cells;
+		square->size = size;
+	}
+	square->cells[row * square->size + column] += amount;
+}
+
+/* The tables of one pair of annotators (by their ids). */
+struct pair_tables {
+	size_t first, second;
+	struct square fields[AGREEMENT_FIELD_COUNT];
+	int64_t units;
+};
+
+/* A candidate pair of observations of one film and character. */
+struct candidate {
+	double overlap;
+	size_t left, right;      /* indices of coded */
+};
+
+struct agreement_builder {
+	struct agreement_options options;
+	struct agreement_accumulator fields[AGREEMENT_FIELD_COUNT];
+	struct name_list films, characters, annotators, emotions;
+	/* The film being read. */
+	bool reading;
+	size_t film;
+	struct coded *coded;
+	size_t coded_count, coded_capacity;
+	/* What the figures need besides the accumulators. */
+	int64_t *units_of_size;
+	size_t size_capacity;
+	struct pair_tables *pairs;
+	size_t pair_count, pair_capacity;
+	struct square coincidences;
+	bool *annotator_paired;
+	size_t paired_capacity;
+	int64_t scenes, observations, superseded;
+	/* The report's lists, built as scenes are found. */
+	struct agreement_observation *unpaired;
+	size_t unpaired_count, unpaired_capacity;
+	struct agreement_disagreement *disagreements;
+	size_t disagreement_count, disagreement_capacity;
+	struct agreement_observation *members;
+	size_t member_count, member_capacity;
+};
+
+void agreement_options_default(struct agreement_options *options)
+{
+	options->min_overlap = AGREEMENT_MIN_OVERLAP;
+	options->key = -1;
+	options->resamples = AGREEMENT_RESAMPLES;
+	options->seed = 1;
+}
+
+struct agreement_builder *agreement_builder_new(const struct agreement_options *options)
 {
 	struct agreement_builder *builder = xcalloc(1, sizeof *builder);
+	if (options)
+		builder->options = *options;
+	else
+		agreement_options_default(&builder->options);
 	for (size_t i = 0; i < AGREEMENT_FIELD_COUNT; i++)
 		agreement_accumulator_init(&builder->fields[i]);
-	builder->emotions.last = builder->annotators.last = -1;
+	builder->films.last = builder->characters.last = SIZE_MAX;
+	builder->annotators.last = builder->emotions.last = SIZE_MAX;
 	return builder;
 }
 
@@ -83,19 +158,57 @@ void agreement_builder_free(struct agreement_builder *builder)
 		return;
 	for (size_t i = 0; i < AGREEMENT_FIELD_COUNT; i++)
 		agreement_accumulator_free(&builder->fields[i]);
-	name_list_free(&builder->emotions);
+	name_list_free(&builder->films);
+	name_list_free(&builder->characters);
 	name_list_free(&builder->annotators);
+	name_list_free(&builder->emotions);
+	for (size_t i = 0; i < builder->pair_count; i++)
+		for (size_t f = 0; f < AGREEMENT_FIELD_COUNT; f++)
+			free(builder->pairs[i].fields[f].cells);
+	free(builder->pairs);
+	free(builder->coincidences.cells);
+	free(builder->coded);
+	free(builder->units_of_size);
 	free(builder->annotator_paired);
-	free(builder->film);
-	free(builder->character);
-	free(builder->rows);
+	free(builder->unpaired);
+	free(builder->disagreements);
+	free(builder->members);
 	free(builder);
 }
 
-/* Orders buffered rows by end, annotator, then id. */
-static int compare_rows(const void *a, const void *b)
+/* Grows an array of count items of size bytes to hold one more. */
+static void *grow(void *items, size_t count, size_t *capacity, size_t size)
 {
-	const struct coded_row *left = a, *right = b;
+	if (count < *capacity)
+		return items;
+	*capacity = *capacity ? *capacity * 2 : 16;
+	return xrealloc(items, *capacity * size);
+}
+
+/* The intersection of two spans over their union; 1 for two equal spans
+ * (even of no length). */
+static double span_overlap(const struct coded *a, const struct coded *b)
+{
+	if (a->start_ms == b->start_ms && a->end_ms == b->end_ms)
+		return 1.0;
+	int64_t start = a->start_ms > b->start_ms ? a->start_ms : b->start_ms;
+	int64_t end = a->end_ms < b->end_ms ? a->end_ms : b->end_ms;
+	int64_t first = a->start_ms < b->start_ms ? a->start_ms : b->start_ms;
+	int64_t last = a->end_ms > b->end_ms ? a->end_ms : b->end_ms;
+	if (end <= start || last <= first)
+		return 0.0;
+	return (double)(end - start) / (double)(last - first);
+}
+
+/* Orders observations of a film by character, start, end, annotator and
+ * id. */
+static int compare_coded(const void *a, const void *b)
+{
+	const struct coded *left = a, *right = b;
+	if (left->character != right->character)
+		return left->character < right->character ? -1 : 1;
+	if (left->start_ms != right->start_ms)
+		return left->start_ms < right->start_ms ? -1 : 1;
 	if (left->end_ms != right->end_ms)
 		return left->end_ms < right->end_ms ? -1 : 1;
 	if (left->annotator != right->annotator)
@@ -103,76 +216,280 @@ static int compare_rows(const void *a, const void *b)
 	return (left->id > right->id) - (left->id < right->id);
 }
 
-/* Marks an annotator as having a pairable value. */
-static void mark_paired(struct agreement_builder *builder, int32_t annotator)
+/* The candidates of rule 3: best overlap first, then earlier start, then
+ * lower ids. The builder's coded array is what the indices name. */
+static const struct coded *candidate_coded;
+
+static int compare_candidates(const void *a, const void *b)
 {
-	if ((size_t)annotator >= builder->annotator_paired_capacity) {
-		size_t old = builder->annotator_paired_capacity;
+	const struct candidate *left = a, *right = b;
+	if (left->overlap != right->overlap)
+		return left->overlap > right->overlap ? -1 : 1;
+	int64_t left_start = candidate_coded[left->left].start_ms;
+	int64_t right_start = candidate_coded[right->left].start_ms;
+	if (left_start != right_start)
+		return left_start < right_start ? -1 : 1;
+	if (left->left != right->left)
+		return left->left < right->left ? -1 : 1;
+	return (left->right > right->right) - (left->right < right->right);
+}
+
+/* True when the scenes of a and b can become one: no annotator twice and
+ * every two observations overlapping by min_overlap. */
+static bool scenes_join(const struct agreement_builder *builder, size_t a,
+			size_t b)
+{
+	const struct coded *coded = builder->coded;
+	for (size_t i = coded[a].scene; i != NO_NEXT; i = coded[i].next)
+		for (size_t j = coded[b].scene; j != NO_NEXT; j = coded[j].next)
+			if (coded[i].annotator == coded[j].annotator ||
+			    span_overlap(&coded[i], &coded[j]) <
+				    builder->options.min_overlap)
+				return false;
+	return true;
+}
+
+/* Makes the scene of b part of the scene of a. */
+static void scenes_merge(struct coded *coded, size_t a, size_t b)
+{
+	size_t to = coded[a].scene, from = coded[b].scene;
+	size_t tail = to;
+	while (coded[tail].next != NO_NEXT)
+		tail = coded[tail].next;
+	coded[tail].next = from;
+	for (size_t i = from; i != NO_NEXT; i = coded[i].next)
+		coded[i].scene = to;
+}
+
+/* The tables of annotators a and b, made when new. */
+static struct pair_tables *pair_of(struct agreement_builder *builder, size_t a,
+				   size_t b)
+{
+	size_t first = a < b ? a : b, second = a < b ? b : a;
+	for (size_t i = 0; i < builder->pair_count; i++)
+		if (builder->pairs[i].first == first && builder->pairs[i].second == second)
+			return &builder->pairs[i];
+	builder->pairs = grow(builder->pairs, builder->pair_count,
+			      &builder->pair_capacity, sizeof *builder->pairs);
+	struct pair_tables *pair = &builder->pairs[builder->pair_count++];
+	memset(pair, 0, sizeof *pair);
+	pair->first = first;
+	pair->second = second;
+	return pair;
+}
+
+/* Marks annotator as one who logged a scene with others. */
+static void mark_paired(struct agreement_builder *builder, size_t annotator)
+{
+	if (annotator >= builder->paired_capacity) {
+		size_t old = builder->paired_capacity;
 		size_t capacity = old ? old * 2 : 16;
-		while (capacity <= (size_t)annotator)
+		while (capacity <= annotator)
 			capacity *= 2;
 		builder->annotator_paired = xrealloc(builder->annotator_paired,
 						     capacity * sizeof *builder->annotator_paired);
 		memset(builder->annotator_paired + old, 0,
 		       (capacity - old) * sizeof *builder->annotator_paired);
-		builder->annotator_paired_capacity = capacity;
+		builder->paired_capacity = capacity;
 	}
 	builder->annotator_paired[annotator] = true;
 }
 
-/* Adds one scene: rows[0..count) share an end and are sorted by annotator
- * and id; each annotator's last row is its value. */
-static void add_scene(struct agreement_builder *builder,
-		      const struct coded_row *rows, size_t count)
+/* The observation as the report names it. */
+static struct agreement_observation named(const struct agreement_builder *builder,
+					  const struct coded *coded, int value)
 {
-	const struct coded_row **chosen = xmalloc(count * sizeof *chosen);
-	size_t coders = 0;
+	struct agreement_observation observation;
+	observation.id = coded->id;
+	observation.film = builder->film;
+	observation.character = coded->character;
+	observation.annotator = coded->annotator;
+	observation.start_ms = coded->start_ms;
+	observation.end_ms = coded->end_ms;
+	observation.value = value;
+	return observation;
+}
+
+/* Records the scene members[0 .. count) disagreeing on field. */
+static void record_disagreement(struct agreement_builder *builder,
+				const struct coded *const *members, size_t count,
+				int field)
+{
+	builder->disagreements = grow(builder->disagreements,
+				      builder->disagreement_count,
+				      &builder->disagreement_capacity,
+				      sizeof *builder->disagreements);
+	struct agreement_disagreement *disagreement =
+		&builder->disagreements[builder->disagreement_count++];
+	disagreement->film = builder->film;
+	disagreement->character = members[0]->character;
+	disagreement->field = field;
+	disagreement->first = builder->member_count;
+	disagreement->count = count;
+	disagreement->start_ms = members[0]->start_ms;
+	disagreement->end_ms = members[0]->end_ms;
 	for (size_t i = 0; i < count; i++) {
-		if (i + 1 < count && rows[i + 1].annotator == rows[i].annotator)
-			continue;
-		chosen[coders++] = &rows[i];
+		if (members[i]->start_ms < disagreement->start_ms)
+			disagreement->start_ms = members[i]->start_ms;
+		if (members[i]->end_ms > disagreement->end_ms)
+			disagreement->end_ms = members[i]->end_ms;
+		builder->members = grow(builder->members, builder->member_count,
+					&builder->member_capacity,
+					sizeof *builder->members);
+		builder->members[builder->member_count++] =
+			named(builder, members[i], members[i]->fields[field]);
 	}
-	if (coders >= 2) {
-		builder->scenes++;
-		int *values = xmalloc(coders * sizeof *values);
-		for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
-			for (size_t c = 0; c < coders; c++)
-				values[c] = chosen[c]->fields[field];
-			agreement_accumulator_add_unit(&builder->fields[field], values,
-						       coders);
+}
+
+/* Orders a scene's members by annotator name. */
+static const struct name_list *member_names;
+
+static int compare_members(const void *a, const void *b)
+{
+	const struct coded *left = *(const struct coded *const *)a;
+	const struct coded *right = *(const struct coded *const *)b;
+	return strcmp(member_names->names[left->annotator],
+		      member_names->names[right->annotator]);
+}
+
+/* Adds one scene of count members (two or more) to every figure. */
+static void add_scene(struct agreement_builder *builder,
+		      const struct coded **members, size_t count)
+{
+	member_names = &builder->annotators;
+	qsort(members, count, sizeof *members, compare_members);
+	builder->scenes++;
+	if (count >= builder->size_capacity) {
+		size_t old = builder->size_capacity;
+		size_t capacity = old ? old * 2 : 8;
+		while (capacity <= count)
+			capacity *= 2;
+		builder->units_of_size = xrealloc(builder->units_of_size,
+						  capacity * sizeof *builder->units_of_size);
+		memset(builder->units_of_size + old, 0,
+		       (capacity - old) * sizeof *builder->units_of_size);
+		builder->size_capacity = capacity;
+	}
+	builder->units_of_size[count]++;
+	int *values = xmalloc(count * sizeof *values);
+	for (int field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		bool differ = false;
+		for (size_t i = 0; i < count; i++) {
+			values[i] = members[i]->fields[field];
+			differ = differ || values[i] != values[0];
 		}
-		for (size_t c = 0; c < coders; c++)
-			mark_paired(builder, chosen[c]->annotator);
-		free(values);
+		agreement_accumulator_add_unit(&builder->fields[field], values, count);
+		bool listed = builder->options.key < 0 || builder->options.key == field;
+		if (differ && listed)
+			record_disagreement(builder, members, count, field);
+		if (field == builder->options.key)
+			for (size_t i = 0; i < count; i++)
+				for (size_t j = 0; j < count; j++)
+					if (i != j)
+						square_add(&builder->coincidences,
+							   (size_t)values[i],
+							   (size_t)values[j],
+							   1.0 / (double)(count - 1));
 	}
-	free(chosen);
+	free(values);
+	for (size_t i = 0; i < count; i++) {
+		mark_paired(builder, members[i]->annotator);
+		for (size_t j = i + 1; j < count; j++) {
+			struct pair_tables *pair = pair_of(builder, members[i]->annotator,
+							   members[j]->annotator);
+			bool in_order = members[i]->annotator == pair->first;
+			const struct coded *first = in_order ? members[i] : members[j];
+			const struct coded *second = in_order ? members[j] : members[i];
+			pair->units++;
+			for (int field = 0; field < AGREEMENT_FIELD_COUNT; field++)
+				square_add(&pair->fields[field], (size_t)first->fields[field],
+					   (size_t)second->fields[field], 1.0);
+		}
+	}
 }
 
-/* Splits the buffered group into scenes by end and adds each. */
-static void flush_group(struct agreement_builder *builder)
+/* Pairs the observations [first, last) of one character into scenes
+ * (rules 1-4) and adds them. */
+static void pair_character(struct agreement_builder *builder, size_t first,
+			   size_t last)
 {
-	if (builder->row_count == 0)
+	struct coded *coded = builder->coded;
+	/* 1: an annotator's latest observation of a span. They are
+	 * neighbours: sorted by start, end, annotator and id. */
+	for (size_t i = first; i < last; i++) {
+		coded[i].scene = i;
+		coded[i].next = NO_NEXT;
+		if (i + 1 < last && coded[i + 1].start_ms == coded[i].start_ms &&
+		    coded[i + 1].end_ms == coded[i].end_ms &&
+		    coded[i + 1].annotator == coded[i].annotator) {
+			coded[i].superseded = true;
+			builder->superseded++;
+		}
+	}
+	/* 2: the candidates. A later start beyond an end cannot overlap. */
+	struct candidate *candidates = NULL;
+	size_t count = 0, capacity = 0;
+	for (size_t i = first; i < last; i++) {
+		if (coded[i].superseded)
+			continue;
+		for (size_t j = i + 1; j < last; j++) {
+			if (coded[j].start_ms > coded[i].end_ms)
+				break;
+			if (coded[j].superseded || coded[j].annotator == coded[i].annotator)
+				continue;
+			double overlap = span_overlap(&coded[i], &coded[j]);
+			if (overlap < builder->options.min_overlap)
+				continue;
+			candidates = grow(candidates, count, &capacity, sizeof *candidates);
+			candidates[count++] = (struct candidate){ overlap, i, j };
+		}
+	}
+	/* 3: the best first, joining scenes that stay whole. */
+	candidate_coded = coded;
+	qsort(candidates, count, sizeof *candidates, compare_candidates);
+	for (size_t c = 0; c < count; c++) {
+		size_t a = candidates[c].left, b = candidates[c].right;
+		if (coded[a].scene != coded[b].scene && scenes_join(builder, a, b))
+			scenes_merge(coded, a, b);
+	}
+	free(candidates);
+	/* 4: scenes and the observations alone. */
+	const struct coded **members = xmalloc((last - first) * sizeof *members);
+	for (size_t i = first; i < last; i++) {
+		if (coded[i].superseded || coded[i].scene != i)
+			continue;
+		size_t members_count = 0;
+		for (size_t j = i; j != NO_NEXT; j = coded[j].next)
+			members[members_count++] = &coded[j];
+		if (members_count >= 2) {
+			add_scene(builder, members, members_count);
+			continue;
+		}
+		builder->unpaired = grow(builder->unpaired, builder->unpaired_count,
+					 &builder->unpaired_capacity,
+					 sizeof *builder->unpaired);
+		builder->unpaired[builder->unpaired_count++] =
+			named(builder, &coded[i], -1);
+	}
+	free(members);
+}
+
+/* Pairs every character of the film being read, then forgets it. */
+static void flush_film(struct agreement_builder *builder)
+{
+	if (builder->coded_count == 0)
 		return;
-	qsort(builder->rows, builder->row_count, sizeof *builder->rows, compare_rows);
-	for (size_t start = 0; start < builder->row_count;) {
-		size_t end = start;
-		while (end < builder->row_count &&
-		       builder->rows[end].end_ms == builder->rows[start].end_ms)
-			end++;
-		add_scene(builder, builder->rows + start, end - start);
-		start = end;
+	qsort(builder->coded, builder->coded_count, sizeof *builder->coded,
+	      compare_coded);
+	for (size_t first = 0; first < builder->coded_count;) {
+		size_t last = first;
+		while (last < builder->coded_count &&
+		       builder->coded[last].character == builder->coded[first].character)
+			last++;
+		pair_character(builder, first, last);
+		first = last;
 	}
-	builder->row_count = 0;
-}
-
-/* True when the observation belongs to the group being buffered. */
-static bool same_group(const struct agreement_builder *builder,
-		       const struct db_observation *observation)
-{
-	const char *character = observation->character ? observation->character : "";
-	return builder->film && strcmp(builder->film, observation->film) == 0 &&
-	       strcmp(builder->character, character) == 0 &&
-	       builder->start_ms == observation->start_ms;
+	builder->coded_count = 0;
 }
 
 void agreement_builder_add(struct agreement_builder *builder,
@@ -181,41 +498,192 @@ void agreement_builder_add(struct agreement_builder *builder,
 	if (observation->deleted || observation->annotator == NULL ||
 	    observation->annotator[0] == '\0')
 		return;
-	if (!same_group(builder, observation)) {
-		flush_group(builder);
-		free(builder->film);
-		free(builder->character);
-		builder->film = xstrdup(observation->film);
-		builder->character = xstrdup(observation->character ? observation->character : "");
-		builder->start_ms = observation->start_ms;
+	size_t film = name_id(&builder->films, observation->film);
+	if (!builder->reading || film != builder->film) {
+		flush_film(builder);
+		builder->film = film;
+		builder->reading = true;
 	}
-	if (builder->row_count == builder->row_capacity) {
-		builder->row_capacity = builder->row_capacity ? builder->row_capacity * 2 : 16;
-		builder->rows = xrealloc(builder->rows,
-					 builder->row_capacity * sizeof *builder->rows);
-	}
-	struct coded_row *row = &builder->rows[builder->row_count++];
+	builder->observations++;
+	builder->coded = grow(builder->coded, builder->coded_count,
+			      &builder->coded_capacity, sizeof *builder->coded);
+	struct coded *row = &builder->coded[builder->coded_count++];
+	memset(row, 0, sizeof *row);
 	row->id = observation->id;
+	row->start_ms = observation->start_ms;
 	row->end_ms = observation->end_ms;
+	row->character = name_id(&builder->characters,
+				 observation->character ? observation->character : "");
 	row->annotator = name_id(&builder->annotators, observation->annotator);
 	for (int key = 0; key < DB_KEY_COUNT; key++)
 		row->fields[key] = observation->values[key] >= 0 ? observation->values[key] : 0;
-	row->fields[FIELD_ROLE] = observation->role >= 0 ? observation->role : 0;
-	row->fields[FIELD_EMOTION] = name_id(&builder->emotions, observation->emotion);
+	row->fields[AGREEMENT_FIELD_ROLE] = observation->role >= 0 ? observation->role : 0;
+	row->fields[AGREEMENT_FIELD_EMOTION] =
+		(int)name_id(&builder->emotions, observation->emotion);
+}
+
+/* Moves a name list into the report's arrays. */
+static char **take_names(struct name_list *list, size_t *count)
+{
+	*count = list->count;
+	char **names = list->names;
+	memset(list, 0, sizeof *list);
+	return names;
+}
+
+/* The annotators' order in the report: those who logged scenes with
+ * others, by name, then the others. rank[old] is the new index. */
+static const struct name_list *ranked_names;
+static const bool *ranked_paired;
+static size_t ranked_paired_count;
+
+static bool is_paired(size_t annotator)
+{
+	return annotator < ranked_paired_count && ranked_paired[annotator];
+}
+
+static int compare_ranked(const void *a, const void *b)
+{
+	size_t left = *(const size_t *)a, right = *(const size_t *)b;
+	if (is_paired(left) != is_paired(right))
+		return is_paired(left) ? -1 : 1;
+	return strcmp(ranked_names->names[left], ranked_names->names[right]);
+}
+
+/* Fills the report's Cohen's kappas, its pairs ordered by the names. */
+static void finish_pairs(struct agreement_builder *builder,
+			 struct agreement_report *report, const size_t *rank)
+{
+	report->pair_count = builder->pair_count;
+	report->pairs = xcalloc(builder->pair_count ? builder->pair_count : 1,
+				sizeof *report->pairs);
+	for (size_t i = 0; i < builder->pair_count; i++) {
+		const struct pair_tables *tables = &builder->pairs[i];
+		struct agreement_pair *pair = &report->pairs[i];
+		size_t a = rank[tables->first], b = rank[tables->second];
+		bool swap = a > b;
+		pair->first = swap ? b : a;
+		pair->second = swap ? a : b;
+		pair->units = tables->units;
+		for (int field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+			const struct square *square = &tables->fields[field];
+			size_t size = square->size;
+			int64_t *table = xcalloc(size ? size * size : 1, sizeof *table);
+			for (size_t r = 0; r < size; r++)
+				for (size_t c = 0; c < size; c++)
+					table[swap ? c * size + r : r * size + c] =
+						(int64_t)square->cells[r * size + c];
+			pair->defined[field] = agreement_cohen_kappa(table, size,
+								     &pair->kappa[field]);
+			free(table);
+		}
+	}
+	/* By the first name, then the second. */
+	for (size_t i = 1; i < report->pair_count; i++)
+		for (size_t j = i; j > 0; j--) {
+			struct agreement_pair *x = &report->pairs[j - 1];
+			struct agreement_pair *y = &report->pairs[j];
+			if (x->first < y->first ||
+			    (x->first == y->first && x->second < y->second))
+				break;
+			struct agreement_pair swap = *x;
+			*x = *y;
+			*y = swap;
+		}
 }
 
 void agreement_builder_finish(struct agreement_builder *builder,
 			      struct agreement_report *report)
 {
-	flush_group(builder);
+	flush_film(builder);
 	memset(report, 0, sizeof *report);
+	report->options = builder->options;
 	report->scenes = builder->scenes;
-	for (size_t i = 0; i < builder->annotator_paired_capacity; i++)
-		if (builder->annotator_paired[i])
-			report->annotators++;
-	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++)
+	report->observations = builder->observations;
+	report->superseded = builder->superseded;
+	for (int field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
 		agreement_accumulator_figure(&builder->fields[field],
 					     &report->fields[field]);
+		agreement_bootstrap(&builder->fields[field], builder->units_of_size,
+				    builder->size_capacity, builder->options.resamples,
+				    builder->options.seed + (uint64_t)field,
+				    &report->fields[field]);
+	}
+	/* Annotators by name, those of scenes with others first. */
+	size_t count = builder->annotators.count;
+	size_t *order = xmalloc((count ? count : 1) * sizeof *order);
+	size_t *rank = xmalloc((count ? count : 1) * sizeof *rank);
+	for (size_t i = 0; i < count; i++)
+		order[i] = i;
+	ranked_names = &builder->annotators;
+	ranked_paired = builder->annotator_paired;
+	ranked_paired_count = builder->paired_capacity;
+	qsort(order, count, sizeof *order, compare_ranked);
+	report->logging_annotators = count;
+	for (size_t i = 0; i < count; i++) {
+		rank[order[i]] = i;
+		if (is_paired(order[i]))
+			report->annotator_count++;
+	}
+	finish_pairs(builder, report, rank);
+	report->annotators = xcalloc(count ? count : 1, sizeof *report->annotators);
+	for (size_t i = 0; i < count; i++)
+		report->annotators[i] = xstrdup(builder->annotators.names[order[i]]);
+	report->annotator_name_count = count;
+	/* The lists name annotators by their new place. */
+	report->unpaired = builder->unpaired;
+	report->unpaired_count = builder->unpaired_count;
+	builder->unpaired = NULL;
+	for (size_t i = 0; i < report->unpaired_count; i++)
+		report->unpaired[i].annotator = rank[report->unpaired[i].annotator];
+	report->members = builder->members;
+	report->member_count = builder->member_count;
+	builder->members = NULL;
+	for (size_t i = 0; i < report->member_count; i++)
+		report->members[i].annotator = rank[report->members[i].annotator];
+	report->disagreements = builder->disagreements;
+	report->disagreement_count = builder->disagreement_count;
+	builder->disagreements = NULL;
+	free(order);
+	free(rank);
+	report->films = take_names(&builder->films, &report->film_count);
+	report->characters = take_names(&builder->characters, &report->character_count);
+	report->emotions = take_names(&builder->emotions, &report->emotion_count);
+	/* The key's coincidences, as a square of its values. */
+	if (builder->options.key >= 0) {
+		int key = builder->options.key;
+		size_t values = key < DB_KEY_COUNT
+					? (size_t)db_key_info((enum db_key)key)->value_count
+				: key == AGREEMENT_FIELD_ROLE ? DB_ROLE_COUNT
+							      : report->emotion_count;
+		report->value_count = values;
+		report->coincidences = xcalloc(values ? values * values : 1,
+					       sizeof *report->coincidences);
+		const struct square *square = &builder->coincidences;
+		for (size_t r = 0; r < square->size && r < values; r++)
+			for (size_t c = 0; c < square->size && c < values; c++)
+				report->coincidences[r * values + c] =
+					square->cells[r * square->size + c];
+	}
+}
+
+void agreement_report_free(struct agreement_report *report)
+{
+	char **lists[] = { report->films, report->characters, report->annotators,
+			   report->emotions };
+	size_t counts[] = { report->film_count, report->character_count,
+			    report->annotator_name_count, report->emotion_count };
+	for (int l = 0; l < 4; l++) {
+		for (size_t i = 0; lists[l] && i < counts[l]; i++)
+			free(lists[l][i]);
+		free(lists[l]);
+	}
+	free(report->pairs);
+	free(report->unpaired);
+	free(report->disagreements);
+	free(report->members);
+	free(report->coincidences);
+	memset(report, 0, sizeof *report);
 }
 
 const char *agreement_undefined_reason(const struct agreement_figure *figure)
@@ -229,7 +697,43 @@ const char *agreement_field_name(size_t field)
 {
 	if (field < DB_KEY_COUNT)
 		return db_key_info((enum db_key)field)->name;
-	return field == FIELD_ROLE ? "role" : "emotion";
+	return field == AGREEMENT_FIELD_ROLE ? "role" : "emotion";
+}
+
+int agreement_field_find(const char *option, const char *name, int *field,
+			 struct olhar_error *err)
+{
+	const char *names[AGREEMENT_FIELD_COUNT];
+	for (size_t i = 0; i < AGREEMENT_FIELD_COUNT; i++) {
+		names[i] = agreement_field_name(i);
+		if (strcmp(name, names[i]) == 0) {
+			*field = (int)i;
+			return OLHAR_OK;
+		}
+	}
+	struct strbuf message = {0};
+	char shown[QUOTED_SIZE];
+	strbuf_printf(&message, "%s: unknown key %s", option, text_quoted(name, shown));
+	suggestion_append(&message, name, names, AGREEMENT_FIELD_COUNT);
+	strbuf_append(&message, " (allowed: one of the 19 keys, such as "
+		      "eyes.direction, or role or emotion)");
+	error_set(err, OLHAR_USAGE, "%s", message.data);
+	strbuf_free(&message);
+	return OLHAR_USAGE;
+}
+
+const char *agreement_value_name(const struct agreement_report *report,
+				 int field, int value)
+{
+	if (value < 0)
+		return "";
+	if (field < DB_KEY_COUNT) {
+		const struct db_key_info *key = db_key_info((enum db_key)field);
+		return value < key->value_count ? key->values[value] : "";
+	}
+	if (field == AGREEMENT_FIELD_ROLE)
+		return value < DB_ROLE_COUNT ? db_roles[value] : "";
+	return (size_t)value < report->emotion_count ? report->emotions[value] : "";
 }
 
 /* db_observation_each's visitor: feeds the builder. */
@@ -239,88 +743,14 @@ static int visit_observation(const struct db_observation *observation, void *dat
 	return 0;
 }
 
-int agreement_collect(struct db *db, struct agreement_report *report,
-		      struct olhar_error *err)
+int agreement_collect(struct db *db, const struct agreement_options *options,
+		      struct agreement_report *report, struct olhar_error *err)
 {
-	struct agreement_builder *builder = agreement_builder_new();
+	struct agreement_builder *builder = agreement_builder_new(options);
 	struct db_observation_filter filter = { 0 };
 	int status = db_observation_each(db, &filter, visit_observation, builder, err);
 	if (status == OLHAR_OK)
 		agreement_builder_finish(builder, report);
 	agreement_builder_free(builder);
 	return status;
-}
-
-/* ---- writers ---- */
-
-void agreement_write_table(const struct agreement_report *report,
-			   struct strbuf *buf)
-{
-	strbuf_printf(buf,
-		      "Krippendorff's alpha (nominal) over %lld scene%s observed by two "
-		      "or more annotators (%lld annotator%s)\n",
-		      (long long)report->scenes, report->scenes == 1 ? "" : "s",
-		      (long long)report->annotators, report->annotators == 1 ? "" : "s");
-	strbuf_printf(buf, "%-16s %9s %7s %7s %7s  %s\n", "field", "alpha", "scenes",
-		      "values", "pairs", "note");
-	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
-		const struct agreement_figure *figure = &report->fields[field];
-		char alpha[32];
-		if (figure->defined)
-			snprintf(alpha, sizeof alpha, "%.3f", figure->alpha);
-		else
-			snprintf(alpha, sizeof alpha, "undefined");
-		strbuf_printf(buf, "%-16s %9s %7lld %7lld %7lld  %s\n",
-			      agreement_field_name(field), alpha,
-			      (long long)figure->units, (long long)figure->values,
-			      (long long)figure->pairs, agreement_undefined_reason(figure));
-	}
-}
-
-void agreement_write_csv(const struct agreement_report *report,
-			 struct strbuf *buf)
-{
-	strbuf_append(buf, "field,alpha,scenes,values,pairs,note\n");
-	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
-		const struct agreement_figure *figure = &report->fields[field];
-		strbuf_printf(buf, "%s,", agreement_field_name(field));
-		if (figure->defined)
-			compile_append_number(buf, figure->alpha);
-		else
-			strbuf_append(buf, "undefined");
-		strbuf_printf(buf, ",%lld,%lld,%lld,%s\n", (long long)figure->units,
-			      (long long)figure->values, (long long)figure->pairs,
-			      agreement_undefined_reason(figure));
-	}
-}
-
-void agreement_write_json(const struct agreement_report *report,
-			  struct strbuf *buf)
-{
-	cJSON *root = cJSON_CreateObject();
-	cJSON_AddNumberToObject(root, "scenes", (double)report->scenes);
-	cJSON_AddNumberToObject(root, "annotators", (double)report->annotators);
-	cJSON *fields = cJSON_AddArrayToObject(root, "fields");
-	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
-		const struct agreement_figure *figure = &report->fields[field];
-		cJSON *item = cJSON_CreateObject();
-		cJSON_AddStringToObject(item, "field", agreement_field_name(field));
-		if (figure->defined)
-			cJSON_AddNumberToObject(item, "alpha", figure->alpha);
-		else
-			cJSON_AddNullToObject(item, "alpha");
-		cJSON_AddNumberToObject(item, "scenes", (double)figure->units);
-		cJSON_AddNumberToObject(item, "values", (double)figure->values);
-		cJSON_AddNumberToObject(item, "pairs", (double)figure->pairs);
-		if (figure->defined)
-			cJSON_AddNullToObject(item, "note");
-		else
-			cJSON_AddStringToObject(item, "note", agreement_undefined_reason(figure));
-		cJSON_AddItemToArray(fields, item);
-	}
-	char *text = cJSON_Print(root);
-	strbuf_append(buf, text);
-	strbuf_append(buf, "\n");
-	cJSON_free(text);
-	cJSON_Delete(root);
 }

@@ -10,6 +10,13 @@
  *
  * Undefined when there is no pairable value (n = 0) or no variation
  * (every pairable value the same: n² = Σ n_c²).
+ *
+ * The same units give Fleiss' kappa (J. L. Fleiss, "Measuring nominal
+ * scale agreement among many raters", 1971, eq. 1-9): P_u, the agreeing
+ * share of unit u's pairs of coders, averaged over the units, against
+ * P_e = Σ_c p_c², p_c the share of all values that are c. With m_u coders
+ * of unit u, P_u = Σ_c n_uc (n_uc − 1) / (m_u (m_u − 1)), Fleiss' own when
+ * every unit has the same number of coders.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -60,6 +67,7 @@ void agreement_accumulator_add_unit(struct agreement_accumulator *accumulator,
 	memcpy(sorted, values, count * sizeof *sorted);
 	qsort(sorted, count, sizeof *sorted, compare_ints);
 	double weight = 1.0 / (double)(count - 1);
+	int64_t agreeing_pairs = 0;
 	for (size_t start = 0; start < count;) {
 		size_t end = start;
 		while (end < count && sorted[end] == sorted[start])
@@ -68,12 +76,17 @@ void agreement_accumulator_add_unit(struct agreement_accumulator *accumulator,
 		reserve_value(accumulator, sorted[start]);
 		accumulator->value_totals[sorted[start]] += same;
 		accumulator->agreeing += (double)(same * (same - 1)) * weight;
+		agreeing_pairs += same * (same - 1) / 2;
 		start = end;
 	}
 	free(sorted);
+	int64_t pairs = (int64_t)(count * (count - 1) / 2);
+	/* Fleiss' P_u: the share of the unit's pairs of coders that agree. */
+	accumulator->fleiss_agreement += (double)agreeing_pairs / (double)pairs;
+	accumulator->disagreeing_pairs += pairs - agreeing_pairs;
 	accumulator->units++;
 	accumulator->values += (int64_t)count;
-	accumulator->pairs += (int64_t)(count * (count - 1) / 2);
+	accumulator->pairs += pairs;
 }
 
 void agreement_accumulator_figure(const struct agreement_accumulator *accumulator,
@@ -97,6 +110,15 @@ void agreement_accumulator_figure(const struct agreement_accumulator *accumulato
 		return;
 	figure->defined = true;
 	figure->alpha = 1.0 - (n - 1.0) * (n - accumulator->agreeing) / expected;
+	/* Fleiss' kappa: mean P_u against the chance agreement of the
+	 * pooled shares, Σ_c (n_c / n)². */
+	double chance = squares / (n * n);
+	if (accumulator->units > 0 && chance < 1.0) {
+		double observed = accumulator->fleiss_agreement /
+				  (double)accumulator->units;
+		figure->fleiss = true;
+		figure->fleiss_kappa = (observed - chance) / (1.0 - chance);
+	}
 }
 
 void agreement_alpha_matrix(const int *values, size_t coders, size_t units,

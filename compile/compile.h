@@ -354,12 +354,16 @@ size_t coverage_require(const struct coverage_report *report,
 /*
  * Krippendorff's alpha for nominal data, accumulated unit by unit. A unit
  * is a list of the values its coders gave (missing ones left out); units
- * with fewer than two values are not pairable and add nothing.
+ * with fewer than two values are not pairable and add nothing. The same
+ * sums give Fleiss' kappa (Fleiss 1971, with the number of coders of each
+ * unit its own) and the disagreeing pairs the bootstrap draws from.
  */
 struct agreement_accumulator {
 	size_t value_capacity;
 	int64_t *value_totals;     /* n_c: pairable values of each value */
 	double agreeing;           /* Σ_u Σ_c n_uc (n_uc − 1) / (m_u − 1) */
+	double fleiss_agreement;   /* Σ_u P_u, Fleiss' agreement of unit u */
+	int64_t disagreeing_pairs; /* pairs of values within units that differ */
 	int64_t units, values, pairs;
 };
 void agreement_accumulator_init(struct agreement_accumulator *accumulator);
@@ -368,13 +372,22 @@ void agreement_accumulator_free(struct agreement_accumulator *accumulator);
 void agreement_accumulator_add_unit(struct agreement_accumulator *accumulator,
 				    const int *values, size_t count);
 
-/* One figure: alpha (defined is false when there is no pairable value or
- * no variation), with the units, pairable values and pairs behind it. */
+/*
+ * One figure of a field: alpha (defined is false when there is no pairable
+ * value or no variation), with the units, pairable values and pairs
+ * behind it; its bootstrap 95 % interval (interval false when not drawn
+ * or alpha is undefined); and Fleiss' kappa (fleiss false when undefined).
+ */
 struct agreement_figure {
 	bool defined;
 	double alpha;
 	int64_t units, values, pairs;
 	double observed_disagreement, expected_disagreement;
+	bool interval;
+	double alpha_low, alpha_high;
+	int64_t resamples;         /* the bootstrap's alphas kept (>= -1) */
+	bool fleiss;
+	double fleiss_kappa;
 };
 void agreement_accumulator_figure(const struct agreement_accumulator *accumulator,
 				  struct agreement_figure *figure);
@@ -386,14 +399,108 @@ void agreement_accumulator_figure(const struct agreement_accumulator *accumulato
 void agreement_alpha_matrix(const int *values, size_t coders, size_t units,
 			    struct agreement_figure *figure);
 
-/* The figures of a database: one per key, then the role, then the emotion
- * label, over the scenes that two or more annotators observed. */
+/* Cohen's kappa (Cohen 1960) of two coders from their table:
+ * table[row * count + column] counts the units the first coded row and
+ * the second column. Undefined (false) without units, or when chance
+ * agreement is 1. */
+bool agreement_cohen_kappa(const int64_t *table, size_t count, double *kappa);
+
+/* Fleiss' kappa (Fleiss 1971) from counts[unit * values + c], the coders
+ * who gave unit value c (every unit needs two or more). Undefined (false)
+ * without units, or when chance agreement is 1. */
+bool agreement_fleiss_kappa(const int64_t *counts, size_t units, size_t values,
+			    double *kappa);
+
+/*
+ * Krippendorff's bootstrap of alpha (Hayes & Krippendorff 2007; K.
+ * Krippendorff, "Algorithm for bootstrapping a distribution of alpha",
+ * 2006/2011): each resample draws, for every pair of values within every
+ * unit, one pair of values from all of them at random, and sums its
+ * disagreement weighted 2 / (n · D_e · (m_u − 1)); alpha is 1 − the sum,
+ * kept when at least −1. For nominal data a draw disagrees with
+ * probability disagreeing pairs / all pairs, so each unit size's draws are
+ * counted as one binomial. units_of_size[m] counts the units of m values
+ * (m < sizes). Fills figure's interval: the 2.5 % and 97.5 % points of the
+ * sorted alphas (indices floor(0.025 N) and ceil(0.975 N) − 1 of N kept).
+ */
+void agreement_bootstrap(const struct agreement_accumulator *accumulator,
+			 const int64_t *units_of_size, size_t sizes,
+			 int64_t resamples, uint64_t seed,
+			 struct agreement_figure *figure);
+
+/* The fields: one per key, then the role, then the emotion label. */
 #define AGREEMENT_FIELD_COUNT (DB_KEY_COUNT + 2)
-struct agreement_report {
-	int64_t scenes;            /* scenes with two or more annotators */
-	int64_t annotators;        /* distinct annotators in those scenes */
-	struct agreement_figure fields[AGREEMENT_FIELD_COUNT];
+#define AGREEMENT_FIELD_ROLE DB_KEY_COUNT
+#define AGREEMENT_FIELD_EMOTION (DB_KEY_COUNT + 1)
+
+/* How agreement pairs observations and what it computes. */
+struct agreement_options {
+	/* Two observations of a film and character pair when the
+	 * intersection of their spans over their union is at least this
+	 * (0 < min_overlap <= 1). */
+	double min_overlap;
+	int key;                   /* a field for the confusion matrix, or -1 */
+	int64_t resamples;         /* the bootstrap's; 0: none */
+	uint64_t seed;             /* the bootstrap's random numbers */
 };
+
+/* The default: IoU 0.5, no key, 1,000 resamples, seed 1. */
+#define AGREEMENT_MIN_OVERLAP 0.5
+#define AGREEMENT_RESAMPLES 1000
+void agreement_options_default(struct agreement_options *options);
+
+/* One observation as the report names it. value is the field's value
+ * index (a disagreement's field), -1 otherwise. */
+struct agreement_observation {
+	int64_t id;
+	size_t film, character, annotator;   /* into the report's names */
+	int64_t start_ms, end_ms;
+	int value;
+};
+
+/* A scene whose annotators gave a field different values. */
+struct agreement_disagreement {
+	size_t film, character;
+	int64_t start_ms, end_ms;  /* the earliest start, the latest end */
+	int field;
+	size_t first, count;       /* members, in the report's members */
+};
+
+/* Cohen's kappa of one pair of annotators, per field. */
+struct agreement_pair {
+	size_t first, second;      /* annotators, by name */
+	bool defined[AGREEMENT_FIELD_COUNT];
+	double kappa[AGREEMENT_FIELD_COUNT];
+	int64_t units;             /* scenes both logged */
+};
+
+/* The figures of a database. */
+struct agreement_report {
+	struct agreement_options options;
+	int64_t scenes;            /* scenes two or more annotators logged */
+	int64_t observations;      /* live observations with an annotator */
+	int64_t superseded;        /* earlier ones of the same annotator and span */
+	size_t logging_annotators; /* annotators with live observations */
+	struct agreement_figure fields[AGREEMENT_FIELD_COUNT];
+	/* Names: films, characters, annotators (the paired ones, by name
+	 * first: annotators[0 .. annotator_count)), emotions. */
+	char **films, **characters, **annotators, **emotions;
+	size_t film_count, character_count, annotator_name_count, emotion_count;
+	size_t annotator_count;    /* annotators in scenes with others */
+	struct agreement_pair *pairs;
+	size_t pair_count;
+	struct agreement_observation *unpaired;
+	size_t unpaired_count;
+	struct agreement_disagreement *disagreements;
+	size_t disagreement_count;
+	struct agreement_observation *members;
+	size_t member_count;
+	/* With options.key: the key's coincidences (Krippendorff), values ×
+	 * values, and which values occur. */
+	double *coincidences;
+	size_t value_count;        /* the key's values */
+};
+void agreement_report_free(struct agreement_report *report);
 
 /* Why a figure is undefined: "no pairable value" or "no variation" ("" when
  * it is defined). */
@@ -402,16 +509,26 @@ const char *agreement_undefined_reason(const struct agreement_figure *figure);
 /* The name of field i: a key's dotted name, "role" or "emotion". */
 const char *agreement_field_name(size_t field);
 
-/* Reads the live observations of db. Each annotator's latest observation
- * (highest id) of a scene is the value it gave; observations without an
- * annotator are left out. */
-int agreement_collect(struct db *db, struct agreement_report *report,
-		      struct olhar_error *err);
+/* Finds a field by name (a key, "role", "emotion"); usage error with a
+ * suggestion naming option otherwise. */
+int agreement_field_find(const char *option, const char *name, int *field,
+			 struct olhar_error *err);
+
+/* The name of a value of field (an emotion from the report's names). */
+const char *agreement_value_name(const struct agreement_report *report,
+				 int field, int value);
+
+/* Reads the live observations of db and pairs them into scenes
+ * (docs/compile.md): observations of one film and character whose spans
+ * overlap by IoU >= min_overlap, one per annotator, each annotator's
+ * latest of a span; observations without an annotator are left out. */
+int agreement_collect(struct db *db, const struct agreement_options *options,
+		      struct agreement_report *report, struct olhar_error *err);
 
 /* The pure part of collect: observations in db_observation_each's order
  * (film, start, character, id), pushed one by one; then finish. */
 struct agreement_builder;
-struct agreement_builder *agreement_builder_new(void);
+struct agreement_builder *agreement_builder_new(const struct agreement_options *options);
 void agreement_builder_add(struct agreement_builder *builder,
 			   const struct db_observation *observation);
 void agreement_builder_finish(struct agreement_builder *builder,

@@ -1,0 +1,495 @@
+/*
+ * The three forms of olhar agreement's report: a table for people, CSV of
+ * the figures per field for spreadsheets, JSON of everything for scripts
+ * (docs/compile.md describes each field).
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "compile/compile.h"
+
+/* True when field is shown: every field, or the one --key names. */
+static bool field_shown(const struct agreement_report *report, size_t field)
+{
+	return report->options.key < 0 || (size_t)report->options.key == field;
+}
+
+/* Appends a timecode as HH:MM:SS.mmm. */
+static void append_time(struct strbuf *buf, int64_t ms)
+{
+	strbuf_printf(buf, "%02lld:%02lld:%02lld.%03lld", (long long)(ms / 3600000),
+		      (long long)(ms / 60000 % 60), (long long)(ms / 1000 % 60),
+		      (long long)(ms % 1000));
+}
+
+/* Appends "Film, Character, start-end" of a scene or an observation (a
+ * character not given is left out). */
+static void append_place(struct strbuf *buf, const struct agreement_report *report,
+			 size_t film, size_t character, int64_t start, int64_t end)
+{
+	strbuf_append_printable(buf, report->films[film], strlen(report->films[film]));
+	const char *name = report->characters[character];
+	if (name[0]) {
+		strbuf_append(buf, ", ");
+		strbuf_append_printable(buf, name, strlen(name));
+	}
+	strbuf_append(buf, ", ");
+	append_time(buf, start);
+	strbuf_append(buf, "-");
+	append_time(buf, end);
+}
+
+/* Appends an annotator's name as a table shows it. */
+static void append_annotator(struct strbuf *buf,
+			     const struct agreement_report *report, size_t annotator)
+{
+	const char *name = report->annotators[annotator];
+	strbuf_append_printable(buf, name, strlen(name));
+}
+
+/* A number with three decimals, or "undefined". */
+static void append_three(struct strbuf *buf, bool defined, double value)
+{
+	if (defined)
+		strbuf_printf(buf, "%.3f", value);
+	else
+		strbuf_append(buf, "undefined");
+}
+
+/* The sentence that says how observations were paired. */
+static void append_pairing(struct strbuf *buf, const struct agreement_report *report)
+{
+	strbuf_printf(buf, "observations of a film and character are one scene "
+		      "when their spans overlap by IoU >= %.2f (--min-overlap)",
+		      report->options.min_overlap);
+}
+
+/* The per-field table: alpha, its interval, Fleiss' kappa and counts. */
+static void table_fields(const struct agreement_report *report, struct strbuf *buf)
+{
+	strbuf_printf(buf, "\nKrippendorff's alpha (nominal), its 95%% bootstrap "
+		      "interval (%lld resamples, seed %llu) and Fleiss' kappa:\n",
+		      (long long)report->options.resamples,
+		      (unsigned long long)report->options.seed);
+	strbuf_printf(buf, "%-16s %9s  %-16s %9s %7s %7s %7s  %s\n", "field", "alpha",
+		      "95% interval", "fleiss", "scenes", "values", "pairs", "note");
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!field_shown(report, field))
+			continue;
+		const struct agreement_figure *figure = &report->fields[field];
+		struct strbuf alpha = {0}, interval = {0}, fleiss = {0};
+		append_three(&alpha, figure->defined, figure->alpha);
+		if (figure->interval)
+			strbuf_printf(&interval, "[%.3f, %.3f]", figure->alpha_low,
+				      figure->alpha_high);
+		else
+			strbuf_append(&interval, "-");
+		append_three(&fleiss, figure->fleiss, figure->fleiss_kappa);
+		strbuf_printf(buf, "%-16s %9s  %-16s %9s %7lld %7lld %7lld  %s\n",
+			      agreement_field_name(field), alpha.data, interval.data,
+			      fleiss.data, (long long)figure->units,
+			      (long long)figure->values, (long long)figure->pairs,
+			      agreement_undefined_reason(figure));
+		strbuf_free(&alpha);
+		strbuf_free(&interval);
+		strbuf_free(&fleiss);
+	}
+}
+
+/* The pair's name, "first/second". */
+static char *pair_name(const struct agreement_report *report,
+		       const struct agreement_pair *pair)
+{
+	struct strbuf name = {0};
+	append_annotator(&name, report, pair->first);
+	strbuf_append(&name, "/");
+	append_annotator(&name, report, pair->second);
+	return strbuf_take(&name);
+}
+
+/* Cohen's kappa of each pair of annotators, a column each. */
+static void table_pairs(const struct agreement_report *report, struct strbuf *buf)
+{
+	if (report->pair_count == 0)
+		return;
+	strbuf_append(buf, "\nCohen's kappa of each pair of annotators, over the "
+		      "scenes both logged:\n");
+	char **names = xcalloc(report->pair_count, sizeof *names);
+	size_t *widths = xcalloc(report->pair_count, sizeof *widths);
+	strbuf_printf(buf, "%-16s", "field");
+	for (size_t p = 0; p < report->pair_count; p++) {
+		names[p] = pair_name(report, &report->pairs[p]);
+		widths[p] = strlen(names[p]) > 9 ? strlen(names[p]) : 9;
+		strbuf_printf(buf, " %*s", (int)widths[p], names[p]);
+	}
+	strbuf_append(buf, "\n");
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!field_shown(report, field))
+			continue;
+		strbuf_printf(buf, "%-16s", agreement_field_name(field));
+		for (size_t p = 0; p < report->pair_count; p++) {
+			struct strbuf kappa = {0};
+			append_three(&kappa, report->pairs[p].defined[field],
+				     report->pairs[p].kappa[field]);
+			strbuf_printf(buf, " %*s", (int)widths[p], kappa.data);
+			strbuf_free(&kappa);
+		}
+		strbuf_append(buf, "\n");
+	}
+	strbuf_printf(buf, "%-16s", "scenes");
+	for (size_t p = 0; p < report->pair_count; p++)
+		strbuf_printf(buf, " %*lld", (int)widths[p],
+			      (long long)report->pairs[p].units);
+	strbuf_append(buf, "\n");
+	for (size_t p = 0; p < report->pair_count; p++)
+		free(names[p]);
+	free(names);
+	free(widths);
+}
+
+/* The key's coincidence matrix, the values that occur. */
+static void table_coincidences(const struct agreement_report *report,
+			       struct strbuf *buf)
+{
+	int key = report->options.key;
+	size_t count = report->value_count;
+	size_t *shown = xcalloc(count ? count : 1, sizeof *shown);
+	double *totals = xcalloc(count ? count : 1, sizeof *totals);
+	size_t rows = 0, width = 8;
+	for (size_t v = 0; v < count; v++) {
+		for (size_t w = 0; w < count; w++)
+			totals[v] += report->coincidences[v * count + w];
+		if (totals[v] > 0) {
+			shown[rows++] = v;
+			size_t length = strlen(agreement_value_name(report, key, (int)v));
+			if (length > width)
+				width = length;
+		}
+	}
+	strbuf_printf(buf, "\nCoincidences of %s (Krippendorff): every two values "
+		      "of two annotators in one scene, counted both ways, each "
+		      "1/(annotators of the scene - 1):\n",
+		      agreement_field_name((size_t)key));
+	strbuf_printf(buf, "%-*s", (int)width, "");
+	for (size_t c = 0; c < rows; c++)
+		strbuf_printf(buf, " %*s", (int)width,
+			      agreement_value_name(report, key, (int)shown[c]));
+	strbuf_printf(buf, " %*s\n", (int)width, "total");
+	for (size_t r = 0; r < rows; r++) {
+		strbuf_printf(buf, "%-*s", (int)width,
+			      agreement_value_name(report, key, (int)shown[r]));
+		for (size_t c = 0; c < rows; c++)
+			strbuf_printf(buf, " %*.3g", (int)width,
+				      report->coincidences[shown[r] * count + shown[c]]);
+		strbuf_printf(buf, " %*.3g\n", (int)width, totals[shown[r]]);
+	}
+	free(shown);
+	free(totals);
+}
+
+/* The observations paired with nobody. */
+static void table_unpaired(const struct agreement_report *report, struct strbuf *buf)
+{
+	if (report->unpaired_count == 0)
+		return;
+	strbuf_printf(buf, "\nUnpaired (%zu): logged by one annotator, or "
+		      "overlapping no other's observation enough:\n",
+		      report->unpaired_count);
+	for (size_t i = 0; i < report->unpaired_count; i++) {
+		const struct agreement_observation *one = &report->unpaired[i];
+		strbuf_append(buf, "  ");
+		append_place(buf, report, one->film, one->character, one->start_ms,
+			     one->end_ms);
+		strbuf_append(buf, ", ");
+		append_annotator(buf, report, one->annotator);
+		strbuf_printf(buf, " (observation %lld)\n", (long long)one->id);
+	}
+}
+
+/* The scenes whose annotators gave a field different values. */
+static void table_disagreements(const struct agreement_report *report,
+				struct strbuf *buf)
+{
+	if (report->disagreement_count == 0)
+		return;
+	strbuf_printf(buf, "\nDisagreements (%zu), to watch again:\n",
+		      report->disagreement_count);
+	for (size_t i = 0; i < report->disagreement_count; i++) {
+		const struct agreement_disagreement *one = &report->disagreements[i];
+		strbuf_append(buf, "  ");
+		append_place(buf, report, one->film, one->character, one->start_ms,
+			     one->end_ms);
+		strbuf_printf(buf, ", %s:", agreement_field_name((size_t)one->field));
+		for (size_t m = 0; m < one->count; m++) {
+			const struct agreement_observation *member =
+				&report->members[one->first + m];
+			strbuf_append(buf, m ? ", " : " ");
+			append_annotator(buf, report, member->annotator);
+			strbuf_printf(buf, " %s", agreement_value_name(report, one->field,
+								   member->value));
+			strbuf_printf(buf, " (%lld)", (long long)member->id);
+		}
+		strbuf_append(buf, "\n");
+	}
+}
+
+void agreement_write_table(const struct agreement_report *report,
+			   struct strbuf *buf)
+{
+	if (report->scenes == 0) {
+		strbuf_printf(buf, "No scene was logged by two or more annotators: "
+			      "%lld observation%s by %zu annotator%s, and ",
+			      (long long)report->observations,
+			      report->observations == 1 ? "" : "s",
+			      report->logging_annotators,
+			      report->logging_annotators == 1 ? "" : "s");
+		append_pairing(buf, report);
+		strbuf_append(buf, ", so there is no agreement to measure yet.\n");
+		return;
+	}
+	strbuf_printf(buf, "%lld scene%s logged by two or more of %zu annotators (",
+		      (long long)report->scenes, report->scenes == 1 ? "" : "s",
+		      report->annotator_count);
+	for (size_t a = 0; a < report->annotator_count; a++) {
+		if (a)
+			strbuf_append(buf, ", ");
+		append_annotator(buf, report, a);
+	}
+	strbuf_append(buf, "); ");
+	append_pairing(buf, report);
+	strbuf_append(buf, ".\n");
+	table_fields(report, buf);
+	table_pairs(report, buf);
+	if (report->options.key >= 0)
+		table_coincidences(report, buf);
+	table_unpaired(report, buf);
+	table_disagreements(report, buf);
+}
+
+/* Appends a CSV field. */
+static void csv_field(struct strbuf *buf, const char *text)
+{
+	bool quote = strpbrk(text, ",\"\r\n") != NULL;
+	if (!quote) {
+		strbuf_append(buf, text);
+		return;
+	}
+	strbuf_append_char(buf, '"');
+	for (const char *p = text; *p; p++) {
+		if (*p == '"')
+			strbuf_append_char(buf, '"');
+		strbuf_append_char(buf, *p);
+	}
+	strbuf_append_char(buf, '"');
+}
+
+/* A figure's number with every digit, or the word for none. */
+static void csv_number(struct strbuf *buf, bool defined, double value,
+		       const char *none)
+{
+	if (defined)
+		compile_append_number(buf, value);
+	else
+		strbuf_append(buf, none);
+}
+
+void agreement_write_csv(const struct agreement_report *report,
+			 struct strbuf *buf)
+{
+	strbuf_append(buf, "field,alpha,alpha_low,alpha_high,fleiss_kappa,scenes,"
+		      "values,pairs,note");
+	for (size_t p = 0; p < report->pair_count; p++) {
+		struct strbuf name = {0};
+		strbuf_append(&name, "kappa ");
+		strbuf_append(&name, report->annotators[report->pairs[p].first]);
+		strbuf_append(&name, "/");
+		strbuf_append(&name, report->annotators[report->pairs[p].second]);
+		strbuf_append_char(buf, ',');
+		csv_field(buf, name.data);
+		strbuf_free(&name);
+	}
+	strbuf_append(buf, "\n");
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!field_shown(report, field))
+			continue;
+		const struct agreement_figure *figure = &report->fields[field];
+		strbuf_printf(buf, "%s,", agreement_field_name(field));
+		csv_number(buf, figure->defined, figure->alpha, "undefined");
+		strbuf_append_char(buf, ',');
+		csv_number(buf, figure->interval, figure->alpha_low, "");
+		strbuf_append_char(buf, ',');
+		csv_number(buf, figure->interval, figure->alpha_high, "");
+		strbuf_append_char(buf, ',');
+		csv_number(buf, figure->fleiss, figure->fleiss_kappa, "undefined");
+		strbuf_printf(buf, ",%lld,%lld,%lld,%s", (long long)figure->units,
+			      (long long)figure->values, (long long)figure->pairs,
+			      agreement_undefined_reason(figure));
+		for (size_t p = 0; p < report->pair_count; p++) {
+			strbuf_append_char(buf, ',');
+			csv_number(buf, report->pairs[p].defined[field],
+				   report->pairs[p].kappa[field], "undefined");
+		}
+		strbuf_append(buf, "\n");
+	}
+}
+
+/* A number or null. */
+static void json_number(cJSON *object, const char *name, bool defined,
+			double value)
+{
+	if (defined)
+		cJSON_AddNumberToObject(object, name, value);
+	else
+		cJSON_AddNullToObject(object, name);
+}
+
+/* A timecode as HH:MM:SS.mmm. */
+static void json_time(cJSON *object, const char *name, int64_t ms)
+{
+	struct strbuf text = {0};
+	append_time(&text, ms);
+	cJSON_AddStringToObject(object, name, text.data);
+	strbuf_free(&text);
+}
+
+/* One observation: id, film, character, annotator, start, end (and the
+ * value of the field of a disagreement). */
+static cJSON *json_observation(const struct agreement_report *report,
+			       const struct agreement_observation *one, int field)
+{
+	cJSON *item = cJSON_CreateObject();
+	cJSON_AddNumberToObject(item, "id", (double)one->id);
+	cJSON_AddStringToObject(item, "annotator", report->annotators[one->annotator]);
+	json_time(item, "start", one->start_ms);
+	json_time(item, "end", one->end_ms);
+	if (field >= 0)
+		cJSON_AddStringToObject(item, "value",
+					agreement_value_name(report, field, one->value));
+	return item;
+}
+
+/* The fields' figures, each with its pairs' Cohen's kappas. */
+static void json_fields(cJSON *root, const struct agreement_report *report)
+{
+	cJSON *fields = cJSON_AddArrayToObject(root, "fields");
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!field_shown(report, field))
+			continue;
+		const struct agreement_figure *figure = &report->fields[field];
+		cJSON *item = cJSON_CreateObject();
+		cJSON_AddStringToObject(item, "field", agreement_field_name(field));
+		json_number(item, "alpha", figure->defined, figure->alpha);
+		json_number(item, "alpha_low", figure->interval, figure->alpha_low);
+		json_number(item, "alpha_high", figure->interval, figure->alpha_high);
+		json_number(item, "fleiss_kappa", figure->fleiss, figure->fleiss_kappa);
+		cJSON_AddNumberToObject(item, "scenes", (double)figure->units);
+		cJSON_AddNumberToObject(item, "values", (double)figure->values);
+		cJSON_AddNumberToObject(item, "pairs", (double)figure->pairs);
+		if (figure->defined)
+			cJSON_AddNullToObject(item, "note");
+		else
+			cJSON_AddStringToObject(item, "note",
+						agreement_undefined_reason(figure));
+		cJSON *cohen = cJSON_AddArrayToObject(item, "cohen_kappa");
+		for (size_t p = 0; p < report->pair_count; p++) {
+			const struct agreement_pair *pair = &report->pairs[p];
+			cJSON *entry = cJSON_CreateObject();
+			cJSON *names = cJSON_AddArrayToObject(entry, "annotators");
+			cJSON_AddItemToArray(names, cJSON_CreateString(
+							    report->annotators[pair->first]));
+			cJSON_AddItemToArray(names, cJSON_CreateString(
+							    report->annotators[pair->second]));
+			json_number(entry, "kappa", pair->defined[field], pair->kappa[field]);
+			cJSON_AddNumberToObject(entry, "scenes", (double)pair->units);
+			cJSON_AddItemToArray(cohen, entry);
+		}
+		cJSON_AddItemToArray(fields, item);
+	}
+}
+
+/* The unpaired observations and the disagreements. */
+static void json_lists(cJSON *root, const struct agreement_report *report)
+{
+	cJSON *unpaired = cJSON_AddArrayToObject(root, "unpaired");
+	for (size_t i = 0; i < report->unpaired_count; i++) {
+		const struct agreement_observation *one = &report->unpaired[i];
+		cJSON *item = json_observation(report, one, -1);
+		cJSON_AddStringToObject(item, "film", report->films[one->film]);
+		cJSON_AddStringToObject(item, "character",
+					report->characters[one->character]);
+		cJSON_AddItemToArray(unpaired, item);
+	}
+	cJSON *disagreements = cJSON_AddArrayToObject(root, "disagreements");
+	for (size_t i = 0; i < report->disagreement_count; i++) {
+		const struct agreement_disagreement *one = &report->disagreements[i];
+		cJSON *item = cJSON_CreateObject();
+		cJSON_AddStringToObject(item, "film", report->films[one->film]);
+		cJSON_AddStringToObject(item, "character",
+					report->characters[one->character]);
+		json_time(item, "start", one->start_ms);
+		json_time(item, "end", one->end_ms);
+		cJSON_AddStringToObject(item, "field",
+					agreement_field_name((size_t)one->field));
+		cJSON *members = cJSON_AddArrayToObject(item, "observations");
+		for (size_t m = 0; m < one->count; m++)
+			cJSON_AddItemToArray(members,
+					     json_observation(report,
+							      &report->members[one->first + m],
+							      one->field));
+		cJSON_AddItemToArray(disagreements, item);
+	}
+}
+
+/* The key's coincidences: its values and the square of them. */
+static void json_coincidences(cJSON *root, const struct agreement_report *report)
+{
+	int key = report->options.key;
+	cJSON *matrix = cJSON_AddObjectToObject(root, "coincidences");
+	cJSON_AddStringToObject(matrix, "field", agreement_field_name((size_t)key));
+	cJSON *values = cJSON_AddArrayToObject(matrix, "values");
+	cJSON *rows = cJSON_AddArrayToObject(matrix, "counts");
+	size_t count = report->value_count;
+	for (size_t v = 0; v < count; v++) {
+		cJSON_AddItemToArray(values, cJSON_CreateString(
+						     agreement_value_name(report, key, (int)v)));
+		cJSON *row = cJSON_CreateArray();
+		for (size_t w = 0; w < count; w++)
+			cJSON_AddItemToArray(row, cJSON_CreateNumber(
+							  report->coincidences[v * count + w]));
+		cJSON_AddItemToArray(rows, row);
+	}
+}
+
+void agreement_write_json(const struct agreement_report *report,
+			  struct strbuf *buf)
+{
+	cJSON *root = cJSON_CreateObject();
+	cJSON_AddNumberToObject(root, "scenes", (double)report->scenes);
+	cJSON_AddNumberToObject(root, "observations", (double)report->observations);
+	cJSON_AddNumberToObject(root, "superseded", (double)report->superseded);
+	cJSON *annotators = cJSON_AddArrayToObject(root, "annotators");
+	for (size_t a = 0; a < report->annotator_count; a++)
+		cJSON_AddItemToArray(annotators,
+				     cJSON_CreateString(report->annotators[a]));
+	cJSON_AddNumberToObject(root, "min_overlap", report->options.min_overlap);
+	cJSON *bootstrap = cJSON_AddObjectToObject(root, "bootstrap");
+	cJSON_AddNumberToObject(bootstrap, "resamples",
+				(double)report->options.resamples);
+	cJSON_AddNumberToObject(bootstrap, "seed", (double)report->options.seed);
+	if (report->scenes == 0)
+		cJSON_AddStringToObject(root, "note", "no scene was logged by two or "
+				        "more annotators");
+	else
+		cJSON_AddNullToObject(root, "note");
+	json_fields(root, report);
+	if (report->options.key >= 0)
+		json_coincidences(root, report);
+	json_lists(root, report);
+	char *text = cJSON_Print(root);
+	strbuf_append(buf, text);
+	strbuf_append(buf, "\n");
+	cJSON_free(text);
+	cJSON_Delete(root);
+}
