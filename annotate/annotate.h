@@ -416,18 +416,23 @@ void annotate_records_free(struct annotate_records *records);
 struct annotate_form_options {
 	const char *film;       /* the first scene's film, or NULL to ask */
 	const char *annotator;  /* who logs, or NULL to ask once */
+	bool sides;             /* ask the left and right of a key apart */
 };
 
 /*
  * Runs the form of `annotate form`: reads answers a line at a time from in
- * and writes questions to out. It asks for the scene (film, start, end,
- * character, role), then the annotator once, then for each observation the
- * emotion, intensity, each key (a number or a prefix picks a value, Enter
- * keeps the neutral one) and notes; re-asks a bad answer with the reason;
- * shows the observation and saves it when confirmed; then offers another
- * observation of the same scene, a new scene, or quitting. The end of the
- * input ends the form, saving nothing half-entered. *saved counts the
- * observations saved. Fails only when the database does (OLHAR_IO).
+ * and writes questions to out. It asks for the annotator once (unless
+ * given), then for the scene (film, start, end, character, role), then for
+ * each observation the emotion, intensity, each key (a key with two sides
+ * once, unless options->sides; a value's shortcut letter or first letters
+ * pick it, "-" the neutral one, Enter keeps the one in brackets) and
+ * notes; re-asks a bad answer with the reason. Any answer may be KEY=VALUE
+ * words, which set those fields at once (all or none) and are not asked
+ * again. It shows the observation and saves it when confirmed; then
+ * offers another observation of the same scene (starting from this one's
+ * values), a new scene, or quitting. The end of the input ends the form,
+ * saving nothing half-entered. *saved counts the observations saved.
+ * Fails only when the database does (OLHAR_IO).
  */
 int annotate_form_run(struct db *db, FILE *in, FILE *out,
 		      const struct annotate_form_options *options,

@@ -239,11 +239,12 @@ const struct cmd_entry cmd_annotate_export_entry = {
 };
 
 /* The options of annotate form. */
-enum form_option { FORM_FILM = 1, FORM_ANNOTATOR };
+enum form_option { FORM_FILM = 1, FORM_ANNOTATOR, FORM_SIDES };
 
 static const struct cmd_option form_options[] = {
 	{ "film", 0, "F", FORM_FILM, 0 },
 	{ "annotator", 0, "A", FORM_ANNOTATOR, 0 },
+	{ "sides", 0, NULL, FORM_SIDES, 0 },
 	{ 0 },
 };
 
@@ -254,6 +255,7 @@ static int annotate_form_exec(struct cli_context *context,
 	struct annotate_form_options options = {
 		cli_option_value(context, FORM_FILM),
 		cli_option_value(context, FORM_ANNOTATOR),
+		cli_option_value(context, FORM_SIDES) != NULL,
 	};
 	struct db *db;
 	if (cli_open_database(context, false, false, &db, err))
@@ -273,13 +275,20 @@ const struct cmd_entry cmd_annotate_form_entry = {
 	.help =
 		"Asks for a scene (film, start, end, character, role), then for one\n"
 		"observation of it: the emotion, the intensity and each key, showing the\n"
-		"values it allows. A number or the first letters pick a value; Enter\n"
-		"keeps the value in brackets (the neutral one for keys). A bad answer is\n"
-		"asked again with the reason. The observation is shown and saved when\n"
-		"you confirm; then the form offers another observation of the same\n"
-		"scene, a new scene, or quitting. Ending the input (Ctrl-D) stops it;\n"
-		"nothing half-entered is saved.\n\n"
+		"values it allows, each with its shortcut (a letter; ul, ur, dl, dr for\n"
+		"the diagonal directions). A shortcut or the first letters pick a value,\n"
+		"'-' the neutral one, and Enter keeps the value in brackets. A key with\n"
+		"two sides (brows.inner, lids.upper ...) is asked once for both; 'up/down'\n"
+		"gives the left and the right apart. Any answer may be KEY=VALUE words\n"
+		"that set those fields at once (eyes.direction=up head.pitch=down\n"
+		"notes=\"looked away\"); they are not asked again. A bad answer is asked\n"
+		"again with the reason. The observation is shown and saved when you\n"
+		"confirm; then the form offers another observation of the same scene\n"
+		"(every field starting from the last one's value), a new scene, or\n"
+		"quitting. Ending the input (Ctrl-D) stops it; nothing half-entered is\n"
+		"saved.\n\n"
 		"  --film F        the film of the first scene\n"
-		"  --annotator A   who observes (else the form asks once)\n",
+		"  --annotator A   who observes (else the form asks once)\n"
+		"  --sides         ask the left and the right side of a key apart\n",
 	.exec = annotate_form_exec,
 };

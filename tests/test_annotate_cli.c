@@ -161,7 +161,7 @@ static void test_every_command_has_help(void **state)
 	struct run_result result;
 	assert_int_equal(olhar(&result, fixture, NULL, "help", "annotate", NULL), 0);
 	assert_non_null(strstr(result.out, "  olhar annotate form [--film F] "
-					   "[--annotator A]\n"));
+					   "[--annotator A] [--sides]\n"));
 	run_result_free(&result);
 	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "imprt", NULL), 2);
 	assert_string_equal(result.err, "olhar: unknown command 'annotate imprt'; "

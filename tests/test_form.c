@@ -32,9 +32,13 @@ struct fixture {
 	char *db;
 };
 
-/* The answers to the 19 keys, each "" (Enter) unless set. */
+/* The key questions, in the order the form asks them: a key with two
+ * sides once. */
+#define KEY_QUESTIONS 14
+
+/* The answers to the key questions, each "" (Enter) unless set. */
 struct key_answers {
-	const char *answers[19];
+	const char *answers[KEY_QUESTIONS];
 };
 
 static int setup(void **state)
@@ -80,7 +84,7 @@ static void observation_answers(struct strbuf *input, const char *emotion,
 				const char *notes, const char *save)
 {
 	strbuf_printf(input, "%s\n%s\n", emotion, intensity);
-	for (int k = 0; k < 19; k++)
+	for (int k = 0; k < KEY_QUESTIONS; k++)
 		strbuf_printf(input, "%s\n", keys->answers[k] ? keys->answers[k] : "");
 	strbuf_printf(input, "%s\n%s\n", notes, save);
 }
@@ -92,20 +96,23 @@ static void test_piped_answers_save_observations(void **state)
 	struct fixture *fixture = *state;
 	struct strbuf input = {0};
 	strbuf_append(&input, "ana\n"                 /* annotator */
-			      "ice age\n00:01:35\n00:01:40\nScrat\n3\n");
-	struct key_answers surprise = { { "u", "2", NULL, NULL, NULL, NULL,
-					  "raised", "r", NULL, NULL, NULL, NULL,
-					  NULL, NULL, "up-l" } };
+			      "ice age\n00:01:35\n00:01:40\nScrat\nl\n");
+	/* brows.inner both sides up, lids.upper raised, direction up-left. */
+	struct key_answers surprise = { { "u", NULL, NULL, "raised", NULL, NULL,
+					  NULL, NULL, NULL, "ul" } };
 	observation_answers(&input, "Surpresa", "", &surprise, "Scrat, surprised",
 			    "");
+	/* Another observation of the scene starts from the last one's
+	 * values: only what differs is typed. */
 	strbuf_append(&input, "o\n");
-	struct key_answers plain = { { NULL } };
-	observation_answers(&input, "medo", "0.5", &plain,
+	struct key_answers plain = { { "-", NULL, NULL, "-", NULL, NULL, NULL,
+				       NULL, NULL, "-" } };
+	observation_answers(&input, "medo", "0,5", &plain,
 			    "'); DROP TABLE observation;--", "y");
 	strbuf_append(&input, "s\n"
 			      "\n00:02:00\n00:02:05\n-\n\n");
 	struct key_answers fast = { { NULL } };
-	fast.answers[15] = "fa";
+	fast.answers[10] = "fa";
 	observation_answers(&input, "Medos-confirmados", "", &fast, "", "n");
 	strbuf_append(&input, "q\n");
 	struct run_result result;
@@ -123,6 +130,11 @@ static void test_piped_answers_save_observations(void **state)
 					   "surprised\n"));
 	assert_non_null(strstr(result.out, "film [Ice Age]: "));
 	assert_non_null(strstr(result.out, "character [Scrat; '-' for none]: "));
+	/* The second observation's questions name the first's values. */
+	assert_non_null(strstr(result.out, "emotion [surprise] (a name or alias): "));
+	assert_non_null(strstr(result.out, "brows.inner [u up, d down; - center] "
+					   "(Enter: up): "));
+	assert_non_null(strstr(result.out, "notes [Scrat, surprised; '-' for none]: "));
 	assert_string_equal(result.out + strlen(result.out) -
 				    strlen("2 observations saved\n"),
 			    "2 observations saved\n");
@@ -144,6 +156,63 @@ static void test_piped_answers_save_observations(void **state)
 		   "1\n");
 }
 
+/* KEY=VALUE answers set any fields at once, with the values written as in
+ * the questions, and those are not asked again; "a/b" gives two sides
+ * apart; one letter is one value (d is down for head.pitch). */
+static void test_key_value_answers_and_sides(void **state)
+{
+	struct fixture *fixture = *state;
+	struct run_result result;
+	const char *input =
+		"Ice Age\n1:00\n1:05\nManny\n"
+		"start=01:00 end=1:03 character=Sid role=t\n" /* at role */
+		"emotion=Raiva eyes.direction=ul head.pitch=d notes=\"looked away\"\n"
+		"0,8\n"                                /* intensity */
+		"up/d\n\n\n\n\n\n\n\n\n"        /* brows.inner ... eyes.magnitude */
+		"eyes.frequency=slow\n"               /* at eyes.frequency */
+		"\n\n"                                /* head.yaw, head.roll */
+		"y\nq\n";
+	assert_int_equal(run_olhar(&result, input, "--db", fixture->db, "annotate",
+				   "form", "--annotator", "rui", NULL),
+			 0);
+	/* Neither eyes.direction, head.pitch nor notes is asked. */
+	assert_null(strstr(result.out, "eyes.direction ["));
+	assert_null(strstr(result.out, "head.pitch ["));
+	assert_null(strstr(result.out, "notes ("));
+	assert_non_null(strstr(result.out, "head.yaw [l left, r right; - default] "
+					   "(Enter: default): "));
+	assert_non_null(strstr(result.out, "saved observation 1\n"));
+	run_result_free(&result);
+	expect_sql(fixture,
+		   "SELECT c.name, s.start_ms, s.end_ms, e.name, o.role, o.intensity, "
+		   "o.brows_inner_l, o.brows_inner_r, o.eyes_direction, "
+		   "o.eyes_frequency, o.head_pitch, o.notes FROM observation o JOIN "
+		   "scene s ON s.id = o.scene_id JOIN character c ON c.id = "
+		   "s.character_id JOIN emotion e ON e.id = o.emotion_id",
+		   "Sid|60000|63000|anger|talking|0.8|up|down|up-left|slow|down|"
+		   "looked away\n");
+	/* A refused word refuses the whole answer, which is asked again;
+	 * --sides asks each side. */
+	input = "Ice Age\n2:00\n2:05\n\n\n"
+		"anger eyes.direction=up\n"          /* not KEY=VALUE: an emotion */
+		"emotion=anger eyes.direction=upleft\n"
+		"emotion=anger\n\n"
+		"u\nd\n";
+	assert_int_equal(run_olhar(&result, input, "--db", fixture->db, "annotate",
+				   "form", "--annotator", "rui", "--sides", NULL),
+			 0);
+	assert_non_null(strstr(result.out, "  unknown emotion 'anger "
+					   "eyes.direction=up'"));
+	assert_non_null(strstr(result.out, "  eyes.direction: unknown value "
+					   "'upleft'; did you mean 'up-left'?"));
+	assert_non_null(strstr(result.out, "brows.inner.l [u up, d down; - center] "
+					   "(Enter: center): brows.inner.r [u up, "
+					   "d down; - center] (Enter: center): "
+					   "brows.medial.l ["));
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT count(*) FROM observation", "1\n");
+}
+
 static void test_the_end_of_input_saves_nothing_half_entered(void **state)
 {
 	struct fixture *fixture = *state;
@@ -159,8 +228,8 @@ static void test_the_end_of_input_saves_nothing_half_entered(void **state)
 			 0);
 	strbuf_free(&input);
 	assert_non_null(strstr(result.out, "saved observation 1\n"));
-	/* It ends on the question of brows.medial.l, not answered. */
-	const char *ending = "brows.medial.l [1 center, 2 up, 3 down] (Enter: "
+	/* It ends on the question of brows.outer, not answered. */
+	const char *ending = "brows.outer [u up, d down; - center] (Enter: "
 			     "center): \n1 observation saved\n";
 	assert_string_equal(result.out + strlen(result.out) - strlen(ending),
 			    ending);
@@ -291,14 +360,12 @@ static int pty_finish(struct pty_session *session)
 }
 
 /* The 19 key questions, in the order the form asks them. */
-static const char *const key_questions[19] = {
-	"brows.inner.l [",  "brows.inner.r [", "brows.medial.l [",
-	"brows.medial.r [", "brows.outer.l [", "brows.outer.r [",
-	"lids.upper.l [",   "lids.upper.r [",  "lids.lower.l [",
-	"lids.lower.r [",   "blink.rate [",    "eyes.moisture [",
-	"eyes.pupil [",	    "eyes.magnitude [", "eyes.direction [",
-	"eyes.frequency [", "head.pitch [",    "head.yaw [",
-	"head.roll [",
+static const char *const key_questions[KEY_QUESTIONS] = {
+	"brows.inner [",    "brows.medial [",  "brows.outer [",
+	"lids.upper [",     "lids.lower [",    "blink.rate [",
+	"eyes.moisture [",  "eyes.pupil [",    "eyes.magnitude [",
+	"eyes.direction [", "eyes.frequency [", "head.pitch [",
+	"head.yaw [",       "head.roll [",
 };
 
 static void test_a_session_on_a_terminal(void **state)
@@ -319,7 +386,7 @@ static void test_a_session_on_a_terminal(void **state)
 			     "00:13:05.000");
 	pty_answer(&session, "end (", "00:13:06:12");
 	pty_answer(&session, "character (Enter: none): ", "Manny");
-	pty_answer(&session, "role [1 unknown, 2 talking, 3 listening, 4 silent] "
+	pty_answer(&session, "role [t talking, l listening, s silent; - unknown] "
 			     "(Enter: unknown): ",
 		   "t");
 	pty_answer(&session, "emotion (", "shamme");
@@ -327,23 +394,25 @@ static void test_a_session_on_a_terminal(void **state)
 	pty_answer(&session, "emotion (", "Arrogância");
 	pty_answer(&session, "intensity (", "strong");
 	pty_expect(&session, "  'strong' is not a decimal number");
-	pty_answer(&session, "intensity (", "0.8");
-	for (int k = 0; k < 19; k++) {
+	pty_answer(&session, "intensity (", "0,8");
+	for (int k = 0; k < KEY_QUESTIONS; k++) {
 		const char *answer = "";
 		if (k == 0) {
 			pty_answer(&session, key_questions[k], "x");
-			pty_expect(&session, "  unknown value 'x' (allowed: center, up, "
-					     "down)");
-			answer = "3";
-		} else if (k == 11) {
-			pty_answer(&session, key_questions[k], "d");
-			pty_expect(&session, "  'd' could be default dry; type more of "
-					     "it, or its number");
-			answer = "dr";
-		} else if (k == 14) {
-			answer = "up";
-		} else if (k == 16) {
-			answer = "DOWN";
+			pty_expect(&session, "  unknown value 'x' (allowed: u up, d down, "
+					     "or - for center)");
+			answer = "d/-";
+		} else if (k == 6) {
+			/* One letter is one value: d is dry, not default. */
+			answer = "d";
+		} else if (k == 9) {
+			pty_answer(&session, key_questions[k], "u");
+			pty_expect(&session, "eyes.frequency [f fast, s slow, i fixation; "
+					     "- default] (Enter: default): ");
+			pty_send(&session, "");
+			pty_answer(&session, key_questions[k + 2], "d");
+			k += 2;
+			continue;
 		}
 		pty_answer(&session, key_questions[k], answer);
 	}
@@ -395,6 +464,8 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(test_piped_answers_save_observations,
+						setup, teardown),
+		cmocka_unit_test_setup_teardown(test_key_value_answers_and_sides,
 						setup, teardown),
 		cmocka_unit_test_setup_teardown(
 			test_the_end_of_input_saves_nothing_half_entered, setup,
