@@ -4,12 +4,72 @@
  * unless all rows are good (or the bad ones are to be skipped).
  */
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "annotate/annotate.h"
 
 /* How often, in rows, progress is reported. */
 #define PROGRESS_EVERY 10000
+
+/* The most runs of lines kept (24 bytes each): beyond it, a duplicate of
+ * an earlier row is told without its line. */
+#define LINE_RUNS_LIMIT 1000000
+
+/*
+ * Which line each observation this import made came from, so that a row
+ * identical to an earlier row can name it. Ids of one import are
+ * consecutive and so, in a file of one row a line, are lines: a run is
+ * `count` observations from first_id whose lines go up by one from
+ * first_line, so a regular file needs one run whatever its length.
+ */
+struct line_run {
+	int64_t first_id;
+	uint64_t first_line;
+	uint64_t count;
+};
+struct line_runs {
+	struct line_run *runs;
+	size_t count, capacity;
+};
+
+/* Remembers that observation id came from line. */
+static void line_note(struct line_runs *lines, int64_t id, uint64_t line)
+{
+	if (lines->count > 0) {
+		struct line_run *last = &lines->runs[lines->count - 1];
+		if (id == last->first_id + (int64_t)last->count &&
+		    line == last->first_line + last->count) {
+			last->count++;
+			return;
+		}
+	}
+	if (lines->count == LINE_RUNS_LIMIT)
+		return;
+	if (lines->count == lines->capacity) {
+		lines->capacity = lines->capacity ? lines->capacity * 2 : 16;
+		lines->runs = xrealloc(lines->runs, lines->capacity * sizeof *lines->runs);
+	}
+	lines->runs[lines->count++] = (struct line_run){ id, line, 1 };
+}
+
+/* The line observation id came from, or 0 when this import did not make
+ * it (or its run was not kept). */
+static uint64_t line_find(const struct line_runs *lines, int64_t id)
+{
+	size_t low = 0, high = lines->count;
+	while (low < high) {
+		size_t middle = low + (high - low) / 2;
+		const struct line_run *run = &lines->runs[middle];
+		if (id < run->first_id)
+			high = middle;
+		else if (id >= run->first_id + (int64_t)run->count)
+			low = middle + 1;
+		else
+			return run->first_line + (uint64_t)(id - run->first_id);
+	}
+	return 0;
+}
 
 /* What the record visitor needs. */
 struct import_state {
@@ -22,6 +82,8 @@ struct import_state {
 	uint64_t line;        /* the current record's line */
 	int problems;         /* the current record's problems so far */
 	bool unknown_columns; /* some record named no column */
+	int64_t first_id;     /* ids below it were there before the import */
+	struct line_runs lines;
 	struct strbuf message;
 };
 
@@ -53,11 +115,13 @@ static void column_problem(enum annotate_column column, const char *message,
  * OLHAR_INVALID, or OLHAR_IO (err set) when the database failed. */
 static int duplicate(struct import_state *state, int64_t same_as)
 {
-	uint64_t line = 0;
-	if (db_import_line_find(state->db, same_as, &line, state->err))
-		return OLHAR_IO;
+	uint64_t line = line_find(&state->lines, same_as);
 	struct strbuf text = {0};
-	if (line)
+	if (line == 0 && state->first_id && same_as >= state->first_id)
+		strbuf_append(&text, "the same observation as an earlier row of this "
+			      "file (same scene, annotator, state, keys and "
+			      "notes); --allow-duplicates imports both");
+	else if (line)
 		strbuf_printf(&text, "the same observation as line %llu of this "
 			      "file (same scene, annotator, state, keys and "
 			      "notes); --allow-duplicates imports both",
@@ -115,10 +179,11 @@ static int import_fields(struct import_state *state,
 			reject(state, NULL, refused.message);
 		else if (status != OLHAR_OK)
 			*state->err = refused;
-		if (status == OLHAR_OK && !state->options->allow_duplicates &&
-		    db_import_line_note(state->db, observation.id, state->line,
-					state->err))
-			status = state->err->status;
+		if (status == OLHAR_OK && !state->options->allow_duplicates) {
+			if (state->first_id == 0)
+				state->first_id = observation.id;
+			line_note(&state->lines, observation.id, state->line);
+		}
 	}
 	db_observation_free(&observation);
 	return status == OLHAR_IO || status == OLHAR_USAGE ? OLHAR_IO : OLHAR_OK;
@@ -200,8 +265,6 @@ int annotate_import(struct db *db, const char *path,
 	state.lookup = annotate_lookup_new(db, options->create_film);
 	state.err = err;
 	int status = db_begin(db, err);
-	if (status == OLHAR_OK && !options->allow_duplicates)
-		status = db_import_lines_begin(db, err);
 	if (status == OLHAR_OK) {
 		status = import_stream(&state, stream);
 		if (status == OLHAR_OK && result->rejected && !options->skip_invalid)
@@ -213,7 +276,7 @@ int annotate_import(struct db *db, const char *path,
 	}
 	if (status != OLHAR_OK)
 		result->imported = 0;
-	db_import_lines_end(db);
+	free(state.lines.runs);
 	annotate_lookup_free(state.lookup);
 	strbuf_free(&state.message);
 	if (!from_stdin)

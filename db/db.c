@@ -52,8 +52,10 @@ static const char *const statement_sql[STATEMENT_COUNT] = {
 		"?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22, ?23, ?24, ?25, ?26, ?27, ?27)",
 	[STATEMENT_OBSERVATION_BY_UUID] = "SELECT id FROM observation WHERE uuid = ?1",
 	[STATEMENT_OBSERVATION_SAME] =
-		"SELECT id FROM observation WHERE scene_id = ?1 AND annotator_id = "
-		"?2 AND emotion_id = ?3 AND deleted = 0 AND role = ?4 AND "
+		/* The unary + keeps the planner on the scene's index: the
+		 * emotion's would scan every observation of the state. */
+		"SELECT id FROM observation WHERE scene_id = ?1 AND +annotator_id = "
+		"?2 AND +emotion_id = ?3 AND +deleted = 0 AND role = ?4 AND "
 		"intensity IS ?5 AND brows_inner_l = ?6 AND brows_inner_r = ?7 AND "
 		"brows_medial_l = ?8 AND brows_medial_r = ?9 AND brows_outer_l = "
 		"?10 AND brows_outer_r = ?11 AND lids_upper_l = ?12 AND "
@@ -62,10 +64,6 @@ static const char *const statement_sql[STATEMENT_COUNT] = {
 		"AND eyes_magnitude = ?19 AND eyes_direction = ?20 AND "
 		"eyes_frequency = ?21 AND head_pitch = ?22 AND head_yaw = ?23 AND "
 		"head_roll = ?24 AND notes = ?25 ORDER BY id LIMIT 1",
-	[STATEMENT_IMPORT_LINE_NOTE] = "INSERT INTO temp.import_line "
-				       "(observation_id, line) VALUES (?1, ?2)",
-	[STATEMENT_IMPORT_LINE_FIND] = "SELECT line FROM temp.import_line WHERE "
-				       "observation_id = ?1",
 };
 
 int db_prepare(struct db *db, const char *sql, sqlite3_stmt **statement,

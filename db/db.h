@@ -338,20 +338,6 @@ int db_observation_insert_new(struct db *db, struct db_observation *observation,
 			      bool create_film, int64_t *same_as,
 			      struct olhar_error *err);
 
-/*
- * The lines an import came from: db_import_lines_begin starts a list (a
- * temporary table of the connection, so memory does not grow with the
- * file), db_import_line_note remembers that observation id came from
- * line, db_import_line_find gives it back (*line 0 when the id is not
- * there), and db_import_lines_end drops the list.
- */
-int db_import_lines_begin(struct db *db, struct olhar_error *err);
-int db_import_line_note(struct db *db, int64_t id, uint64_t line,
-			struct olhar_error *err);
-int db_import_line_find(struct db *db, int64_t id, uint64_t *line,
-			struct olhar_error *err);
-void db_import_lines_end(struct db *db);
-
 /* Reads observation id (deleted ones too). INVALID when there is none. */
 int db_observation_get(struct db *db, int64_t id,
 		       struct db_observation *observation,

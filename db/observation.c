@@ -483,59 +483,6 @@ int db_observation_insert_new(struct db *db, struct db_observation *observation,
 	return db_change_finish(db, own, status, err);
 }
 
-int db_import_lines_begin(struct db *db, struct olhar_error *err)
-{
-	return db_exec(db,
-		       "CREATE TEMP TABLE IF NOT EXISTS import_line (observation_id "
-		       "INTEGER PRIMARY KEY, line INTEGER NOT NULL); DELETE FROM "
-		       "temp.import_line",
-		       "noting the lines of the import", err);
-}
-
-int db_import_line_note(struct db *db, int64_t id, uint64_t line,
-			struct olhar_error *err)
-{
-	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_IMPORT_LINE_NOTE, &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, id);
-	sqlite3_bind_int64(statement, 2, (sqlite3_int64)line);
-	int result = sqlite3_step(statement);
-	sqlite3_reset(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "noting the lines of the import", err);
-	return OLHAR_OK;
-}
-
-int db_import_line_find(struct db *db, int64_t id, uint64_t *line,
-			struct olhar_error *err)
-{
-	*line = 0;
-	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_IMPORT_LINE_FIND, &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, id);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW)
-		*line = (uint64_t)sqlite3_column_int64(statement, 0);
-	sqlite3_reset(statement);
-	if (result != SQLITE_ROW && result != SQLITE_DONE)
-		return db_fail(db, "reading the lines of the import", err);
-	return OLHAR_OK;
-}
-
-void db_import_lines_end(struct db *db)
-{
-	/* The cached statements name the table: finalize them first. */
-	for (int id = STATEMENT_IMPORT_LINE_NOTE; id <= STATEMENT_IMPORT_LINE_FIND;
-	     id++) {
-		sqlite3_finalize(db->statements[id]);
-		db->statements[id] = NULL;
-	}
-	sqlite3_exec(db->handle, "DROP TABLE IF EXISTS temp.import_line", NULL,
-		     NULL, NULL);
-}
-
 int db_observation_get(struct db *db, int64_t id,
 		       struct db_observation *observation,
 		       struct olhar_error *err)
