@@ -12,7 +12,7 @@
 static void print_notice(const char *message, void *data)
 {
 	(void)data;
-	fprintf(stderr, "olhar: %s\n", message);
+	cli_notice(message);
 }
 
 /* The options of db init. */
