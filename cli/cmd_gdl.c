@@ -278,7 +278,8 @@ static int add_folder(struct import_list *list, const char *dir,
 		names[count++] = strbuf_take(&path);
 	}
 	closedir(folder);
-	qsort(names, count, sizeof *names, compare_paths);
+	if (count > 1) /* qsort may not be given the NULL of an empty folder */
+		qsort(names, count, sizeof *names, compare_paths);
 	for (size_t i = 0; i < count; i++) {
 		import_list_add(list, names[i]);
 		free(names[i]);

@@ -446,7 +446,8 @@ static void pair_character(struct agreement_builder *builder, size_t first,
 	}
 	/* 3: the best first, joining scenes that stay whole. */
 	candidate_coded = coded;
-	qsort(candidates, count, sizeof *candidates, compare_candidates);
+	if (count > 1) /* qsort may not be given the NULL of no candidate */
+		qsort(candidates, count, sizeof *candidates, compare_candidates);
 	for (size_t c = 0; c < count; c++) {
 		size_t a = candidates[c].left, b = candidates[c].right;
 		if (coded[a].scene != coded[b].scene && scenes_join(builder, a, b))
