@@ -251,5 +251,5 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_the_study_imports_whole_and_pairs),
 	};
-	return cmocka_run_group_tests_name("study", tests, NULL, NULL);
+	return cmocka_run_group_tests_name("annotator study", tests, NULL, NULL);
 }
