@@ -157,9 +157,6 @@ int annotate_role_parse(const char *text, int *role, struct olhar_error *err);
 int annotate_intensity_parse(const char *text, bool *has, double *value,
 			     struct olhar_error *err);
 
-/* Writes a number with the fewest digits that read back exactly. */
-void annotate_number_format(double value, char text[ANNOTATE_TIMECODE_SIZE]);
-
 /* ---- building observations ---- */
 
 /*

@@ -289,8 +289,8 @@ int annotate_intensity_parse(const char *text, bool *has, double *value,
 					   "0.25)",
 					   text_quoted(trimmed, shown));
 		else if (parsed < 0 || parsed > 1) {
-			char number[ANNOTATE_TIMECODE_SIZE];
-			annotate_number_format(parsed, number);
+			char number[NUMBER_TEXT_SIZE];
+			number_format_shortest(parsed, number);
 			status = error_set(err, OLHAR_INVALID,
 					   "%s is out of [0, 1]", number);
 		}
@@ -301,22 +301,6 @@ int annotate_intensity_parse(const char *text, bool *has, double *value,
 	}
 	free(trimmed);
 	return status;
-}
-
-void annotate_number_format(double value, char text[ANNOTATE_TIMECODE_SIZE])
-{
-	/* An exponent only for numbers that are very large or very small,
-	 * so that 100 is "100", not "1e+02". */
-	double magnitude = fabs(value);
-	bool plain = magnitude == 0 || (magnitude >= 1e-5 && magnitude < 1e15);
-	for (int digits = 1; digits <= 17; digits++) {
-		snprintf(text, ANNOTATE_TIMECODE_SIZE, "%.*g", digits, value);
-		if (plain && strchr(text, 'e') != NULL)
-			continue;
-		if (strtod(text, NULL) == value)
-			return;
-	}
-	snprintf(text, ANNOTATE_TIMECODE_SIZE, "%.17g", value);
 }
 
 int annotate_format_parse(const char *option, const char *text,

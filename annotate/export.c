@@ -17,7 +17,7 @@ struct observation_texts {
 static void texts_fill(struct observation_texts *texts,
 		       const struct db_observation *observation)
 {
-	char buffer[ANNOTATE_TIMECODE_SIZE];
+	char buffer[NUMBER_TEXT_SIZE];
 	struct strbuf text = {0};
 	for (int c = 0; c < ANNOTATE_COLUMN_COUNT; c++) {
 		strbuf_reset(&text);
@@ -62,7 +62,7 @@ static void texts_fill(struct observation_texts *texts,
 			break;
 		case ANNOTATE_COLUMN_INTENSITY:
 			if (observation->has_intensity) {
-				annotate_number_format(observation->intensity,
+				number_format_shortest(observation->intensity,
 						       buffer);
 				strbuf_append(&text, buffer);
 			}
@@ -72,7 +72,7 @@ static void texts_fill(struct observation_texts *texts,
 			break;
 		case ANNOTATE_COLUMN_START_S:
 		case ANNOTATE_COLUMN_END_S:
-			annotate_number_format((double)(c == ANNOTATE_COLUMN_START_S
+			number_format_shortest((double)(c == ANNOTATE_COLUMN_START_S
 								? observation->start_ms
 								: observation->end_ms) /
 						       1000.0,

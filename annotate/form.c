@@ -477,8 +477,8 @@ static bool ask_intensity(struct form *form)
 {
 	struct strbuf question = {0};
 	if (form->current.has_intensity) {
-		char number[ANNOTATE_TIMECODE_SIZE];
-		annotate_number_format(form->current.intensity, number);
+		char number[NUMBER_TEXT_SIZE];
+		number_format_shortest(form->current.intensity, number);
 		strbuf_printf(&question, "intensity (a number from 0 to 1; Enter: %s, "
 			      "'-' for none): ", number);
 	} else {
@@ -626,8 +626,8 @@ static void show_pending(struct form *form)
 		current->emotion);
 	fprintf(form->out, "  role=%s", db_roles[current->role]);
 	if (current->has_intensity) {
-		char number[ANNOTATE_TIMECODE_SIZE];
-		annotate_number_format(current->intensity, number);
+		char number[NUMBER_TEXT_SIZE];
+		number_format_shortest(current->intensity, number);
 		fprintf(form->out, " intensity=%s", number);
 	}
 	for (int key = 0; key < DB_KEY_COUNT; key++)

@@ -23,7 +23,7 @@ struct json_reader {
 	uint64_t line;               /* the line of the next byte */
 	struct strbuf item;          /* the current item's text */
 	size_t item_depth;           /* how deep its arrays and objects nest */
-	char numbers[ANNOTATE_COLUMN_COUNT][ANNOTATE_TIMECODE_SIZE];
+	char numbers[ANNOTATE_COLUMN_COUNT][NUMBER_TEXT_SIZE];
 	struct problem_list problems;
 };
 
@@ -217,7 +217,7 @@ static void read_member(struct json_reader *reader, const cJSON *member,
 		if (field_text_check(&reader->problems, column, text, strlen(text)))
 			value = text;
 	} else if (cJSON_IsNumber(member) && numeric_column(column)) {
-		annotate_number_format(member->valuedouble, reader->numbers[column]);
+		number_format_shortest(member->valuedouble, reader->numbers[column]);
 		value = reader->numbers[column];
 	} else if (!cJSON_IsNull(member)) {
 		char message[96];

@@ -527,6 +527,59 @@ enum decimal_result decimal_parse_comma(const char *text, double *value)
 	return parsed ? DECIMAL_NUMBER : DECIMAL_NOT_A_NUMBER;
 }
 
+void number_format_shortest(double value, char out[NUMBER_TEXT_SIZE])
+{
+	/* Not a number has no sign worth showing ("-nan" only confuses). */
+	if (isnan(value)) {
+		strcpy(out, "nan");
+		return;
+	}
+	if (!isfinite(value)) {
+		strcpy(out, value < 0 ? "-inf" : "inf");
+		return;
+	}
+	/* The fewest significant digits that read back exactly... */
+	int precision = 1;
+	while (precision < 17) {
+		snprintf(out, NUMBER_TEXT_SIZE, "%.*e", precision - 1, value);
+		if (strtod(out, NULL) == value)
+			break;
+		precision++;
+	}
+	snprintf(out, NUMBER_TEXT_SIZE, "%.*e", precision - 1, value);
+	/* ...written without an exponent unless the number is very large or
+	 * very small: the same digits, so it reads back the same. */
+	int exponent = atoi(strchr(out, 'e') + 1);
+	if (exponent >= -7 && exponent <= 15) {
+		int decimals = precision - 1 - exponent;
+		snprintf(out, NUMBER_TEXT_SIZE, "%.*f", decimals > 0 ? decimals : 0,
+			 value);
+	}
+}
+
+char *path_stem(const char *path, const char *suffix)
+{
+	const char *slash = strrchr(path, '/');
+	char *stem = xstrdup(slash ? slash + 1 : path);
+	size_t length = strlen(stem), count = strlen(suffix);
+	if (length > count && text_ends_with(stem, suffix))
+		stem[length - count] = '\0';
+	return stem;
+}
+
+void strbuf_append_number(struct strbuf *buf, double value)
+{
+	char text[NUMBER_TEXT_SIZE];
+	number_format_shortest(value, text);
+	strbuf_append(buf, text);
+}
+
+bool text_ends_with(const char *text, const char *suffix)
+{
+	size_t length = strlen(text), count = strlen(suffix);
+	return length >= count && strcmp(text + length - count, suffix) == 0;
+}
+
 void csv_write_field(FILE *stream, const char *text)
 {
 	size_t length = strlen(text);

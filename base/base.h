@@ -192,6 +192,26 @@ enum decimal_result decimal_parse_comma(const char *text, double *value);
 #define DECIMAL_USE_A_POINT \
 	"use a point for the decimals and no thousands separator, such as 0.25"
 
+/*
+ * Writes the fewest significant digits of value that read back as the same
+ * double ("0.83", "12", "0.1"), without an exponent unless the number is
+ * at or above 1e16 or below 1e-7 ("1e+20"); "nan", "inf" and "-inf" for the
+ * non-finite. The one number formatter of everything olhar writes.
+ */
+#define NUMBER_TEXT_SIZE 40
+void number_format_shortest(double value, char out[NUMBER_TEXT_SIZE]);
+
+/* Appends number_format_shortest's text of value to buf. */
+void strbuf_append_number(struct strbuf *buf, double value);
+
+/* True when text ends with suffix (case matters; "" ends every text). */
+bool text_ends_with(const char *text, const char *suffix);
+
+/* The last component of path (what follows its last '/') without the
+ * ending suffix ("films/sad.gdl", ".gdl" -> "sad"); a component that is
+ * nothing but the suffix keeps it. A new string the caller frees. */
+char *path_stem(const char *path, const char *suffix);
+
 /* Writes text as one CSV field (RFC 4180): quoted, with quotes doubled,
  * when it holds a comma, a quote, a line break or surrounding spaces. */
 void csv_write_field(FILE *stream, const char *text);

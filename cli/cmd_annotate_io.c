@@ -13,8 +13,7 @@
 /* The format a file name implies: json for *.json, else csv. */
 static enum annotate_format format_of_path(const char *path)
 {
-	size_t length = strlen(path);
-	if (length >= 5 && strcmp(path + length - 5, ".json") == 0)
+	if (text_ends_with(path, ".json"))
 		return ANNOTATE_FORMAT_JSON;
 	return ANNOTATE_FORMAT_CSV;
 }

@@ -167,10 +167,10 @@ static const struct annotate_record_column film_columns[] = {
 /* db_film_each visitor: adds one film to the list. */
 static int film_list_one(const struct db_film *film, void *data)
 {
-	char id[32], year[16], fps[ANNOTATE_TIMECODE_SIZE];
+	char id[32], year[16], fps[NUMBER_TEXT_SIZE];
 	snprintf(id, sizeof id, "%lld", (long long)film->id);
 	snprintf(year, sizeof year, "%d", film->year);
-	annotate_number_format(film->fps, fps);
+	number_format_shortest(film->fps, fps);
 	const char *cells[FILM_COLUMN_COUNT] = {
 		id, film->title, film->year ? year : NULL,
 		film->studio && film->studio[0] ? film->studio : NULL, film->style,
@@ -425,7 +425,7 @@ static void film_field_change(const char *name, const char *before,
 
 /* The text of a film's fields, for comparing versions. */
 struct film_texts {
-	char year[16], fps[ANNOTATE_TIMECODE_SIZE];
+	char year[16], fps[NUMBER_TEXT_SIZE];
 	const char *title, *studio, *style;
 };
 
@@ -438,7 +438,7 @@ static void film_texts_fill(const struct db_film *film, struct film_texts *texts
 		snprintf(texts->year, sizeof texts->year, "%d", film->year);
 	else
 		texts->year[0] = '\0';
-	annotate_number_format(film->fps, texts->fps);
+	number_format_shortest(film->fps, texts->fps);
 }
 
 /* Writes what changed from version before to after. */

@@ -205,15 +205,7 @@ const struct cmd_entry cmd_gdl_fmt_entry = {
  * ".gdl" ending (a new string the caller frees). */
 static char *name_from_path(const char *path)
 {
-	const char *slash = strrchr(path, '/');
-	const char *base = slash ? slash + 1 : path;
-	size_t length = strlen(base);
-	if (length > 4 && strcmp(base + length - 4, ".gdl") == 0)
-		length -= 4;
-	char *name = xmalloc(length + 1);
-	memcpy(name, base, length);
-	name[length] = '\0';
-	return name;
+	return path_stem(path, ".gdl");
 }
 
 /* One file of a gdl import: its path, its canonical text once valid, and

@@ -83,19 +83,12 @@ static int read_options(const struct cli_context *context,
 	return OLHAR_OK;
 }
 
-/* True when path ends with suffix. */
-static bool ends_with(const char *path, const char *suffix)
-{
-	size_t length = strlen(path), count = strlen(suffix);
-	return length >= count && strcmp(path + length - count, suffix) == 0;
-}
-
 /* True when the input is animation frames (a FAP file or a trace) rather
  * than a storyboard to play. */
 static bool input_is_frames(const char *input)
 {
-	return strcmp(input, "-") == 0 || ends_with(input, ".fap") ||
-	       ends_with(input, ".csv");
+	return strcmp(input, "-") == 0 || text_ends_with(input, ".fap") ||
+	       text_ends_with(input, ".csv");
 }
 
 /* Plays the storyboard through the generator in memory. */

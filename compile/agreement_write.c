@@ -290,7 +290,7 @@ static void csv_number(struct strbuf *buf, bool defined, double value,
 		       const char *none)
 {
 	if (defined)
-		compile_append_number(buf, value);
+		strbuf_append_number(buf, value);
 	else
 		strbuf_append(buf, none);
 }

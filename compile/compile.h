@@ -184,11 +184,6 @@ void compile_derive(const struct compile_state *state,
 		    enum compile_behaviour_choice choice,
 		    struct compile_derivation *derivation);
 
-/* Appends the shortest text of number that reads back as the same double
- * ("0.83", "12", "20", "0.1"), with an exponent only beyond 1e15 or
- * below 1e-7: gdl_format_number's text, without its ".0" for floats. */
-void compile_append_number(struct strbuf *buf, double number);
-
 /* Appends the provenance comment (plain lines; gdl_emit adds "-- "). It
  * holds nothing but the observations' figures, so the same observations
  * give the same text. */

@@ -443,13 +443,6 @@ void compile_derive(const struct compile_state *state,
 						   : derivation->seed_behaviour;
 }
 
-void compile_append_number(struct strbuf *buf, double number)
-{
-	char text[40];
-	gdl_format_number(number, false, text);
-	strbuf_append(buf, text);
-}
-
 /* Appends "N noun" or "N nouns". */
 static void append_count(struct strbuf *buf, int64_t count, const char *noun)
 {

@@ -63,13 +63,6 @@ struct db_key_info {
 /* The key's description; key < DB_KEY_COUNT. */
 const struct db_key_info *db_key_info(enum db_key key);
 
-/* Finds a key by dotted name (exact, lower case); false if none. */
-bool db_key_from_name(const char *name, enum db_key *key);
-
-/* Finds a value of key by name (case-insensitive; "" is the neutral value,
- * index 0); false if none. */
-bool db_key_value_from_name(enum db_key key, const char *name, int *value);
-
 /* Roles of a character in the dialogue; the first is neutral. */
 extern const char *const db_roles[];
 #define DB_ROLE_COUNT 4
@@ -427,9 +420,6 @@ struct db_behaviour_params {
 void db_behaviour_params_free(struct db_behaviour_params *params);
 int db_behaviour_params_put(struct db *db,
 			    const struct db_behaviour_params *params,
-			    struct olhar_error *err);
-int db_behaviour_params_get(struct db *db, const char *emotion,
-			    struct db_behaviour_params *params, bool *found,
 			    struct olhar_error *err);
 
 /* Deletes every compiled expression and parameter set (inside the

@@ -173,47 +173,6 @@ int db_behaviour_params_put(struct db *db,
 	return db_change_finish(db, own, status, err);
 }
 
-int db_behaviour_params_get(struct db *db, const char *emotion_name,
-			    struct db_behaviour_params *params, bool *found,
-			    struct olhar_error *err)
-{
-	memset(params, 0, sizeof *params);
-	*found = false;
-	int64_t emotion;
-	if (db_emotion_lookup(db, emotion_name, &emotion, NULL, err))
-		return err->status;
-	sqlite3_stmt *statement;
-	if (db_prepare(db,
-		       "SELECT e.name, p.behaviour, p.w_left, p.w_up_left, p.w_up, "
-		       "p.w_up_right, p.w_right, p.w_down_right, p.w_down, "
-		       "p.w_down_left, p.magnitude_scale, p.interval_scale, p.mutual, "
-		       "p.observations, p.direction_observations, p.support "
-		       "FROM behaviour_params p JOIN emotion e ON e.id = p.emotion_id "
-		       "WHERE p.emotion_id = ?1",
-		       &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, emotion);
-	int result = sqlite3_step(statement);
-	int status = OLHAR_OK;
-	if (result == SQLITE_ROW) {
-		params->emotion = db_column_strdup(statement, 0);
-		params->behaviour = db_column_strdup(statement, 1);
-		for (int i = 0; i < 8; i++)
-			params->directions[i] = sqlite3_column_double(statement, 2 + i);
-		params->magnitude_scale = sqlite3_column_double(statement, 10);
-		params->interval_scale = sqlite3_column_double(statement, 11);
-		params->mutual = sqlite3_column_double(statement, 12);
-		params->observations = sqlite3_column_int64(statement, 13);
-		params->direction_observations = sqlite3_column_int64(statement, 14);
-		params->support = sqlite3_column_double(statement, 15);
-		*found = true;
-	} else if (result != SQLITE_DONE) {
-		status = db_fail(db, "reading the behaviour parameters", err);
-	}
-	sqlite3_finalize(statement);
-	return status;
-}
-
 int db_compiled_clear(struct db *db, struct olhar_error *err)
 {
 	if (!db_in_transaction(db))

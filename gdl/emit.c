@@ -20,32 +20,8 @@
 
 void gdl_format_number(double value, bool as_float, char out[40])
 {
-	/* Not a number has no sign worth showing ("-nan" only confuses). */
-	if (isnan(value)) {
-		strcpy(out, "nan");
-		return;
-	}
-	if (!isfinite(value)) {
-		strcpy(out, value < 0 ? "-inf" : "inf");
-		return;
-	}
-	/* The fewest significant digits that read back exactly... */
-	int precision = 1;
-	while (precision < 17) {
-		snprintf(out, 40, "%.*e", precision - 1, value);
-		if (strtod(out, NULL) == value)
-			break;
-		precision++;
-	}
-	snprintf(out, 40, "%.*e", precision - 1, value);
-	/* ...written without an exponent unless the number is very large or
-	 * very small: the same digits, so it reads back the same. */
-	int exponent = atoi(strchr(out, 'e') + 1);
-	if (exponent >= -7 && exponent <= 15) {
-		int decimals = precision - 1 - exponent;
-		snprintf(out, 40, "%.*f", decimals > 0 ? decimals : 0, value);
-	}
-	if (as_float && strpbrk(out, ".e") == NULL)
+	number_format_shortest(value, out);
+	if (as_float && isfinite(value) && strpbrk(out, ".e") == NULL)
 		strcat(out, ".0");
 }
 

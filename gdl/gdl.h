@@ -375,10 +375,10 @@ int gdl_format(const char *name, const char *text, size_t length,
 char *gdl_leading_comment(const char *text, size_t length);
 
 /*
- * Writes number the canonical way into out: the fewest significant digits
- * (1 to 17) that read back to the same double, in fixed notation when its
- * decimal exponent is in -7..15 (0.00001, 3000), else with one (1e+21);
- * with as_float, a number that would read as an integer gets ".0" (1.0,
+ * Writes number the canonical way into out: number_format_shortest's text
+ * (base/base.h: the fewest significant digits that read back to the same
+ * double, in fixed notation when its decimal exponent is in -7..15,
+ * 0.00001, 3000, else with one, 1e+21); with as_float, a number that would read as an integer gets ".0" (1.0,
  * 3000.0), as GDL writes intensities, degrees and FAP values.
  */
 void gdl_format_number(double number, bool as_float, char out[40]);

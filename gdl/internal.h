@@ -127,9 +127,6 @@ struct gdl_run {
 	bool too_deep, too_many;
 };
 
-/* The global's name ("Animation", ...). */
-const char *gdl_global_name(enum gdl_global global);
-
 /* Runs the chunk (text, length bytes) in a fresh sandbox and copies out
  * what it assigned. Always fills *run (free with gdl_run_clear). */
 void gdl_sandbox_run(const char *text, size_t length, struct gdl_run *run);

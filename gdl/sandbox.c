@@ -33,12 +33,6 @@ static const char *const global_names[GDL_GLOBAL_COUNT] = {
 	"Animation", "Storyboard", "Face", "Study",
 };
 
-/* Returns the global's name. */
-const char *gdl_global_name(enum gdl_global global)
-{
-	return global_names[global];
-}
-
 /* Why the sandbox stopped a chunk that did too much work. */
 enum stop_reason {
 	STOP_NONE,

@@ -15,12 +15,7 @@ static char *animation_name(const char *storyboard_path)
 {
 	if (strcmp(storyboard_path, "-") == 0)
 		return xstrdup("storyboard");
-	const char *slash = strrchr(storyboard_path, '/');
-	char *name = xstrdup(slash ? slash + 1 : storyboard_path);
-	size_t length = strlen(name);
-	if (length > 4 && strcmp(name + length - 4, ".gdl") == 0)
-		name[length - 4] = '\0';
-	return name;
+	return path_stem(storyboard_path, ".gdl");
 }
 
 /* Loads the face profile of --face (NULL: the default) into *face. */

@@ -146,10 +146,9 @@ static void collect_candidates(struct play_lookup *lookup,
 	DIR *folder = lookup->gdl_dir ? opendir(lookup->gdl_dir) : NULL;
 	struct dirent *entry;
 	while (folder && (entry = readdir(folder)) != NULL) {
-		size_t length = strlen(entry->d_name);
-		if (length > 4 && strcmp(entry->d_name + length - 4, ".gdl") == 0) {
-			char *base = xstrdup(entry->d_name);
-			base[length - 4] = '\0';
+		if (strcmp(entry->d_name, ".gdl") != 0 &&
+		    text_ends_with(entry->d_name, ".gdl")) {
+			char *base = path_stem(entry->d_name, ".gdl");
 			candidates_add(list, base);
 			free(base);
 		}

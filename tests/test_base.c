@@ -2,6 +2,7 @@
  * base: name folding, edit distance and suggestions, UTF-8 validation,
  * growable strings and atomic files.
  */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -92,6 +93,59 @@ static void test_long_words_cost_nothing(void **state)
 	free(word);
 	free(a);
 	free(b);
+}
+
+/* Numbers are written in their shortest exact form, without an exponent
+ * between 1e-7 and 1e16, and the non-finite by name. */
+static void test_number_format_shortest(void **state)
+{
+	(void)state;
+	static const struct {
+		double value;
+		const char *text;
+	} cases[] = {
+		{ 0.83, "0.83" }, { 12.0, "12" }, { 1.0 / 3.0, "0.3333333333333333" },
+		{ 0.1 + 0.2, "0.30000000000000004" }, { 23.976, "23.976" },
+		{ 1500.0, "1500" }, { 1e-7, "0.0000001" }, { 0.00001, "0.00001" },
+		{ 2.5e-9, "2.5e-09" }, { 1e20, "1e+20" }, { -0.5, "-0.5" },
+		{ 0.0, "0" }, { 1e15, "1000000000000000" },
+	};
+	char text[NUMBER_TEXT_SIZE];
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		number_format_shortest(cases[i].value, text);
+		assert_string_equal(text, cases[i].text);
+	}
+	number_format_shortest(NAN, text);
+	assert_string_equal(text, "nan");
+	number_format_shortest(-INFINITY, text);
+	assert_string_equal(text, "-inf");
+	struct strbuf buf = {0};
+	strbuf_append_number(&buf, 0.25);
+	strbuf_append_number(&buf, 3);
+	assert_string_equal(buf.data, "0.253");
+	strbuf_free(&buf);
+}
+
+/* A suffix is matched at the very end, case and all; a stem is the last
+ * component without it. */
+static void test_text_ends_with(void **state)
+{
+	(void)state;
+	assert_true(text_ends_with("scene.gdl", ".gdl"));
+	assert_true(text_ends_with(".gdl", ".gdl"));
+	assert_true(text_ends_with("scene", ""));
+	assert_false(text_ends_with("gdl", ".gdl"));
+	assert_false(text_ends_with("scene.GDL", ".gdl"));
+	assert_false(text_ends_with("scene.gdl.bak", ".gdl"));
+	char *stem = path_stem("films/sad.gdl", ".gdl");
+	assert_string_equal(stem, "sad");
+	free(stem);
+	stem = path_stem("a/.gdl", ".gdl");
+	assert_string_equal(stem, ".gdl");
+	free(stem);
+	stem = path_stem("sad.gdl.bak", ".gdl");
+	assert_string_equal(stem, "sad.gdl.bak");
+	free(stem);
 }
 
 static void test_quoted(void **state)
@@ -447,6 +501,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_name_fold),    cmocka_unit_test(test_edit_distance),
 		cmocka_unit_test(test_long_words_cost_nothing),
+		cmocka_unit_test(test_number_format_shortest),
+		cmocka_unit_test(test_text_ends_with),
 		cmocka_unit_test(test_quoted),	     cmocka_unit_test(test_printable),
 		cmocka_unit_test(test_suggest),      cmocka_unit_test(test_utf8),
 		cmocka_unit_test(test_strbuf),       cmocka_unit_test(test_atomic_file),

@@ -784,33 +784,6 @@ static void test_behaviour_text_matches_emitter(void **state)
 	}
 }
 
-/* Numbers are written in their shortest exact form. */
-static void test_numbers(void **state)
-{
-	(void)state;
-	struct strbuf text = {0};
-	compile_append_number(&text, 0.83);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 12.0);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 1.0 / 3.0);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 0.1 + 0.2);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 20.0);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 1500.0);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 1e-7);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 2.5e-9);
-	strbuf_append(&text, " ");
-	compile_append_number(&text, 1e20);
-	assert_string_equal(text.data, "0.83 12 0.3333333333333333 0.30000000000000004 20 "
-				       "1500 0.0000001 2.5e-09 1e+20");
-	strbuf_free(&text);
-}
-
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -837,7 +810,6 @@ int main(void)
 		cmocka_unit_test(test_observed_choice),
 		cmocka_unit_test(test_provenance_text),
 		cmocka_unit_test(test_behaviour_text_matches_emitter),
-		cmocka_unit_test(test_numbers),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

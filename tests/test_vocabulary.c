@@ -245,20 +245,6 @@ static void test_assignments(void **state)
 	assert_string_equal(err.message, "'=up' has no key before '='");
 }
 
-static void test_number_format(void **state)
-{
-	(void)state;
-	char text[ANNOTATE_TIMECODE_SIZE];
-	annotate_number_format(0.1, text);
-	assert_string_equal(text, "0.1");
-	annotate_number_format(1, text);
-	assert_string_equal(text, "1");
-	annotate_number_format(1.0 / 3, text);
-	assert_string_equal(text, "0.3333333333333333");
-	annotate_number_format(23.976, text);
-	assert_string_equal(text, "23.976");
-}
-
 /* ---- records checked against a database ---- */
 
 struct fixture {
@@ -519,7 +505,6 @@ int main(void)
 		cmocka_unit_test(test_roles_and_intensities),
 		cmocka_unit_test(test_column_names),
 		cmocka_unit_test(test_assignments),
-		cmocka_unit_test(test_number_format),
 		cmocka_unit_test_setup_teardown(
 			test_emotions_resolve_through_aliases_and_accents,
 			fixture_setup, fixture_teardown),

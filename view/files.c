@@ -9,13 +9,6 @@
 
 #include "view/internal.h"
 
-/* True when path ends with suffix. */
-static bool ends_with(const char *path, const char *suffix)
-{
-	size_t length = strlen(path), count = strlen(suffix);
-	return length >= count && strcmp(path + length - count, suffix) == 0;
-}
-
 /* True when text starts like a trace's header (an optional BOM, then
  * "frame,"); a FAP file starts with "2.1 ". */
 static bool looks_like_trace(const char *text, size_t length)
@@ -41,7 +34,7 @@ int view_read_file(const char *path, struct view_timeline *timeline,
 	struct view_input input = { ahead, ahead_length, stream, 0 };
 	const char *name = from_stdin ? "stdin" : path;
 	int status;
-	if (ends_with(path, ".csv") || (from_stdin && looks_like_trace(ahead, ahead_length)))
+	if (text_ends_with(path, ".csv") || (from_stdin && looks_like_trace(ahead, ahead_length)))
 		status = view_trace_read(name, &input, timeline, err);
 	else
 		status = view_fap_read(name, &input, timeline, err);

@@ -336,12 +336,7 @@ static char *trace_name(const char *file_name)
 {
 	if (strcmp(file_name, "-") == 0)
 		return xstrdup("stdin");
-	const char *slash = strrchr(file_name, '/');
-	const char *base = slash ? slash + 1 : file_name;
-	char *name = xstrdup(base);
-	size_t length = strlen(name);
-	if (length > 4 && strcmp(name + length - 4, ".csv") == 0)
-		name[length - 4] = '\0';
+	char *name = path_stem(file_name, ".csv");
 	for (char *c = name; *c; c++)
 		if ((unsigned char)*c <= ' ')
 			*c = '_';
