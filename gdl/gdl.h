@@ -84,6 +84,20 @@ enum gdl_behaviour_kind {
 #define GDL_BEHAVIOUR_KIND_COUNT 17
 
 /*
+ * The bounds of the behaviours' numeric parameters, written once: gdl_load
+ * refuses a file's value outside them, and generator_push (generate/) holds
+ * a behaviour built in C to the same bounds (docs/gdl.md §2).
+ */
+#define GDL_SACCADE_MAGNITUDE_MAX 27.5 /* degrees: Lee et al. 2002's largest
+                                          talking saccade, the thesis' cap
+                                          of perlin and of its looks */
+#define GDL_LOOK_MAGNITUDE_MAX 60.0    /* degrees: a look under the
+                                          calibrated model, the head taking
+                                          what the eyes cannot */
+#define GDL_CONCENTRATION_INCREASE_MAX 10.0 /* concentration q */
+#define GDL_OBSERVED_SCALE_MAX 10.0    /* observed magnitude and interval */
+
+/*
  * A behaviour tuple without its time. Only the fields of its kind are
  * meaningful; the loader fills the documented defaults for optional ones.
  */
@@ -92,16 +106,18 @@ struct gdl_behaviour {
 	enum gdl_mode mode;               /* default */
 	enum gdl_direction direction;     /* lookTo */
 	double magnitude;                 /* lookTo, cognitive looks: degrees
-	                                     in [0, 27.5] (looks: 15 default) */
+	                                     in [0, GDL_LOOK_MAGNITUDE_MAX]
+	                                     (looks: 15 default) */
 	double amplitude;                 /* perlin: degrees, 5 default */
 	double range;                     /* concentration r in [0, 1] */
-	double interval_increase;         /* concentration q >= 0, 0.5 default */
+	double interval_increase;         /* concentration q in [0, 10], 0.5
+	                                     default */
 	double frequency;                 /* discomfort f in [0, 1] */
 	double magnitude_reduction;       /* discomfort m in [0, 1] */
 	double bias;                      /* distress, irony b in [0, 1], 0.8 */
 	double directions[GDL_DIRECTION_COUNT]; /* observed: weights, sum 1 */
-	double magnitude_scale;           /* observed: >= 0 */
-	double interval_scale;            /* observed: > 0 */
+	double magnitude_scale;           /* observed: in [0, 10] */
+	double interval_scale;            /* observed: in (0, 10] */
 	double mutual;                    /* observed: p in [0, 1] */
 };
 

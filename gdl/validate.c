@@ -427,7 +427,8 @@ struct behaviour_spec {
 /* The optional magnitude of the six cognitive looks (written out as an
  * initializer: C does not take a const variable there). */
 #define LOOK_MAGNITUDE \
-	{ "magnitude", PARAM_NUMBER, 0, 60, "degrees", true, OFFSET(magnitude) }
+	{ "magnitude", PARAM_NUMBER, 0, GDL_LOOK_MAGNITUDE_MAX, "degrees", true, \
+	  OFFSET(magnitude) }
 
 /* Indexed by enum gdl_behaviour_kind. */
 static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
@@ -435,11 +436,13 @@ static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
 	  { { "mode", PARAM_MODE, 0, 0, "", false, 0 } } },
 	{ "{ \"static\" }", 0, { { 0 } } },
 	{ "{ \"perlin\" [, amplitude] }", 1,
-	  { { "amplitude", PARAM_NUMBER, 0, 27.5, "degrees", true,
+	  { { "amplitude", PARAM_NUMBER, 0, GDL_SACCADE_MAGNITUDE_MAX, "degrees",
+	      true,
 	      OFFSET(amplitude) } } },
 	{ "{ \"lookTo\", direction, magnitude }", 2,
 	  { { "direction", PARAM_DIRECTION, 0, 0, "", false, 0 },
-	    { "magnitude", PARAM_NUMBER, 0, 60, "degrees", false,
+	    { "magnitude", PARAM_NUMBER, 0, GDL_LOOK_MAGNITUDE_MAX, "degrees",
+	      false,
 	      OFFSET(magnitude) } } },
 	{ "{ \"visualConstruct\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
 	{ "{ \"visualRecall\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
@@ -449,7 +452,7 @@ static const struct behaviour_spec behaviour_specs[GDL_BEHAVIOUR_KIND_COUNT] = {
 	{ "{ \"internalDialogue\" [, magnitude] }", 1, { LOOK_MAGNITUDE } },
 	{ "{ \"concentration\", r [, q] }", 2,
 	  { { "r", PARAM_NUMBER, 0, 1, "", false, OFFSET(range) },
-	    { "q", PARAM_NUMBER, 0, 10, "", true,
+	    { "q", PARAM_NUMBER, 0, GDL_CONCENTRATION_INCREASE_MAX, "", true,
 	      OFFSET(interval_increase) } } },
 	{ "{ \"discomfort\", f, m }", 2,
 	  { { "f", PARAM_NUMBER, 0, 1, "", false, OFFSET(frequency) },
@@ -553,7 +556,8 @@ static void read_observed(struct gdl_report *report, const char *path,
 		}
 		free(weights_path);
 	}
-	double limits[3][2] = { { 0, 10 }, { 0, 10 }, { 0, 1 } };
+	double limits[3][2] = { { 0, GDL_OBSERVED_SCALE_MAX },
+				{ 0, GDL_OBSERVED_SCALE_MAX }, { 0, 1 } };
 	double *targets[3] = { &behaviour->magnitude_scale,
 			       &behaviour->interval_scale, &behaviour->mutual };
 	for (int i = 1; i < 4; i++) {

@@ -204,8 +204,10 @@ void face_lid_coupling(double x_deg, double y_deg, double *upper_closing,
 	if (magnitude <= 0.0)
 		return;
 	double sine = y_deg / magnitude;
-	*lower_raise = magnitude * 0.5 / 27.5 * upward_share(sine);
-	*upper_closing = magnitude * 0.7 / 27.5 * upward_share(-sine);
+	*lower_raise = magnitude * 0.5 / LEE_MAGNITUDE_CAP_TALKING *
+		       upward_share(sine);
+	*upper_closing = magnitude * 0.7 / LEE_MAGNITUDE_CAP_TALKING *
+			 upward_share(-sine);
 }
 
 double face_blink_shape(double since)

@@ -57,7 +57,7 @@ double gaze_random_normal(struct gaze_random *random);
 enum gaze_target { GAZE_TARGET_MUTUAL, GAZE_TARGET_AWAY };
 
 /* The published figures the model is built from and checked against. */
-#define LEE_MAGNITUDE_CAP_TALKING 27.5   /* degrees */
+#define LEE_MAGNITUDE_CAP_TALKING GDL_SACCADE_MAGNITUDE_MAX /* 27.5 degrees */
 #define LEE_MAGNITUDE_CAP_LISTENING 22.5 /* degrees */
 #define LEE_MUTUAL_TALKING 0.41          /* p(next target is mutual) */
 #define LEE_MUTUAL_LISTENING 0.75

@@ -145,7 +145,8 @@ bool generator_model_from_name(const char *name, enum generator_model *model)
 
 double generator_model_look_limit(enum generator_model model)
 {
-	return model == GENERATOR_MODEL_THESIS ? LEE_MAGNITUDE_CAP_TALKING : 60.0;
+	return model == GENERATOR_MODEL_THESIS ? LEE_MAGNITUDE_CAP_TALKING
+					       : GDL_LOOK_MAGNITUDE_MAX;
 }
 
 long generator_degrees_to_au(double degrees)
@@ -355,7 +356,8 @@ static void calibrated_head_target(const struct generator *g, double x,
 	*yaw = -head * x / size;
 	*pitch = -head * y / size;
 	if (g->plan.head == HEAD_RULE_ALWAYS) {
-		double intensity = size * g->plan.head_multiplier / 27.5;
+		double intensity = size * g->plan.head_multiplier /
+				   LEE_MAGNITUDE_CAP_TALKING;
 		*yaw -= intensity * x / size * fabs(g->face.head_yaw) *
 			DEGREES_PER_AU;
 		*pitch -= intensity * y / size * fabs(g->face.head_pitch) *

@@ -191,8 +191,8 @@ double calibrated_head_share(double eccentricity_deg);
 
 /* Lid-eye coupling: intensities of the profile's lid values per degree
  * of the eye's vertical rotation (the thesis' Eq. 4.8 and 4.7 rates). */
-#define LID_UPPER_PER_DEGREE (0.7 / 27.5)
-#define LID_LOWER_PER_DEGREE (0.5 / 27.5)
+#define LID_UPPER_PER_DEGREE (0.7 / LEE_MAGNITUDE_CAP_TALKING)
+#define LID_LOWER_PER_DEGREE (0.5 / LEE_MAGNITUDE_CAP_TALKING)
 /* Outside a blink the expression lowers the upper lid by at most this
  * share of the profile's closing: 4.25 mm (MRD1) of an 11.7 mm iris. */
 #define LID_COVER_LIMIT (4.25 / 11.7)

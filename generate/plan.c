@@ -251,13 +251,13 @@ double plan_head_coupling(const struct gaze_plan *plan, double x_deg,
 	case HEAD_RULE_NEVER:
 		return 0.0;
 	case HEAD_RULE_ALWAYS:
-		return magnitude * plan->head_multiplier / 27.5;
+		return magnitude * plan->head_multiplier / LEE_MAGNITUDE_CAP_TALKING;
 	case HEAD_RULE_LITERATURE:
 		break;
 	}
 	if (fabs(x_deg) > HEAD_HORIZONTAL_THRESHOLD ||
 	    fabs(y_deg) > HEAD_VERTICAL_THRESHOLD)
-		return magnitude * plan->head_multiplier / 27.5;
+		return magnitude * plan->head_multiplier / LEE_MAGNITUDE_CAP_TALKING;
 	return 0.0;
 }
 
@@ -288,14 +288,16 @@ static int validate_observed(const struct gdl_behaviour *behaviour,
 				 "one must be positive",
 				 where);
 	if (check_range(where, "magnitude scale", behaviour->magnitude_scale,
-			0.0, 10.0, err) ||
+			0.0, GDL_OBSERVED_SCALE_MAX, err) ||
 	    check_range(where, "mutual-gaze probability", behaviour->mutual,
 			0.0, 1.0, err))
 		return err->status;
-	if (!(behaviour->interval_scale > 0.0 && behaviour->interval_scale <= 100.0))
+	if (!(behaviour->interval_scale > 0.0 &&
+	      behaviour->interval_scale <= GDL_OBSERVED_SCALE_MAX))
 		return error_set(err, OLHAR_INVALID,
-				 "%s: interval scale %g is out of (0, 100]",
-				 where, behaviour->interval_scale);
+				 "%s: interval scale %g is out of (0, %g]",
+				 where, behaviour->interval_scale,
+				 GDL_OBSERVED_SCALE_MAX);
 	return OLHAR_OK;
 }
 
@@ -339,7 +341,7 @@ int plan_validate(const struct gdl_behaviour *behaviour,
 		return OLHAR_OK;
 	case GDL_BEHAVIOUR_PERLIN:
 		return check_range(where, "amplitude", behaviour->amplitude, 0.0,
-				   27.5, err);
+				   GDL_SACCADE_MAGNITUDE_MAX, err);
 	case GDL_BEHAVIOUR_LOOK_TO:
 		if ((unsigned)behaviour->direction >= GDL_DIRECTION_COUNT)
 			return error_set(err, OLHAR_INVALID,
@@ -357,7 +359,8 @@ int plan_validate(const struct gdl_behaviour *behaviour,
 		if (check_range(where, "range", behaviour->range, 0.0, 1.0, err))
 			return err->status;
 		return check_range(where, "interval increase",
-				   behaviour->interval_increase, 0.0, 100.0, err);
+				   behaviour->interval_increase, 0.0,
+				   GDL_CONCENTRATION_INCREASE_MAX, err);
 	case GDL_BEHAVIOUR_DISCOMFORT:
 		if (check_range(where, "frequency", behaviour->frequency, 0.0, 1.0,
 				err))

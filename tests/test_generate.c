@@ -1301,6 +1301,81 @@ static void test_bad_actions(void **state)
 			    "action 1 ('tilted'): head.yaw 2 is out of [-1, 1]");
 }
 
+/* Loads text as a GDL expression: true when gdl_load accepts it. */
+static bool gdl_accepts(const char *text)
+{
+	struct gdl_document document;
+	struct gdl_problems problems = { 0 };
+	struct olhar_error err;
+	bool accepted = gdl_load("bound.gdl", text, strlen(text), 0, &document,
+				 &problems, &err) == OLHAR_OK;
+	if (accepted)
+		gdl_document_free(&document);
+	gdl_problems_free(&problems);
+	return accepted;
+}
+
+/* generator_push holds a behaviour built in C to the bounds gdl_load holds
+ * a file to: each parameter at its largest value is taken by both, and
+ * just above it refused by both. */
+static void test_push_bounds_are_the_files(void **state)
+{
+	(void)state;
+	static const struct {
+		enum gdl_behaviour_kind kind;
+		const char *gdl;     /* the behaviour tuple, %g the value */
+		double maximum;
+		const char *refusal; /* push's message just above it */
+	} bounds[] = {
+		{ GDL_BEHAVIOUR_CONCENTRATION, "{ \"concentration\", 0.5, %.17g }",
+		  GDL_CONCENTRATION_INCREASE_MAX,
+		  "action 1 ('concentration'): interval increase 10.5 is out of "
+		  "[0, 10]" },
+		{ GDL_BEHAVIOUR_PERLIN, "{ \"perlin\", %.17g }",
+		  GDL_SACCADE_MAGNITUDE_MAX,
+		  "action 1 ('perlin'): amplitude 28 is out of [0, 27.5]" },
+		{ GDL_BEHAVIOUR_OBSERVED,
+		  "{ \"observed\", directions = { 1, 0, 0, 0, 0, 0, 0, 0 }, "
+		  "magnitude = 1, interval = %.17g, mutual = 0.5 }",
+		  GDL_OBSERVED_SCALE_MAX,
+		  "action 1 ('observed'): interval scale 10.5 is out of (0, 10]" },
+	};
+	for (size_t i = 0; i < sizeof bounds / sizeof bounds[0]; i++) {
+		for (int above = 0; above <= 1; above++) {
+			double value = bounds[i].maximum + (above ? 0.5 : 0.0);
+			char tuple[256], text[400];
+			snprintf(tuple, sizeof tuple, bounds[i].gdl, value);
+			snprintf(text, sizeof text,
+				 "Animation = { eyeballs = { behavior = %s } }\n",
+				 tuple);
+			assert_int_equal(gdl_accepts(text), !above);
+			struct generator_action action =
+				behaviour_action(bounds[i].kind, 10);
+			action.behaviour.range = 0.5;
+			action.behaviour.mutual = 0.5;
+			action.behaviour.magnitude_scale = 1.0;
+			action.behaviour.directions[0] = 1.0;
+			if (bounds[i].kind == GDL_BEHAVIOUR_CONCENTRATION)
+				action.behaviour.interval_increase = value;
+			else if (bounds[i].kind == GDL_BEHAVIOUR_PERLIN)
+				action.behaviour.amplitude = value;
+			else
+				action.behaviour.interval_scale = value;
+			struct olhar_error err;
+			if (above) {
+				assert_string_equal(push_error(&action, &err),
+						    bounds[i].refusal);
+				continue;
+			}
+			struct generator *generator;
+			assert_int_equal(generator_create(NULL, 1, &thesis_options,
+							  &generator, &err), 0);
+			assert_int_equal(generator_push(generator, &action, &err), 0);
+			generator_free(generator);
+		}
+	}
+}
+
 static void test_bad_options(void **state)
 {
 	(void)state;
@@ -1420,6 +1495,7 @@ int main(void)
 		cmocka_unit_test(test_incremental_push),
 		cmocka_unit_test(test_frame_count_rounding),
 		cmocka_unit_test(test_bad_actions),
+		cmocka_unit_test(test_push_bounds_are_the_files),
 		cmocka_unit_test(test_bad_options),
 		cmocka_unit_test(test_storyboard_push),
 	};
