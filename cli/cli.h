@@ -176,10 +176,20 @@ struct compile_notices;
 extern const struct compile_notices cli_compile_notices;
 
 /* Parses --min-obs: a whole number of live observations, at least 1;
- * a usage error otherwise (cli/cmd_compile.c). compile and coverage
- * share it. */
+ * a usage error otherwise (cli/options.c). compile and coverage share
+ * it. */
 int cli_parse_min_observations(const char *text, long *value,
 			       struct olhar_error *err);
+
+/*
+ * Appends coverage --format html's page to buf (cli/coverage_html.c): the
+ * report's emotion × key table as view_heatmap_html's heat map, a row per
+ * state with observations, the others listed below it. It lives in cli,
+ * the one module that may use both compile's report and view's drawing.
+ */
+struct coverage_report;
+void cli_coverage_write_html(const struct coverage_report *report,
+			     struct strbuf *buf);
 
 /* Prints an entry's usage and help text to stream. */
 void cli_print_help(const struct cmd_entry *entry, FILE *stream);

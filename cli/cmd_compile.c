@@ -3,7 +3,6 @@
  * in the database, and GDL files with --out-dir (DESIGN.md §7,
  * docs/compile.md).
  */
-#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,19 +31,6 @@ static int parse_behaviour(const char *text, enum compile_behaviour_choice *choi
 			     &index, err))
 		return err->status;
 	*choice = choices[index];
-	return OLHAR_OK;
-}
-
-/* Parses --min-obs (cli.h): a whole number, at least 1. */
-int cli_parse_min_observations(const char *text, long *value,
-			       struct olhar_error *err)
-{
-	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
-		return err->status;
-	if (*value < 1)
-		return error_set(err, OLHAR_USAGE,
-				 "--min-obs: %ld is too small; a state needs at least 1 "
-				 "live observation (allowed: 1 or more)", *value);
 	return OLHAR_OK;
 }
 

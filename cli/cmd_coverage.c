@@ -21,14 +21,11 @@ struct coverage_format {
 	void (*write)(const struct coverage_report *report, struct strbuf *buf);
 };
 
-/* In cli/coverage_html.c: the emotion × key heat map page. */
-void coverage_write_html(const struct coverage_report *report, struct strbuf *buf);
-
 static const struct coverage_format coverage_formats[] = {
 	{ "table", coverage_write_table },
 	{ "csv", coverage_write_csv },
 	{ "json", coverage_write_json },
-	{ "html", coverage_write_html },
+	{ "html", cli_coverage_write_html },
 };
 #define COVERAGE_FORMAT_COUNT (sizeof coverage_formats / sizeof coverage_formats[0])
 

@@ -15,10 +15,6 @@
 #include "db/db.h"
 #include "view/view.h"
 
-/* The writer cli/cmd_coverage.c's format table names. */
-void coverage_write_html(const struct coverage_report *report,
-			 struct strbuf *buf);
-
 /* The columns: the observation keys, then the role. */
 #define HEAT_COLUMNS (DB_KEY_COUNT + 1)
 
@@ -84,7 +80,8 @@ static char *state_note(const struct coverage_state *state, long min_observation
 	return strbuf_take(&text);
 }
 
-void coverage_write_html(const struct coverage_report *report, struct strbuf *buf)
+void cli_coverage_write_html(const struct coverage_report *report,
+			     struct strbuf *buf)
 {
 	size_t count = report->count;
 	char **rows = xcalloc(count + 1, sizeof *rows);

@@ -6,6 +6,7 @@
  */
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -308,4 +309,16 @@ void cli_print_help(const struct cmd_entry *entry, FILE *stream)
 	strbuf_free(&usage);
 	if (entry->help && entry->help[0])
 		fprintf(stream, "\n%s", entry->help);
+}
+
+int cli_parse_min_observations(const char *text, long *value,
+			       struct olhar_error *err)
+{
+	if (cli_parse_long("--min-obs", text, LONG_MIN, LONG_MAX, value, err))
+		return err->status;
+	if (*value < 1)
+		return error_set(err, OLHAR_USAGE,
+				 "--min-obs: %ld is too small; a state needs at least 1 "
+				 "live observation (allowed: 1 or more)", *value);
+	return OLHAR_OK;
 }

@@ -340,6 +340,28 @@ static void test_man_page_is_current(void **state)
 	free(page_path);
 }
 
+/* --min-obs takes a whole number from 1; anything else is a usage error
+ * that names the option, the value and what is allowed. */
+static void test_min_observations_are_parsed(void **state)
+{
+	(void)state;
+	struct olhar_error err;
+	long value = 0;
+	assert_int_equal(cli_parse_min_observations("3", &value, &err), OLHAR_OK);
+	assert_int_equal(value, 3);
+	assert_int_equal(cli_parse_min_observations("0", &value, &err), OLHAR_USAGE);
+	assert_string_equal(err.message,
+			    "--min-obs: 0 is too small; a state needs at least 1 "
+			    "live observation (allowed: 1 or more)");
+	assert_int_equal(cli_parse_min_observations("-2", &value, &err), OLHAR_USAGE);
+	assert_string_equal(err.message,
+			    "--min-obs: -2 is too small; a state needs at least 1 "
+			    "live observation (allowed: 1 or more)");
+	assert_int_equal(cli_parse_min_observations("2.5", &value, &err),
+			 OLHAR_USAGE);
+	assert_string_equal(err.message, "--min-obs: '2.5' is not a whole number");
+}
+
 /* No command prints help to stderr or needs a database for --help. */
 static void test_help_needs_no_database(void **state)
 {
@@ -367,6 +389,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_every_command_has_help),
 		cmocka_unit_test(test_man_page_is_current),
+		cmocka_unit_test(test_min_observations_are_parsed),
 		cmocka_unit_test(test_help_needs_no_database),
 		cmocka_unit_test(test_every_option_is_in_its_help),
 		cmocka_unit_test(test_every_listed_option_is_accepted),

@@ -16,6 +16,9 @@
 
 #include "tests/harness.h"
 #include "base/base.h"
+#include "cli/cli.h"
+#include "compile/compile.h"
+#include "db/db.h"
 
 /* Runs olhar on db with the arguments; fails unless it exits 0. */
 static void olhar_ok(const char *db, const char *first, ...)
@@ -136,9 +139,64 @@ static void test_coverage_html_of_an_empty_database_lists_every_state(void **sta
 	free(dir);
 }
 
+/* The page drawn from a report built by hand, without the binary: a row
+ * for the state with observations, its cells' figures on hover, the state
+ * without any listed below. */
+static void test_coverage_page_of_a_report(void **state)
+{
+	(void)state;
+	struct coverage_state states[2];
+	memset(states, 0, sizeof states);
+	states[0].emotion = "anger";
+	states[0].observations = 4;
+	states[0].scenes = 2;
+	states[0].films = 1;
+	states[0].annotators = 2;
+	states[0].enough = true;
+	states[0].behaviour = "{ \"default\", \"talking\" }";
+	states[0].support = 0.75;
+	states[0].compiled = true;
+	for (int key = 0; key <= DB_KEY_COUNT; key++) {
+		states[0].keys[key].count = 4;
+		states[0].keys[key].support = 1.0;
+	}
+	states[0].keys[0].winner = 2;
+	states[0].keys[0].count = 3;
+	states[0].keys[0].support = 0.75;
+	states[0].keys[0].informative = true;
+	states[0].keys[DB_KEY_COUNT].winner = 1;
+	states[0].keys[DB_KEY_COUNT].informative = true;
+	states[1].emotion = "shame";
+	states[1].seeded = true;
+	struct coverage_report report = { 1, 2, states };
+	struct strbuf page = { 0 };
+	cli_coverage_write_html(&report, &page);
+	assert_non_null(strstr(page.data, "<p class=\"subtitle\">1 of 2 affective "
+					  "states have observations (--min-obs 1)."));
+	assert_non_null(strstr(page.data,
+			       "<tr><th class=\"row\" scope=\"row\" title=\"4 "
+			       "observations (0 deleted), 2 scenes, 1 films, 2 "
+			       "annotators; behaviour { &quot;default&quot;, "
+			       "&quot;talking&quot; } at 0.75; expression: "
+			       "compiled\">anger</th>"));
+	struct strbuf cell = { 0 };
+	strbuf_printf(&cell, "title=\"anger, %s: 3 of 4 observations give '%s' "
+			     "(support 0.75)\">75</td>",
+		      coverage_key_name(0), db_key_info(0)->values[2]);
+	assert_non_null(strstr(page.data, cell.data));
+	assert_non_null(strstr(page.data, "title=\"anger, role: 4 of 4 observations "
+					  "give 'talking' (support 1.00)\">100</td>"));
+	assert_non_null(strstr(page.data, "<li>shame: no observations (a seeded "
+					  "state)</li>"));
+	assert_null(strstr(page.data, "\">shame</th>"));
+	strbuf_free(&cell);
+	strbuf_free(&page);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_coverage_page_of_a_report),
 		cmocka_unit_test(test_coverage_html_is_a_heat_map_of_support),
 		cmocka_unit_test(test_coverage_html_of_an_empty_database_lists_every_state),
 	};
