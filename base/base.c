@@ -27,6 +27,21 @@ int error_set(struct olhar_error *err, enum olhar_status status,
 	return status;
 }
 
+int error_prefix(struct olhar_error *err, const char *format, ...)
+{
+	if (err->status == OLHAR_OK)
+		err->status = OLHAR_INVALID;
+	struct strbuf text = {0};
+	va_list args;
+	va_start(args, format);
+	strbuf_vprintf(&text, format, args);
+	va_end(args);
+	strbuf_printf(&text, ": %s", err->message);
+	snprintf(err->message, sizeof err->message, "%s", text.data);
+	strbuf_free(&text);
+	return err->status;
+}
+
 /* Resets err to success. */
 void error_clear(struct olhar_error *err)
 {

@@ -38,6 +38,14 @@ int error_set(struct olhar_error *err, enum olhar_status status,
 	      const char *format, ...)
 	__attribute__((format(printf, 3, 4)));
 
+/*
+ * Puts the context (printf-style: a file name, "Storyboard[3]") and ": "
+ * before err's message, keeping its status (OLHAR_INVALID if it had none);
+ * returns the status. The one way an error gets the context of its caller.
+ */
+int error_prefix(struct olhar_error *err, const char *format, ...)
+	__attribute__((format(printf, 2, 3)));
+
 /* Clears err to OLHAR_OK and an empty message. */
 void error_clear(struct olhar_error *err);
 

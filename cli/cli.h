@@ -160,9 +160,19 @@ int cli_open_database_at(const char *path, bool create, bool read_only,
 int cli_open_database(const struct cli_context *context, bool create,
 		      bool read_only, struct db **db, struct olhar_error *err);
 
-/* Tells the user, in one line on stderr ("olhar: NOTICE"), what opening a
- * database did (db_notice); nothing when notice is NULL. */
+/*
+ * What a command tells the user besides its result and its error
+ * (cli/report.c). cli_notice prints one line on stderr, "olhar: NOTICE"
+ * (what opening a database did, what was written, a note); nothing when
+ * notice is NULL. cli_notice_printf formats the notice first.
+ * cli_problem prints one problem of an input as it is ("FILE:LINE:
+ * message"), for a command that lists every problem it found before it
+ * returns the error that sums them up; only cli/main.c prints that error.
+ */
 void cli_notice(const char *notice);
+void cli_notice_printf(const char *format, ...)
+	__attribute__((format(printf, 1, 2)));
+void cli_problem(const char *problem);
 
 /*
  * Finishes or undoes what compile runs stopped part-way left in their

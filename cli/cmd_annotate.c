@@ -25,7 +25,7 @@ static void report_problem(enum annotate_column column, const char *message,
 {
 	struct problem_report *report = data;
 	if (report->count > 0)
-		fprintf(stderr, "olhar: %s\n", report->last.data);
+		cli_notice(report->last.data);
 	strbuf_reset(&report->last);
 	strbuf_printf(&report->last, "%s: %s", annotate_column_name(column),
 		      message);
@@ -39,7 +39,7 @@ static int report_finish(struct problem_report *report, struct olhar_error *err)
 	if (report->count == 1) {
 		error_set(err, OLHAR_INVALID, "%s", report->last.data);
 	} else {
-		fprintf(stderr, "olhar: %s\n", report->last.data);
+		cli_notice(report->last.data);
 		error_set(err, OLHAR_INVALID, "%d problems; nothing was saved",
 			  report->count);
 	}
@@ -222,14 +222,13 @@ static int edit_observation(struct db *db, int64_t id,
 	if (status == OLHAR_OK)
 		status = apply_fields(db, false, fields, &after, err);
 	if (status == OLHAR_OK && annotate_observation_same(&before, &after)) {
-		fprintf(stderr, "olhar: observation %lld unchanged\n",
-			(long long)id);
+		cli_notice_printf("observation %lld unchanged", (long long)id);
 	} else if (status == OLHAR_OK) {
 		status = db_observation_update(db, &after, err);
 		if (status == OLHAR_OK)
-			fprintf(stderr, "olhar: observation %lld changed (see "
-				"'olhar annotate history %lld')\n",
-				(long long)id, (long long)id);
+			cli_notice_printf("observation %lld changed (see 'olhar "
+					  "annotate history %lld')",
+					  (long long)id, (long long)id);
 	}
 	db_observation_free(&after);
 	db_observation_free(&before);
@@ -283,12 +282,11 @@ static int set_deleted(struct cli_context *context, bool deleted,
 	int status = db_observation_set_deleted(db, id, deleted, err);
 	db_close(db);
 	if (status == OLHAR_OK && deleted)
-		fprintf(stderr, "olhar: observation %lld deleted (bring it back "
-			"with 'olhar annotate restore %lld')\n",
-			(long long)id, (long long)id);
+		cli_notice_printf("observation %lld deleted (bring it back with "
+				  "'olhar annotate restore %lld')",
+				  (long long)id, (long long)id);
 	else if (status == OLHAR_OK)
-		fprintf(stderr, "olhar: observation %lld restored\n",
-			(long long)id);
+		cli_notice_printf("observation %lld restored", (long long)id);
 	return status;
 }
 

@@ -35,7 +35,7 @@ static void progress_clear(struct import_output *output)
 static void print_reject(const char *message, void *data)
 {
 	progress_clear(data);
-	fprintf(stderr, "%s\n", message);
+	cli_problem(message);
 }
 
 /* Shows how many rows have been read (only on a terminal). */

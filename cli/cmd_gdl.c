@@ -18,7 +18,7 @@
 static void print_problems(const struct gdl_problems *problems)
 {
 	for (size_t i = 0; i < problems->count; i++)
-		fprintf(stderr, "%s\n", problems->messages[i]);
+		cli_problem(problems->messages[i]);
 }
 
 /* The word for a document kind in `gdl check`'s report. */
@@ -53,7 +53,7 @@ static int check_one(const char *path)
 	} else if (problems.count > 0) {
 		print_problems(&problems);
 	} else {
-		fprintf(stderr, "%s\n", file_err.message);
+		cli_problem(file_err.message);
 	}
 	gdl_problems_free(&problems);
 	return status;
@@ -167,7 +167,7 @@ static int gdl_fmt_exec(struct cli_context *context, struct olhar_error *err)
 		if (status == OLHAR_OK)
 			continue;
 		if (count > 1)
-			fprintf(stderr, "olhar: %s\n", file_err.message);
+			cli_notice(file_err.message);
 		if (status > worst) {
 			worst = status;
 			*err = file_err;
@@ -712,8 +712,8 @@ static int gdl_export_exec(struct cli_context *context, struct olhar_error *err)
 	for (size_t i = 0; status == OLHAR_OK && i < list.count; i++)
 		status = export_one(dir, &list.items[i], err);
 	if (status == OLHAR_OK && list.count == 0)
-		fprintf(stderr, "gdl export: %s holds no expressions; nothing "
-			"was written\n", context->database_path);
+		cli_notice_printf("%s holds no expressions; nothing was written",
+				  context->database_path);
 	export_list_free(&list);
 	return status;
 }

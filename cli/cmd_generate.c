@@ -416,10 +416,11 @@ static void report(const struct outputs *outputs, long long frames,
 	for (int slot = 0; slot < ANIMATION_SLOTS; slot++) {
 		const char *path = outputs->slots[slot].path;
 		if (path && strcmp(path, "-") != 0)
-			fprintf(stderr, "generate: wrote %s: %lld frames at %d fps "
-				"(%.2f s, %s model)\n",
-				path, frames, play->fps, (double)frames / play->fps,
-				generator_model_name(play->model));
+			cli_notice_printf("wrote %s: %lld frames at %d fps "
+					  "(%.2f s, %s model)",
+					  path, frames, play->fps,
+					  (double)frames / play->fps,
+					  generator_model_name(play->model));
 	}
 }
 
@@ -430,10 +431,10 @@ static void note_greta_rate(long fps, long long frames)
 {
 	if (fps == FAP_GRETA_FPS)
 		return;
-	fprintf(stderr,
-		"olhar: note: --fps %ld: Greta plays FAP files at %d fps whatever "
+	cli_notice_printf(
+		"note: --fps %ld: Greta plays FAP files at %d fps whatever "
 		"their header says, so there this animation lasts %.2f s instead "
-		"of %.2f s (Xface follows the header); use --fps %d for Greta\n",
+		"of %.2f s (Xface follows the header); use --fps %d for Greta",
 		fps, FAP_GRETA_FPS, (double)frames / FAP_GRETA_FPS,
 		(double)frames / fps, FAP_GRETA_FPS);
 }

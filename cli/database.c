@@ -7,12 +7,6 @@
 #include "compile/compile.h"
 #include "db/db.h"
 
-void cli_notice(const char *notice)
-{
-	if (notice)
-		fprintf(stderr, "olhar: %s\n", notice);
-}
-
 int cli_open_database_at(const char *path, bool create, bool read_only,
 			 struct db **db, struct olhar_error *err)
 {
@@ -33,7 +27,7 @@ int cli_open_database(const struct cli_context *context, bool create,
 static void print_notice(const char *message, void *data)
 {
 	(void)data;
-	fprintf(stderr, "olhar: %s\n", message);
+	cli_notice(message);
 }
 
 const struct compile_notices cli_compile_notices = { print_notice, NULL };
@@ -59,7 +53,7 @@ void cli_recover_compiles(const struct cli_context *context)
 	if (status == OLHAR_OK)
 		status = compile_recover(db, NULL, &cli_compile_notices, &err);
 	if (status != OLHAR_OK)
-		fprintf(stderr, "olhar: an interrupted compile was left as it was: %s\n",
-			err.message);
+		cli_notice_printf("an interrupted compile was left as it was: %s",
+				  err.message);
 	db_close(db);
 }

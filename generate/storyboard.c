@@ -38,15 +38,6 @@ int generator_storyboard_frames(const struct gdl_storyboard *storyboard,
 	return OLHAR_OK;
 }
 
-/* Prefixes err's message with "Storyboard[number]: ". */
-static int prefix_error(struct olhar_error *err, size_t number)
-{
-	char message[sizeof err->message];
-	snprintf(message, sizeof message, "%s", err->message);
-	return error_set(err, err->status ? err->status : OLHAR_INVALID,
-			 "Storyboard[%zu]: %s", number, message);
-}
-
 /* Pushes one state action (the storyboard's number-th): resolves its
  * name, then plays its expression. */
 static int push_state(struct generator *generator,
@@ -64,7 +55,7 @@ static int push_state(struct generator *generator,
 	int status = resolver->resolve(resolver->data, action->state,
 				       action->explicit_state, &expression, err);
 	if (status != OLHAR_OK)
-		return prefix_error(err, number);
+		return error_prefix(err, "Storyboard[%zu]", number);
 	struct generator_action play = {
 		.name = action->state,
 		.expression = &expression,

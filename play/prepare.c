@@ -47,9 +47,8 @@ static int load_storyboard(const char *storyboard_path,
 	long long frames;
 	if (generator_storyboard_frames(&document->storyboard,
 					PLAY_MAX_STORYBOARD_FRAMES, &frames, err)) {
-		char message[sizeof err->message];
-		snprintf(message, sizeof message, "%s", err->message);
-		error_set(err, OLHAR_INVALID, "%s: %s", storyboard_path, message);
+		err->status = OLHAR_INVALID;
+		error_prefix(err, "%s", storyboard_path);
 		gdl_document_free(document);
 		return OLHAR_INVALID;
 	}
@@ -93,11 +92,8 @@ int play_prepare(const char *storyboard_path, const char *database_path,
 		status = generator_push_storyboard(*generator, &storyboard.storyboard,
 						   &resolver, err);
 		/* Name the file, as the storyboard's other errors do. */
-		if (status != OLHAR_OK) {
-			struct olhar_error action = *err;
-			error_set(err, action.status, "%s: %s", storyboard_path,
-				  action.message);
-		}
+		if (status != OLHAR_OK)
+			error_prefix(err, "%s", storyboard_path);
 	}
 	if (lookup.db && db_notice(lookup.db))
 		*notice = xstrdup(db_notice(lookup.db));

@@ -819,7 +819,7 @@ static void test_formats_by_name(void **state)
 	assert_int_equal(result.status, 0);
 	assert_string_equal(result.out, "");
 	struct strbuf summary = { 0 };
-	strbuf_printf(&summary, "generate: wrote %s: 50 frames at 25 fps (2.00 s, "
+	strbuf_printf(&summary, "olhar: wrote %s: 50 frames at 25 fps (2.00 s, "
 		      "calibrated model)\n",
 		      arkit);
 	assert_string_equal(result.err, summary.data);

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <cmocka.h>
 
@@ -573,6 +574,28 @@ static void test_import_many_files_or_a_folder(void **state)
 	free(anger);
 }
 
+/* Exporting a database without expressions writes nothing, creates no
+ * folder, and says so in a notice. */
+static void test_export_of_nothing_says_so(void **state)
+{
+	struct fixture *f = *state;
+	char *out_dir = path_join(f->dir, "exported");
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "export",
+				   "--out-dir", out_dir, NULL),
+			 0);
+	assert_string_equal(result.out, "");
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s holds no expressions; nothing was "
+				 "written\n", f->db);
+	assert_string_equal(result.err, expected.data);
+	struct stat status;
+	assert_int_equal(stat(out_dir, &status), -1);
+	run_result_free(&result);
+	strbuf_free(&expected);
+	free(out_dir);
+}
+
 static void test_help(void **state)
 {
 	(void)state;
@@ -605,6 +628,8 @@ int main(void)
 						teardown),
 		cmocka_unit_test_setup_teardown(test_import_many_files_or_a_folder,
 						setup, teardown),
+		cmocka_unit_test_setup_teardown(test_export_of_nothing_says_so, setup,
+						teardown),
 		cmocka_unit_test(test_help),
 	};
 	return cmocka_run_group_tests_name("gdl cli", tests, NULL, NULL);

@@ -676,7 +676,7 @@ static void test_summary_and_trace_quoting(void **state)
 				   "--trace", trace, "--gdl-dir", gdl_dir, NULL),
 			 0);
 	struct strbuf summary = { 0 };
-	strbuf_printf(&summary, "generate: wrote %s: 5 frames at 25 fps (0.20 s, "
+	strbuf_printf(&summary, "olhar: wrote %s: 5 frames at 25 fps (0.20 s, "
 		      "calibrated model)\n",
 		      out);
 	assert_string_equal(result.err, summary.data);
@@ -770,7 +770,7 @@ static void test_fps_note_for_greta(void **state)
 		 "olhar: note: --fps 50: Greta plays FAP files at 25 fps whatever their "
 		 "header says, so there this animation lasts 5.60 s instead of 2.80 s "
 		 "(Xface follows the header); use --fps 25 for Greta\n"
-		 "generate: wrote %s: 140 frames at 50 fps (2.80 s, calibrated model)\n",
+		 "olhar: wrote %s: 140 frames at 50 fps (2.80 s, calibrated model)\n",
 		 out);
 	assert_string_equal(run.err, expected);
 	run_result_free(&run);
