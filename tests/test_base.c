@@ -95,6 +95,23 @@ static void test_long_words_cost_nothing(void **state)
 	free(b);
 }
 
+/* error_prefix puts the context before the message and keeps the status;
+ * an error without one becomes invalid input. */
+static void test_error_prefix(void **state)
+{
+	(void)state;
+	struct olhar_error err;
+	error_set(&err, OLHAR_IO, "cannot read: %s", "No such file");
+	assert_int_equal(error_prefix(&err, "Storyboard[%d]", 3), OLHAR_IO);
+	assert_string_equal(err.message, "Storyboard[3]: cannot read: No such file");
+	assert_int_equal(error_prefix(&err, "%s", "scene.gdl"), OLHAR_IO);
+	assert_string_equal(err.message,
+			    "scene.gdl: Storyboard[3]: cannot read: No such file");
+	error_clear(&err);
+	assert_int_equal(error_prefix(&err, "here"), OLHAR_INVALID);
+	assert_string_equal(err.message, "here: ");
+}
+
 /* Numbers are written in their shortest exact form, without an exponent
  * between 1e-7 and 1e16, and the non-finite by name. */
 static void test_number_format_shortest(void **state)
@@ -501,6 +518,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_name_fold),    cmocka_unit_test(test_edit_distance),
 		cmocka_unit_test(test_long_words_cost_nothing),
+		cmocka_unit_test(test_error_prefix),
 		cmocka_unit_test(test_number_format_shortest),
 		cmocka_unit_test(test_text_ends_with),
 		cmocka_unit_test(test_quoted),	     cmocka_unit_test(test_printable),
