@@ -193,6 +193,18 @@ static int picture_command_run(struct cli_context *context,
 	return status;
 }
 
+/* The lines of preview's and plot's help on the input they take. */
+#define PICTURE_INPUTS_HELP                                                     \
+	"  STORYBOARD       a storyboard file, played through the generator in\n"  \
+	"                   memory exactly as 'olhar generate' plays it, with\n"   \
+	"                   its options --gdl-dir, --fps, --seed, --face,\n"       \
+	"                   --blink-jitter and --model (see 'olhar generate\n"     \
+	"                   --help')\n"                                            \
+	"  FILE.fap         a FAP file (DESIGN.md §8), read strictly; '-' reads\n" \
+	"                   a FAP file or a trace from standard input\n"           \
+	"  TRACE.csv        a trace (generate --trace): the frames with the\n"     \
+	"                   storyboard's actions\n"
+
 static int preview_exec(struct cli_context *context, struct olhar_error *err)
 {
 	return picture_command_run(context, PICTURE_PREVIEW, err);
@@ -212,15 +224,7 @@ const struct cmd_entry cmd_preview_entry = {
 		"frame slider, the frame, time and action shown; space plays and\n"
 		"pauses, the arrows step a frame (Shift: a second), Home and End jump.\n"
 		"\n"
-		"  STORYBOARD       a storyboard file, played through the generator in\n"
-		"                   memory exactly as 'olhar generate' plays it, with\n"
-		"                   its options --gdl-dir, --fps, --seed, --face,\n"
-		"                   --blink-jitter and --model (see 'olhar generate\n"
-		"                   --help')\n"
-		"  FILE.fap         a FAP file (DESIGN.md §8), read strictly; '-' reads\n"
-		"                   a FAP file or a trace from standard input\n"
-		"  TRACE.csv        a trace (generate --trace): the frames with the\n"
-		"                   storyboard's actions\n"
+		PICTURE_INPUTS_HELP
 		"  -o, --output F   the page to write ('-': standard output); it is\n"
 		"                   written only when everything succeeded\n"
 		"  --from N         the first frame shown (default 0, the first)\n"
@@ -253,15 +257,7 @@ const struct cmd_entry cmd_plot_entry = {
 		"frames), so 30 minutes read as well as 30 seconds, and its memory\n"
 		"stays the same whatever the length.\n"
 		"\n"
-		"  STORYBOARD       a storyboard file, played through the generator in\n"
-		"                   memory exactly as 'olhar generate' plays it, with\n"
-		"                   its options --gdl-dir, --fps, --seed, --face,\n"
-		"                   --blink-jitter and --model (see 'olhar generate\n"
-		"                   --help')\n"
-		"  FILE.fap         a FAP file (DESIGN.md §8), read strictly; '-' reads\n"
-		"                   a FAP file or a trace from standard input\n"
-		"  TRACE.csv        a trace (generate --trace): the frames with the\n"
-		"                   storyboard's actions\n"
+		PICTURE_INPUTS_HELP
 		"  -o, --output F   the SVG to write ('-': standard output); it is\n"
 		"                   written only when everything succeeded\n"
 		"  --from N         the first frame drawn (default 0, the first)\n"
