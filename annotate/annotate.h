@@ -1,5 +1,5 @@
 /*
- * annotate: what researchers log about film scenes (DESIGN.md §4-§5).
+ * annotate: what researchers log about film scenes (docs/design.md §5, docs/annotate.md).
  *
  * This module turns text into observations and observations into text:
  * timecodes, the KEY=VALUE words of `olhar annotate add|edit`, the columns
@@ -32,7 +32,7 @@
 	"HH:MM:SS, HH:MM:SS.mmm, MM:SS, MM:SS.mmm or HH:MM:SS:FF"
 
 /*
- * Parses a timecode in one of the four forms of DESIGN.md §5 into
+ * Parses a timecode in one of the four forms of docs/annotate.md, "Timecodes", into
  * milliseconds: HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and HH:MM:SS:FF, where
  * FF counts frames at fps (0 <= FF < fps). The first field has 1 to 4
  * digits (hours) or 1 to 2 (the minutes of MM:SS); every later field has

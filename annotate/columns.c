@@ -1,6 +1,6 @@
 /*
  * Column names, KEY=VALUE words and the matching of values against the
- * vocabulary (DESIGN.md §5), with suggestions for misspellings.
+ * vocabulary (docs/annotate.md, "Keys and values"), with suggestions for misspellings.
  */
 #include <math.h>
 #include <stdlib.h>

@@ -14,7 +14,7 @@
 #define LOOKUP_SLOTS 1024
 #define LOOKUP_LIMIT 768
 
-/* The frame rate of a film that an import creates (DESIGN.md §4). */
+/* The frame rate of a film that an import creates (docs/annotate.md, "Import"). */
 #define DEFAULT_FPS 24.0
 
 /* One remembered answer: the name as written and what it resolved to. */

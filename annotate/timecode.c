@@ -1,5 +1,5 @@
 /*
- * Timecodes (DESIGN.md §5): HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and
+ * Timecodes (docs/annotate.md, "Timecodes"): HH:MM:SS, HH:MM:SS.mmm, MM:SS(.mmm) and
  * HH:MM:SS:FF in (every field after the first two digits wide; a decimal
  * comma as well as a point), integer milliseconds stored, HH:MM:SS.mmm
  * out.

@@ -14,7 +14,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-/* Exit statuses of DESIGN.md §4; library functions return them too. */
+/* Exit statuses of docs/design.md §4; library functions return them too. */
 enum olhar_status {
 	OLHAR_OK = 0,      /* success */
 	OLHAR_INVALID = 1, /* invalid input or a failed check */

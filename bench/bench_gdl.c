@@ -1,5 +1,5 @@
 /*
- * bench_gdl WORK_DIR: loading and validating 10,000 GDL files (DESIGN.md
+ * bench_gdl WORK_DIR: loading and validating 10,000 GDL files (docs/design.md
  * §10) against stock lua5.4 loading the same files.
  *
  * Writes 10,000 random valid GDL files (expressions and storyboards, in

@@ -1,5 +1,5 @@
 /*
- * bench_generate WORK_DIR: the generator's rows of DESIGN.md §10.
+ * bench_generate WORK_DIR: the generator's rows of docs/design.md §10.
  *
  *   1. 10 hours at 25 fps (900,000 frames) of a storyboard cycling through
  *      the behaviours and an expression, generated through the library

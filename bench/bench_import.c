@@ -1,6 +1,6 @@
 /*
  * bench_import WORK_DIR: `olhar annotate import` of 1,000,000 generated CSV
- * rows (DESIGN.md §10) against the fastest insert of the same rows, and
+ * rows (docs/design.md §10) against the fastest insert of the same rows, and
  * what olhar's schema itself costs.
  *
  *   olhar:   `$OLHAR_BIN --db FRESH annotate import rows.csv` as a child

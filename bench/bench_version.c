@@ -1,5 +1,5 @@
 /*
- * bench_version WORK_DIR: how long `olhar --version` takes (DESIGN.md §10:
+ * bench_version WORK_DIR: how long `olhar --version` takes (docs/design.md §10:
  * under 5 ms), the start-up cost every command pays, against starting
  * /bin/true, the least a process can cost.
  *

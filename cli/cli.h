@@ -1,7 +1,7 @@
 /*
  * cli: the olhar command line. main() runs one command from the table in
  * cli/commands.c; each command lives in its own cli/cmd_*.c file and
- * returns an exit status (DESIGN.md §4), leaving any error in the
+ * returns an exit status (docs/design.md §4), leaving any error in the
  * olhar_error it is given. Only main prints errors, once, as
  * "olhar: MESSAGE".
  */

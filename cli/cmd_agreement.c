@@ -2,7 +2,7 @@
  * olhar agreement: how far the annotators agree, per key, the role and the
  * emotion label, over the scenes two or more annotators logged: alpha,
  * its bootstrap interval, Fleiss' and Cohen's kappas, the unpaired
- * observations and the disagreements (DESIGN.md §7, docs/compile.md).
+ * observations and the disagreements (docs/compile.md, "olhar agreement").
  */
 #include <limits.h>
 #include <stdint.h>

@@ -1,6 +1,6 @@
 /*
  * olhar compile: observations → expressions and behaviour parameter sets
- * in the database, and GDL files with --out-dir (DESIGN.md §7,
+ * in the database, and GDL files with --out-dir (docs/design.md §7,
  * docs/compile.md).
  */
 #include <stdio.h>

@@ -1,7 +1,7 @@
 /*
  * olhar coverage: what the behavioural database covers, per affective
  * state; with --require, a check that exits 1 naming each state that
- * falls short (DESIGN.md §7, docs/compile.md).
+ * falls short (docs/compile.md, "olhar coverage").
  */
 #include <limits.h>
 #include <stdio.h>

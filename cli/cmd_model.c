@@ -1,6 +1,6 @@
 /*
  * olhar model check: draws many saccades from the generator's own engine
- * and compares their statistics with the published figures (DESIGN.md §8):
+ * and compares their statistics with the published figures (docs/generate.md, "olhar model check"):
  * direction frequencies (chi-square), magnitudes per mode
  * (Kolmogorov-Smirnov), mutual-gaze shares, the duration law, the interval
  * means and the 50 ms minimum. Prints one table row per statistic; exits 1

@@ -200,7 +200,7 @@ static int picture_command_run(struct cli_context *context,
 	"                   its options --gdl-dir, --fps, --seed, --face,\n"       \
 	"                   --blink-jitter and --model (see 'olhar generate\n"     \
 	"                   --help')\n"                                            \
-	"  FILE.fap         a FAP file (DESIGN.md §8), read strictly; '-' reads\n" \
+	"  FILE.fap         a FAP file (docs/generate.md), read strictly; '-' reads\n" \
 	"                   a FAP file or a trace from standard input\n"           \
 	"  TRACE.csv        a trace (generate --trace): the frames with the\n"     \
 	"                   storyboard's actions\n"

@@ -1,5 +1,5 @@
 /*
- * compile: observations → the behavioural database (DESIGN.md §7,
+ * compile: observations → the behavioural database (docs/design.md §7,
  * docs/compile.md). Three layers:
  *
  *  1. the tally: observations (struct db_observation) counted per
@@ -27,14 +27,14 @@
 #include "db/db.h"
 #include "gdl/gdl.h"
 
-/* ---- the vocabulary the rules name (DESIGN.md §5, in its order) ---- */
+/* ---- the vocabulary the rules name (docs/annotate.md, in its order) ---- */
 
 /* The most values any key has (eyes.direction: default + 8). */
 #define COMPILE_MAX_VALUES 9
 
 /*
  * Value indices of the keys the rules look at; index 0 is always the
- * neutral value. They follow the order of DESIGN.md §5's table, which is
+ * neutral value. They follow the order of docs/annotate.md's table, which is
  * also db_key_info()'s (tests/test_compile.c checks the two agree).
  */
 enum compile_brow_value { COMPILE_BROW_CENTER, COMPILE_BROW_UP, COMPILE_BROW_DOWN };
@@ -67,7 +67,7 @@ enum compile_role_value {
 /* The number of values of each key and of the role, by the table above. */
 int compile_key_value_count(enum db_key key);
 
-/* Lee's direction table (DESIGN.md §8, 7.79 for down-right), normalised to
+/* Lee's direction table (docs/generate.md, 7.79 for down-right), normalised to
  * sum 1, in enum gdl_direction order. */
 extern const double compile_lee_directions[GDL_DIRECTION_COUNT];
 

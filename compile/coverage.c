@@ -1,6 +1,6 @@
 /*
  * olhar coverage: what the behavioural database covers, per affective
- * state of the vocabulary (DESIGN.md §7, docs/compile.md): the figures
+ * state of the vocabulary (docs/compile.md, "olhar coverage"): the figures
  * behind each state, the behaviour the rules choose and its support, the
  * disputed and uninformative keys, the expressions present, and the
  * states with no data. Written as a table, CSV or JSON into a strbuf.

@@ -1,7 +1,7 @@
 /*
  * The derivation (compile.h, layer 2): one state's tally → winners of
  * every key → the expression, the eye behaviour and the parameter set, by
- * DESIGN.md §7's rules as docs/compile.md states them. Pure: no database,
+ * The rules of docs/compile.md. Pure: no database,
  * no file, no GDL text.
  */
 #include <math.h>
@@ -18,7 +18,7 @@ const double compile_lee_directions[GDL_DIRECTION_COUNT] = {
 	15.54 / LEE_SUM, 7.79 / LEE_SUM, 20.38 / LEE_SUM, 7.89 / LEE_SUM,
 };
 
-/* Mutual-gaze probabilities of Lee's modes (DESIGN.md §8). */
+/* Mutual-gaze probabilities of Lee's modes (docs/generate.md). */
 #define MUTUAL_TALKING 0.41
 #define MUTUAL_LISTENING 0.75
 
@@ -60,7 +60,7 @@ const char *compile_section_name(enum compile_section section)
 	return names[section];
 }
 
-/* Rounds to two decimals ("round2" of DESIGN.md §7). */
+/* Rounds to two decimals ("round2" of docs/compile.md). */
 static double round2(double value)
 {
 	return round(value * 100.0) / 100.0;

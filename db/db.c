@@ -536,7 +536,7 @@ static int check_identity(struct db *db, bool create, struct olhar_error *err)
 	return upgrade_read_only(db, version, err);
 }
 
-/* Sets the pragmas every connection uses (DESIGN.md §5). */
+/* Sets the pragmas every connection uses (docs/schema.md, "Identity and versions"). */
 static int set_pragmas(struct db *db, struct olhar_error *err)
 {
 	sqlite3_busy_timeout(db->handle, 5000);

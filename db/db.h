@@ -1,5 +1,5 @@
 /*
- * db: the olhar database (DESIGN.md §5). Opening applies the pragmas and
+ * db: the olhar database (docs/design.md §5, docs/schema.md). Opening applies the pragmas and
  * the migrations of schema/; the functions below give typed access to
  * films, emotions, observations, expressions and behaviour parameter sets.
  * Every statement is prepared and bound; every write transaction starts
@@ -23,7 +23,7 @@ struct db;
 /* PRAGMA application_id of an olhar database ("OLHR"). */
 #define DB_APPLICATION_ID 0x4F4C4852
 
-/* ---- the vocabulary (Table 4.1, DESIGN.md §5) ---- */
+/* ---- the vocabulary (Table 4.1, docs/annotate.md, "Keys and values") ---- */
 
 /* The 22 observation keys, in the vocabulary's order. */
 enum db_key {
@@ -403,7 +403,7 @@ int db_expression_each(struct db *db,
 		       void *data, struct olhar_error *err);
 
 /*
- * A compiled behaviour parameter set (DESIGN.md §7): the eye behaviour
+ * A compiled behaviour parameter set (docs/compile.md, "The parameter set"): the eye behaviour
  * chosen for an emotion, as a GDL tuple's text, and the estimates behind
  * the `observed` behaviour. directions follow enum gdl_direction's order
  * (left, up-left, up, up-right, right, down-right, down, down-left).

@@ -1,5 +1,5 @@
 /*
- * The observation vocabulary of DESIGN.md §5 (thesis Table 4.1): keys,
+ * The observation vocabulary of docs/annotate.md (thesis Table 4.1): keys,
  * their columns and their values, the first of each neutral. The schema's
  * CHECK constraints list the same values; tests/test_db.c keeps the two
  * in step.

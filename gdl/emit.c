@@ -1,7 +1,7 @@
 /*
- * gdl/emit.c: the canonical text of a GDL document (DESIGN.md §6).
+ * gdl/emit.c: the canonical text of a GDL document (docs/gdl.md §7).
  *
- * The canonical form is the style of DESIGN.md §6 and docs/gdl.md: two
+ * The canonical form is the style of docs/gdl.md §1-§4 and §7: two
  * spaces of indentation, sections and keys in a fixed order, every
  * behaviour parameter written out (defaults too), brow parts always as
  * lists, a lid part with one move as a single tuple. Numbers: a whole

@@ -1,5 +1,5 @@
 /*
- * gdl: the Gaze Description Language (DESIGN.md §6, docs/gdl.md).
+ * gdl: the Gaze Description Language (docs/design.md §6, docs/gdl.md).
  *
  * A GDL file is a Lua chunk assigning one global: Animation (an
  * expression), Storyboard (a list of actions), Face (a face profile) or
@@ -46,7 +46,7 @@ enum gdl_mode { GDL_MODE_TALKING, GDL_MODE_LISTENING };
 
 /*
  * The eight gaze directions, in the order of the observation vocabulary
- * (DESIGN.md §5) and of the `observed` behaviour's `directions` list.
+ * (docs/design.md §5) and of the `observed` behaviour's `directions` list.
  * In the character's own frame: RIGHT is the character's right.
  */
 enum gdl_direction {
@@ -61,7 +61,7 @@ enum gdl_direction {
 };
 #define GDL_DIRECTION_COUNT 8
 
-/* The behaviours of DESIGN.md §6, by their GDL names. */
+/* The behaviours of docs/gdl.md §2, by their GDL names. */
 enum gdl_behaviour_kind {
 	GDL_BEHAVIOUR_DEFAULT,           /* "default", mode */
 	GDL_BEHAVIOUR_STATIC,            /* "static" */
@@ -161,7 +161,7 @@ struct gdl_storyboard {
 
 /*
  * A face profile (Face = {...}): FAP values, in the FAP's units, of
- * intensity 1.0 for each channel (DESIGN.md §8's table gives the default
+ * intensity 1.0 for each channel (docs/generate.md, "The face mapping and face profiles", gives the default
  * profile, which gdl_face_default fills).
  */
 struct gdl_face {
@@ -301,7 +301,7 @@ const char *gdl_gaze_model_name(enum gdl_gaze_model model);
 const char *gdl_question_kind_name(enum gdl_question_kind kind);
 const char *gdl_question_scope_name(enum gdl_question_scope scope);
 
-/* The sandbox's limits (DESIGN.md §6). */
+/* The sandbox's limits (docs/gdl.md §5). */
 #define GDL_MEMORY_LIMIT (16u * 1024u * 1024u)
 #define GDL_FILE_LIMIT (1024u * 1024u)
 
@@ -336,7 +336,7 @@ int gdl_load_file(const char *path, unsigned expected,
 void gdl_document_free(struct gdl_document *document);
 
 /*
- * Writes the canonical text of a document (DESIGN.md §6 style, stable key
+ * Writes the canonical text of a document (docs/gdl.md §7 style, stable key
  * order, shortest round-tripping numbers) to buf. `comment`, when not NULL,
  * is written first as "-- " lines (the compiler's provenance).
  */
@@ -352,7 +352,7 @@ void gdl_emit_behaviour(const struct gdl_behaviour *behaviour,
 /* The neutral expression (every part absent). */
 void gdl_expression_neutral(struct gdl_expression *expression);
 
-/* Fills the default face profile of DESIGN.md §8 (name "default", owned). */
+/* Fills the default face profile (docs/generate.md; name "default", owned). */
 void gdl_face_default(struct gdl_face *face);
 
 /* Behaviour and direction names, as GDL writes them ("lookTo", "up-left"

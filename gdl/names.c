@@ -1,7 +1,7 @@
 /*
  * gdl/names.c: the names GDL uses for sides, movements, behaviours and
  * directions; the defaults of behaviours, of the neutral expression and of
- * the default face profile (DESIGN.md §6 and §8).
+ * the default face profile (docs/gdl.md §2 and §4).
  */
 #include <stddef.h>
 #include <string.h>
@@ -26,7 +26,7 @@ const char *const gdl_behaviour_names[GDL_BEHAVIOUR_KIND_COUNT] = {
 	"turnEyes",        "observed",
 };
 
-/* Directions in the vocabulary's form (DESIGN.md §5), by enum. */
+/* Directions in the vocabulary's form (docs/design.md §5), by enum. */
 static const char *const direction_names[GDL_DIRECTION_COUNT] = {
 	"left", "up-left", "up", "up-right",
 	"right", "down-right", "down", "down-left",
@@ -118,7 +118,7 @@ const char *gdl_document_kind_name(enum gdl_document_kind kind)
 }
 
 /* Fills behaviour with kind and every optional parameter at its default
- * (DESIGN.md §6); the parameters the kind does not use are zero. */
+ * (docs/gdl.md §2); the parameters the kind does not use are zero. */
 void gdl_behaviour_defaults(enum gdl_behaviour_kind kind,
 			    struct gdl_behaviour *behaviour)
 {
@@ -166,7 +166,8 @@ void gdl_expression_neutral(struct gdl_expression *expression)
 	expression->mouth = GDL_MOUTH_NONE;
 }
 
-/* The default face profile of DESIGN.md §8; face->name is owned. */
+/* The default face profile (docs/generate.md, "The face mapping and face
+ * profiles"); face->name is owned. */
 void gdl_face_default(struct gdl_face *face)
 {
 	memset(face, 0, sizeof *face);

@@ -1,5 +1,5 @@
 /*
- * gdl/sandbox.c: runs a GDL chunk where it can do no harm (DESIGN.md §6)
+ * gdl/sandbox.c: runs a GDL chunk where it can do no harm (docs/gdl.md §5)
  * and copies what it assigned into C.
  *
  * Every file gets a fresh lua_State whose allocator refuses to hold more

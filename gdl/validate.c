@@ -1,6 +1,6 @@
 /*
  * gdl/validate.c: turns the value tree a chunk left into the structs of
- * gdl.h, checking every section, tuple and value of DESIGN.md §6. Every
+ * gdl.h, checking every section, tuple and value of docs/gdl.md §1-§4. Every
  * problem is reported with its key path (Animation.eyelids.upper[2]), the
  * value found, what is allowed and, for a misspelt name, the nearest valid
  * one; validation goes on after a problem, so a file's problems are all

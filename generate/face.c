@@ -1,5 +1,5 @@
 /*
- * generate/face.c: the face mapping of DESIGN.md §8. An expression's
+ * generate/face.c: the face mapping of docs/generate.md. An expression's
  * intensities become FAP values under a face profile (intensity 1.0 is the
  * profile's value for that channel); the lids follow the eyes (Eqs. 4.7,
  * 4.8); blinks have the thesis' 8-frame shape. In FAPs 19-36 odd numbers

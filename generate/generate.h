@@ -1,8 +1,8 @@
 /*
- * generate: the gaze generator (DESIGN.md §8, docs/generate.md).
+ * generate: the gaze generator (docs/design.md §8, docs/generate.md).
  *
  * Lee, Badler & Badler's statistical saccade model ("Eyes Alive", 2002, as
- * the thesis gives it in §4.1.3), bent by the behaviours of DESIGN.md §6,
+ * the thesis gives it in §4.1.3), bent by the behaviours of docs/gdl.md §2,
  * with head-eye and lid-eye coupling, blinks, transitions between actions
  * and the MPEG-4 face mapping of a face profile; played by one of two
  * models (enum generator_model): the calibrated one, which follows
@@ -50,7 +50,7 @@ double gaze_random_uniform(struct gaze_random *random);
 /* A standard normal draw (Box-Muller, two uniforms per draw). */
 double gaze_random_normal(struct gaze_random *random);
 
-/* ---- Lee's saccade model (DESIGN.md §8) ---- */
+/* ---- Lee's saccade model (docs/generate.md) ---- */
 
 /* Whether a fixation is on the interlocutor (the primary position) or away
  * from it. */
@@ -111,7 +111,7 @@ double lee_interval(struct gaze_random *random, enum gdl_mode mode,
 		    enum gaze_target target);
 
 /* The analytic mean in seconds of lee_interval's distribution (truncated
- * at 50 ms), as DESIGN.md §8 publishes it: 3.358, 0.426, 7.917, 0.460. */
+ * at 50 ms), as docs/generate.md gives it: 3.358, 0.426, 7.917, 0.460. */
 double lee_interval_published_mean(enum gdl_mode mode,
 				   enum gaze_target target);
 
@@ -359,7 +359,7 @@ int generator_storyboard_frames(const struct gdl_storyboard *storyboard,
 				long long limit, long long *frames,
 				struct olhar_error *err);
 
-/* ---- writers (DESIGN.md §8); each returns OLHAR_IO when the stream
+/* ---- writers (docs/generate.md); each returns OLHAR_IO when the stream
  * failed, naming `path` ---- */
 
 /*

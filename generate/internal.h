@@ -38,7 +38,7 @@ enum gaze_stream {
 
 /* ---- plan.c: the behaviours ---- */
 
-/* When the head follows the eyes (DESIGN.md §8, Chopra-Khullar & Badler):
+/* When the head follows the eyes (docs/generate.md, "Head, lids and eyes"; Chopra-Khullar & Badler):
  * past 25° horizontally or 10° vertically, always, or never. */
 enum head_rule { HEAD_RULE_LITERATURE, HEAD_RULE_ALWAYS, HEAD_RULE_NEVER };
 

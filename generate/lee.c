@@ -1,6 +1,6 @@
 /*
  * generate/lee.c: Lee, Badler & Badler's saccade model as the thesis gives
- * it (§4.1.3) with DESIGN.md §8's two corrections: down-right is 7.79 %, and
+ * it (§4.1.3) with docs/design.md §8's two corrections: down-right is 7.79 %, and
  * the talking intervals are sampled from their densities (by rejection)
  * rather than by solving the polynomial for a uniform draw.
  *

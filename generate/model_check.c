@@ -2,7 +2,7 @@
  * generate/model_check.c: `olhar model check`. Plays Lee's engine in each
  * mode through the generator itself (so what is checked is what generate
  * writes), gathers its saccades, and compares them with the published
- * figures of DESIGN.md §8: the direction table, the magnitude law and its
+ * figures of docs/generate.md: the direction table, the magnitude law and its
  * caps, the mutual-gaze shares, the duration law, the interval means and
  * the 50 ms minimum.
  */

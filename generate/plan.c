@@ -1,5 +1,5 @@
 /*
- * generate/plan.c: the behaviours of DESIGN.md §6 as changes to Lee's
+ * generate/plan.c: the behaviours of docs/gdl.md §2 as changes to Lee's
  * engine (direction weights, magnitude and interval factors, the mutual
  * probability, the head rule) or as scripts of saccades at fixed times.
  */

@@ -1,6 +1,6 @@
 /*
  * generate/writers.c: the files the generator's output goes to. The FAP
- * file follows DESIGN.md §8 to the letter (what Xface and Greta both
+ * file follows docs/generate.md, "The FAP file", to the letter (what Xface and Greta both
  * read); the trace and events files are CSV (RFC 4180) with the headers
  * docs/generate.md documents. Integers are formatted by hand: the FAP file
  * of a long animation is mostly integers, and printf would be most of the

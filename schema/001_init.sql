@@ -182,7 +182,7 @@ CREATE TABLE expression (
 	UNIQUE (emotion_id, source)
 ) STRICT;
 
--- The eye-behaviour parameters compiled for a state (DESIGN.md §7).
+-- The eye-behaviour parameters compiled for a state (docs/compile.md, "The parameter set").
 -- Directions in the vocabulary's order: left, up-left, up, up-right,
 -- right, down-right, down, down-left.
 CREATE TABLE behaviour_params (

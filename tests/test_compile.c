@@ -1,6 +1,6 @@
 /*
  * The compiler's pure core (compile/tally.c, compile/derive.c): every rule
- * of DESIGN.md §7 on small hand-made observation sets, no database.
+ * of docs/compile.md on small hand-made observation sets, no database.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -16,7 +16,7 @@
 
 /* ---- building observation sets ---- */
 
-/* round2 of DESIGN.md §7, for the expectations. */
+/* round2 of docs/compile.md, for the expectations. */
 static double round2_test(double value)
 {
 	return round(value * 100.0) / 100.0;

@@ -1,6 +1,6 @@
 /*
  * FAP files as olhar writes them: the strict reader of tests/test_fap_reader.h
- * refuses each broken rule of DESIGN.md §8, and accepts every file `olhar
+ * refuses each broken rule of docs/generate.md, "The FAP file", and accepts every file `olhar
  * generate` writes (the thesis' storyboard, the Appendix C scenes, every
  * behaviour, other frame rates, another face profile); the eye FAPs equal
  * the trace's degrees converted to FAP units; the trace's FAP columns equal

@@ -1,6 +1,6 @@
 /*
  * A strict reader of MPEG-4 FAP 2.1 files, for the tests: it accepts a file
- * only when it follows every rule of DESIGN.md §8 (what Xface and Greta
+ * only when it follows every rule of docs/generate.md, "The FAP file" (what Xface and Greta
  * both read), and says which rule a file breaks:
  *
  *   - the header "2.1 NAME FPS NFRAMES": NAME without whitespace, FPS and

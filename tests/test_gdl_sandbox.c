@@ -1,5 +1,5 @@
 /*
- * Tests of the GDL sandbox (DESIGN.md §6): every hostile file of the
+ * Tests of the GDL sandbox (docs/gdl.md §5): every hostile file of the
  * issue is refused with a clear error, reaches nothing outside, and (when
  * not under a sanitizer, which reserves address space of its own) is
  * refused by the CLI inside a 64 MiB address-space limit.

@@ -687,7 +687,7 @@ static void test_head_follows_large_gaze_shifts(void **state)
 	assert_int_equal(pitch, 0); /* 9.9° vertically */
 }
 
-/* An independent model of the head's coupling (DESIGN.md §8): each axis
+/* An independent model of the head's coupling (docs/generate.md, "Head, lids and eyes"): each axis
  * critically damped, time constant 0.15 s, towards its target. */
 struct head_model {
 	double target, error, velocity, since;

@@ -41,7 +41,7 @@ static double integrate(double (*f)(double, void *), void *data, double a,
 	return sum * h / 3.0;
 }
 
-/* The talking densities of DESIGN.md §8 (frames at 30 fps), written out
+/* The talking densities of docs/generate.md (frames at 30 fps), written out
  * here again so the test does not trust the library's copy. */
 static double mutual_density(double x, void *data)
 {
@@ -349,7 +349,7 @@ static void test_bell_profile(void **state)
 static void test_published_means_verified(void **state)
 {
 	(void)state;
-	/* DESIGN.md §8's means, from the densities truncated at 50 ms. */
+	/* docs/generate.md's means, from the densities truncated at 50 ms. */
 	double talking_mutual = truncated_mean(mutual_density, 345.36);
 	double talking_away = truncated_mean(away_density, 60.85);
 	double listening_mutual = truncated_normal_mean(237.5, 47.1);

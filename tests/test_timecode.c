@@ -1,5 +1,5 @@
 /*
- * Timecodes (DESIGN.md §5): the four forms accepted, every malformed one
+ * Timecodes (docs/annotate.md, "Timecodes"): the four forms accepted, every malformed one
  * refused with its reason, formatting, frame numbers and round trips.
  */
 #include <setjmp.h>

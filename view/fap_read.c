@@ -1,5 +1,5 @@
 /*
- * The strict FAP file reader: every rule of DESIGN.md §8, so that what
+ * The strict FAP file reader: every rule of docs/generate.md, "The FAP file", so that what
  * plot and preview show is exactly what Xface or Greta would play, and a
  * malformed file is refused with FILE:LINE: and what was expected. It
  * reads the file a block at a time, one line at a time, so its memory does

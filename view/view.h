@@ -1,5 +1,5 @@
 /*
- * view: pictures of an animation (DESIGN.md §9, docs/view.md).
+ * view: pictures of an animation (docs/design.md §9, docs/view.md).
  *
  * A view_timeline holds an animation's frames as FAP channels, with the
  * storyboard's actions when they are known. It is filled from a FAP file
@@ -28,7 +28,7 @@
 /* FAPs are numbered 1..VIEW_FAP_COUNT. */
 #define VIEW_FAP_COUNT 68
 
-/* The FAPs the face and the plot read (DESIGN.md §8's face mapping). */
+/* The FAPs the face and the plot read (docs/generate.md, "The face mapping and face profiles"). */
 enum view_fap {
 	VIEW_FAP_OPEN_JAW = 3,
 	VIEW_FAP_STRETCH_LEFT_CORNER = 6,
@@ -221,7 +221,7 @@ bool view_frame_lids_closed(const struct view_timeline *timeline, long frame);
 bool view_frame_in_saccade(const struct view_timeline *timeline, long frame);
 
 /*
- * Parses the text of a FAP file (DESIGN.md §8, strictly: header
+ * Parses the text of a FAP file (docs/generate.md, "The FAP file", strictly: header
  * `2.1 NAME FPS NFRAMES`, per frame a mask line of 68 flags and a value
  * line, the same mask on every frame, FAPs 1 and 2 never masked, frames
  * 0..N-1, integers, LF, single spaces, no blank lines, one final newline,
