@@ -56,7 +56,7 @@ int play_parse_blink_jitter(const char *text, double *value,
 				 "number", text);
 	if (!(parsed >= 0.0 && parsed <= GENERATOR_MAX_BLINK_JITTER))
 		return error_set(err, OLHAR_USAGE,
-				 "option '--blink-jitter': %s seconds is out "
+				 "--blink-jitter: %s seconds is out "
 				 "of [0, %g]",
 				 text, GENERATOR_MAX_BLINK_JITTER);
 	*value = parsed;

@@ -21,6 +21,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <setjmp.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
 #include "base/base.h"
 
 const char *olhar_binary(void)
@@ -274,6 +279,94 @@ int scratch_teardown(void **state)
 	scratch_remove(*state);
 	free(*state);
 	return 0;
+}
+
+void scratch_project_create(struct scratch_project *project, bool initialise)
+{
+	project->dir = scratch_dir();
+	project->db = path_join(project->dir, "olhar.db");
+	if (initialise)
+		olhar_ok(project->db, "db", "init", NULL);
+}
+
+void scratch_project_remove(struct scratch_project *project)
+{
+	scratch_remove(project->dir);
+	free(project->dir);
+	free(project->db);
+	project->dir = project->db = NULL;
+}
+
+int scratch_project_setup(void **state)
+{
+	struct scratch_project *project = xcalloc(1, sizeof *project);
+	scratch_project_create(project, true);
+	*state = project;
+	return 0;
+}
+
+int scratch_project_teardown(void **state)
+{
+	scratch_project_remove(*state);
+	free(*state);
+	return 0;
+}
+
+/* Runs olhar on db with the argument list; fails the test unless it
+ * exits 0. Returns its standard output (the caller frees). */
+static char *olhar_must_succeed(const char *db, va_list args)
+{
+	const char *argv[64];
+	size_t count = 0;
+	if (db) {
+		argv[count++] = "--db";
+		argv[count++] = db;
+	}
+	const char *arg;
+	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
+		argv[count++] = arg;
+	argv[count] = NULL;
+	struct run_result result;
+	if (run_olhar_argv(&result, NULL, argv) != 0) {
+		struct strbuf command = {0};
+		for (size_t i = 0; i < count; i++)
+			strbuf_printf(&command, " %s", argv[i]);
+		fail_msg("olhar%s: exit status %d, not 0; stderr: %s",
+			 command.data, result.status, result.err);
+	}
+	free(result.err);
+	return result.out;
+}
+
+void olhar_ok(const char *db, ...)
+{
+	va_list args;
+	va_start(args, db);
+	free(olhar_must_succeed(db, args));
+	va_end(args);
+}
+
+char *olhar_output(const char *db, ...)
+{
+	va_list args;
+	va_start(args, db);
+	char *out = olhar_must_succeed(db, args);
+	va_end(args);
+	return out;
+}
+
+void table_6_2_add(const char *db, bool observations)
+{
+	olhar_ok(db, "film", "add", "The Incredibles", "--style", "cartoon-human",
+		 NULL);
+	olhar_ok(db, "film", "add", "Ice Age", "--style", "cartoon-nonhuman", NULL);
+	olhar_ok(db, "film", "add", "Ice Age: The Meltdown", "--style",
+		 "cartoon-nonhuman", NULL);
+	if (!observations)
+		return;
+	char *fixture = source_path("tests/fixtures/compile/table_6_2.csv");
+	olhar_ok(db, "annotate", "import", fixture, NULL);
+	free(fixture);
 }
 
 void file_write(const char *path, const char *content)

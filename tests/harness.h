@@ -52,6 +52,38 @@ void scratch_remove(const char *path);
 int scratch_setup(void **state);
 int scratch_teardown(void **state);
 
+/*
+ * A scratch folder with a database path in it: dir, and db = dir/olhar.db
+ * (both owned). scratch_project_create makes the folder and, when
+ * initialise is true, runs `olhar db init` on db, failing the test if it
+ * fails; scratch_project_remove removes the folder and frees both.
+ * scratch_project_setup and _teardown do the same for cmocka, with an
+ * initialised database: *state is the struct scratch_project *.
+ */
+struct scratch_project {
+	char *dir;
+	char *db;
+};
+void scratch_project_create(struct scratch_project *project, bool initialise);
+void scratch_project_remove(struct scratch_project *project);
+int scratch_project_setup(void **state);
+int scratch_project_teardown(void **state);
+
+/* Adds to db the three films of the thesis' Table 6.2 (The Incredibles,
+ * Ice Age, Ice Age: The Meltdown, with their styles) and, when
+ * observations is true, its sixteen observations
+ * (tests/fixtures/compile/table_6_2.csv). */
+void table_6_2_add(const char *db, bool observations);
+
+/*
+ * Runs `olhar --db DB ARGUMENTS...` (the NULL-terminated arguments; no
+ * --db when db is NULL) for a step that must succeed: fails the test,
+ * showing the command and its standard error, unless it exits 0.
+ * olhar_output returns its standard output too (the caller frees).
+ */
+void olhar_ok(const char *db, ...);
+char *olhar_output(const char *db, ...);
+
 /* dir/name as a new string. */
 char *path_join(const char *dir, const char *name);
 

@@ -183,25 +183,15 @@ static void test_builder_scenes(void **state)
 
 /* ---- end to end ---- */
 
-/* A scratch database with the film and one fixture imported; returns
- * the folder (caller removes and frees) and sets *db. */
-static char *database_with(const char *fixture, char **db)
+/* A scratch database with the film and one fixture imported (remove it
+ * with scratch_project_remove). */
+static void database_with(const char *fixture, struct scratch_project *project)
 {
-	char *dir = scratch_dir();
-	*db = path_join(dir, "olhar.db");
-	struct run_result result;
-	assert_int_equal(run_olhar(&result, NULL, "--db", *db, "db", "init", NULL), 0);
-	run_result_free(&result);
-	assert_int_equal(run_olhar(&result, NULL, "--db", *db, "film", "add", "Reliability",
-				   NULL), 0);
-	run_result_free(&result);
+	scratch_project_create(project, true);
+	olhar_ok(project->db, "film", "add", "Reliability", NULL);
 	char *path = source_path(fixture);
-	run_olhar(&result, NULL, "--db", *db, "annotate", "import", path, NULL);
-	if (result.status != 0)
-		fail_msg("import of %s: %s", fixture, result.err);
-	run_result_free(&result);
+	olhar_ok(project->db, "annotate", "import", path, NULL);
 	free(path);
-	return dir;
 }
 
 /* The field object named name in agreement's JSON. */
@@ -219,8 +209,9 @@ static const cJSON *json_field(const cJSON *root, const char *name)
 static void test_cli_nominal_example(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = database_with("tests/fixtures/compile/krippendorff_nominal.csv", &db);
+	struct scratch_project project;
+	database_with("tests/fixtures/compile/krippendorff_nominal.csv", &project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "agreement", NULL), 0);
 	assert_non_null(strstr(result.out,
@@ -328,17 +319,16 @@ static void test_cli_nominal_example(void **state)
 	free(first);
 	free(again);
 	free(other);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* The binary example logged as the emotion label of two annotators. */
 static void test_cli_binary_example(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = database_with("tests/fixtures/compile/krippendorff_binary.csv", &db);
+	struct scratch_project project;
+	database_with("tests/fixtures/compile/krippendorff_binary.csv", &project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "agreement", "--format", "json",
 				   NULL), 0);
@@ -352,9 +342,7 @@ static void test_cli_binary_example(void **state)
 				   "emotion", NULL), 0);
 	assert_non_null(strstr(result.out, "\nemotion              0.095  [-"));
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* No scene with two annotators: one sentence; bad options are usage
@@ -362,11 +350,10 @@ static void test_cli_binary_example(void **state)
 static void test_cli_nothing_pairable(void **state)
 {
 	(void)state;
-	char *dir = scratch_dir();
-	char *db = path_join(dir, "olhar.db");
+	struct scratch_project project;
+	scratch_project_create(&project, true);
+	const char *db = project.db;
 	struct run_result result;
-	assert_int_equal(run_olhar(&result, NULL, "--db", db, "db", "init", NULL), 0);
-	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "agreement", NULL), 0);
 	assert_string_equal(result.out,
 			    "No scene was logged by two or more annotators: 0 "
@@ -408,7 +395,8 @@ static void test_cli_nothing_pairable(void **state)
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "agreement", "--format", "jsn",
 				   NULL), 2);
-	assert_non_null(strstr(result.err, "did you mean 'json'?"));
+	assert_string_equal(result.err, "olhar: --format: unknown format 'jsn'; allowed: "
+					"table, csv, json; did you mean 'json'?\n");
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "agreement",
 				   "--min-overlap", "0", NULL), 2);
@@ -425,9 +413,7 @@ static void test_cli_nothing_pairable(void **state)
 					   "table|csv|json] [--min-overlap X] [--key "
 					   "KEY] [--bootstrap N] [--seed S]\n"));
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* Cohen's kappa against Cohen's own example (1960, Table 2b, p. 45: 200

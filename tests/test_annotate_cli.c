@@ -20,14 +20,8 @@
 #include "base/base.h"
 #include "tests/harness.h"
 
-/* A scratch folder with an initialised database and its films. */
-struct fixture {
-	char *dir;
-	char *db;
-};
-
 /* Runs olhar --db fixture->db with the NULL-terminated arguments. */
-static int olhar(struct run_result *result, const struct fixture *fixture,
+static int olhar(struct run_result *result, const struct scratch_project *fixture,
 		 const char *input, ...)
 {
 	const char *argv[64] = { "--db", fixture->db };
@@ -40,26 +34,6 @@ static int olhar(struct run_result *result, const struct fixture *fixture,
 	va_end(args);
 	argv[count] = NULL;
 	return run_olhar_argv(result, input, argv);
-}
-
-/* Runs a command that must succeed; returns its stdout (caller frees). */
-static char *olhar_ok(const struct fixture *fixture, ...)
-{
-	const char *argv[64] = { "--db", fixture->db };
-	size_t count = 2;
-	va_list args;
-	va_start(args, fixture);
-	const char *arg;
-	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
-		argv[count++] = arg;
-	va_end(args);
-	argv[count] = NULL;
-	struct run_result result;
-	if (run_olhar_argv(&result, NULL, argv) != 0)
-		fail_msg("olhar %s %s failed (%d): %s", argv[2],
-			 count > 3 ? argv[3] : "", result.status, result.err);
-	free(result.err);
-	return result.out;
 }
 
 /* Checks a run's status and its exact stderr. */
@@ -75,14 +49,14 @@ static void expect_failure(struct run_result *result, int status,
 }
 
 /* The output of a sqlite3 query on the fixture's database (caller frees). */
-static char *sql(const struct fixture *fixture, const char *query)
+static char *sql(const struct scratch_project *fixture, const char *query)
 {
 	char *out = NULL;
 	assert_int_equal(shell(&out, "sqlite3 '%s' \"%s\"", fixture->db, query), 0);
 	return out;
 }
 
-static void expect_sql(const struct fixture *fixture, const char *query,
+static void expect_sql(const struct scratch_project *fixture, const char *query,
 		       const char *expected)
 {
 	char *out = sql(fixture, query);
@@ -90,40 +64,28 @@ static void expect_sql(const struct fixture *fixture, const char *query,
 	free(out);
 }
 
+/* A scratch folder with an initialised database and its films. */
 static int setup(void **state)
 {
-	struct fixture *fixture = xcalloc(1, sizeof *fixture);
-	fixture->dir = scratch_dir();
-	fixture->db = path_join(fixture->dir, "olhar.db");
-	free(olhar_ok(fixture, "db", "init", NULL));
-	char *id = olhar_ok(fixture, "film", "add", "The Incredibles", "--year",
-			    "2004", "--studio", "Pixar", "--style",
-			    "cartoon-human", NULL);
+	scratch_project_setup(state);
+	struct scratch_project *fixture = *state;
+	char *id = olhar_output(fixture->db, "film", "add", "The Incredibles",
+				"--year", "2004", "--studio", "Pixar", "--style",
+				"cartoon-human", NULL);
 	assert_string_equal(id, "1\n");
 	free(id);
-	id = olhar_ok(fixture, "film", "add", "Ice Age", "--year", "2002",
-		      "--studio", "Blue Sky", "--style", "cartoon-nonhuman",
-		      "--fps", "25", NULL);
+	id = olhar_output(fixture->db, "film", "add", "Ice Age", "--year", "2002",
+			  "--studio", "Blue Sky", "--style", "cartoon-nonhuman",
+			  "--fps", "25", NULL);
 	assert_string_equal(id, "2\n");
 	free(id);
-	*state = fixture;
-	return 0;
-}
-
-static int teardown(void **state)
-{
-	struct fixture *fixture = *state;
-	scratch_remove(fixture->dir);
-	free(fixture->dir);
-	free(fixture->db);
-	free(fixture);
 	return 0;
 }
 
 /* Adds the anger scene of The Incredibles; returns the printed id. */
-static char *add_anger(const struct fixture *fixture)
+static char *add_anger(const struct scratch_project *fixture)
 {
-	return olhar_ok(fixture, "annotate", "add", "--film", "The Incredibles",
+	return olhar_output(fixture->db, "annotate", "add", "--film", "The Incredibles",
 			"--start", "00:29:23", "--end", "00:29:25", "--emotion",
 			"Raiva", "--annotator", "ana", "--role", "listening",
 			"brows.inner=down", "eyes.magnitude=none", NULL);
@@ -133,7 +95,7 @@ static char *add_anger(const struct fixture *fixture)
 
 static void test_every_command_has_help(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	static const char *const commands[][2] = {
 		{ "film", "add" },	       { "film", "list" },
 		{ "film", "edit" },	       { "film", "rm" },
@@ -173,8 +135,8 @@ static void test_every_command_has_help(void **state)
 
 static void test_films(void **state)
 {
-	struct fixture *fixture = *state;
-	char *out = olhar_ok(fixture, "film", "list", NULL);
+	struct scratch_project *fixture = *state;
+	char *out = olhar_output(fixture->db, "film", "list", NULL);
 	assert_string_equal(out,
 			    "ID  TITLE            YEAR  STUDIO    STYLE             FPS\n"
 			    "2   Ice Age          2002  Blue Sky  cartoon-nonhuman  25\n"
@@ -202,7 +164,7 @@ static void test_films(void **state)
 	olhar(&result, fixture, NULL, "film", "add", "  ", NULL);
 	expect_failure(&result, 1, "olhar: TITLE: a film needs a title in UTF-8 "
 				   "text\n");
-	out = olhar_ok(fixture, "film", "add", " Up ", NULL);
+	out = olhar_output(fixture->db, "film", "add", " Up ", NULL);
 	assert_string_equal(out, "3\n");
 	free(out);
 	expect_sql(fixture, "SELECT title, style, fps FROM film WHERE id = 3",
@@ -213,8 +175,8 @@ static void test_films(void **state)
  * refused naming the film it matches, and --film finds the one film. */
 static void test_titles_cannot_split(void **state)
 {
-	struct fixture *fixture = *state;
-	free(olhar_ok(fixture, "film", "add", "Up", "--year", "2009", NULL));
+	struct scratch_project *fixture = *state;
+	olhar_ok(fixture->db, "film", "add", "Up", "--year", "2009", NULL);
 	static const char *const twins[] = { "up", "UP", "Úp", " up " };
 	for (size_t i = 0; i < sizeof twins / sizeof twins[0]; i++) {
 		struct run_result result;
@@ -229,12 +191,12 @@ static void test_titles_cannot_split(void **state)
 		free(trimmed);
 	}
 	expect_sql(fixture, "SELECT count(*) FROM film", "3\n");
-	free(olhar_ok(fixture, "annotate", "add", "--film", "uP", "--start", "0:01",
+	olhar_ok(fixture->db, "annotate", "add", "--film", "uP", "--start", "0:01",
 		      "--end", "0:02", "--emotion", "joy", "--character", "Carl",
-		      NULL));
-	free(olhar_ok(fixture, "annotate", "add", "--film", "ÚP", "--start", "0:01",
+		      NULL);
+	olhar_ok(fixture->db, "annotate", "add", "--film", "ÚP", "--start", "0:01",
 		      "--end", "0:02", "--emotion", "joy", "--character", "carl",
-		      NULL));
+		      NULL);
 	/* One film, one character (as first written), one scene. */
 	expect_sql(fixture, "SELECT DISTINCT f.title, c.name, s.id FROM observation "
 			    "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
@@ -247,7 +209,7 @@ static void test_titles_cannot_split(void **state)
  * version; film rm refuses a film observations are of. */
 static void test_film_edit_rm_and_history(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "ice age",
 			       "--title", "Ice Age (2002)", "--studio", "", "--year",
@@ -290,7 +252,7 @@ static void test_film_edit_rm_and_history(void **state)
 	expect_failure(&result, 1, "olhar: unknown film 'Ice Ag'; did you mean "
 				   "'ICE AGE (2002)'? (add it with 'olhar film "
 				   "add', or see 'olhar film list')\n");
-	char *history = olhar_ok(fixture, "film", "history", "ice age (2002)", NULL);
+	char *history = olhar_output(fixture->db, "film", "history", "ice age (2002)", NULL);
 	assert_int_equal(strncmp(history, "film 2\nfirst:\n  title: Ice Age\n"
 					  "  year: 2002\n  studio: Blue Sky\n"
 					  "  style: cartoon-nonhuman\n  fps: 25\n",
@@ -305,7 +267,7 @@ static void test_film_edit_rm_and_history(void **state)
 	free(history);
 	/* rm: refused while an observation, even a deleted one, is of it. */
 	free(add_anger(fixture));
-	free(olhar_ok(fixture, "annotate", "rm", "1", NULL));
+	olhar_ok(fixture->db, "annotate", "rm", "1", NULL);
 	olhar(&result, fixture, NULL, "film", "rm", "the incredibles", NULL);
 	expect_failure(&result, 1, "olhar: film 'The Incredibles' (id 1) has 1 "
 				   "observation (1 of them deleted, which 'olhar "
@@ -318,14 +280,14 @@ static void test_film_edit_rm_and_history(void **state)
 	assert_string_equal(result.err, "olhar: film 2 ('ICE AGE (2002)') removed "
 					"(its history: 'olhar film history 2')\n");
 	run_result_free(&result);
-	char *list = olhar_ok(fixture, "film", "list", NULL);
+	char *list = olhar_output(fixture->db, "film", "list", NULL);
 	assert_null(strstr(list, "ICE AGE"));
 	free(list);
 	/* Its title is free again; the removed film keeps its history. */
-	char *id = olhar_ok(fixture, "film", "add", "Ice Age (2002)", NULL);
+	char *id = olhar_output(fixture->db, "film", "add", "Ice Age (2002)", NULL);
 	assert_string_equal(id, "3\n");
 	free(id);
-	history = olhar_ok(fixture, "film", "history", "2", NULL);
+	history = olhar_output(fixture->db, "film", "history", "2", NULL);
 	assert_non_null(strstr(history, " delete\nnow: removed\n"));
 	free(history);
 	olhar(&result, fixture, NULL, "film", "rm", "2", NULL);
@@ -333,21 +295,21 @@ static void test_film_edit_rm_and_history(void **state)
 				   "(see 'olhar film history 2')\n");
 	expect_sql(fixture, "SELECT film_id, change FROM film_history ORDER BY id",
 		   "2|update\n2|update\n2|delete\n");
-	free(olhar_ok(fixture, "db", "check", NULL));
+	olhar_ok(fixture->db, "db", "check", NULL);
 }
 
 /* film list in its three formats. */
 static void test_film_list_formats(void **state)
 {
-	struct fixture *fixture = *state;
-	free(olhar_ok(fixture, "film", "add", "Up, \"the\" film", NULL));
-	char *out = olhar_ok(fixture, "film", "list", "--format", "csv", NULL);
+	struct scratch_project *fixture = *state;
+	olhar_ok(fixture->db, "film", "add", "Up, \"the\" film", NULL);
+	char *out = olhar_output(fixture->db, "film", "list", "--format", "csv", NULL);
 	assert_string_equal(out, "id,title,year,studio,style,fps\n"
 				 "2,Ice Age,2002,Blue Sky,cartoon-nonhuman,25\n"
 				 "1,The Incredibles,2004,Pixar,cartoon-human,24\n"
 				 "3,\"Up, \"\"the\"\" film\",,,other,24\n");
 	free(out);
-	out = olhar_ok(fixture, "film", "list", "--format", "json", NULL);
+	out = olhar_output(fixture->db, "film", "list", "--format", "json", NULL);
 	assert_non_null(strstr(out, "\"title\":\t\"Up, \\\"the\\\" film\",\n"
 				    "\t\t\"year\":\tnull,\n\t\t\"studio\":\tnull,"));
 	assert_non_null(strstr(out, "\"id\":\t2,\n\t\t\"title\":\t\"Ice Age\",\n"
@@ -363,20 +325,20 @@ static void test_film_list_formats(void **state)
  * merges only with --merge, saying how many observations moved. */
 static void test_annotators(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));  /* by ana */
 	static const char *const names[] = { "Carla", "carla", "CÁRLA", "Rui" };
 	for (size_t i = 0; i < 4; i++) {
 		char start[16];
 		snprintf(start, sizeof start, "0:%02zu", i);
-		free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+		olhar_ok(fixture->db, "annotate", "add", "--film", "Ice Age",
 			      "--start", start, "--end", "1:00", "--emotion", "joy",
-			      "--annotator", names[i], NULL));
+			      "--annotator", names[i], NULL);
 	}
 	expect_sql(fixture, "SELECT group_concat(name, ',') FROM (SELECT name FROM "
 			    "annotator ORDER BY id)",
 		   "ana,Carla,Rui\n");
-	char *list = olhar_ok(fixture, "annotate", "list", "--annotator", "carla",
+	char *list = olhar_output(fixture->db, "annotate", "list", "--annotator", "carla",
 			      "--format", "csv", NULL);
 	assert_int_equal((int)(strstr(list, "\n5,") ? 1 : 0), 0);
 	int rows = 0;
@@ -390,7 +352,7 @@ static void test_annotators(void **state)
 	expect_failure(&result, 1, "olhar: --annotator: unknown annotator 'Karla'; "
 				   "did you mean 'Carla'? (see 'olhar annotator "
 				   "list')\n");
-	list = olhar_ok(fixture, "annotator", "list", NULL);
+	list = olhar_output(fixture->db, "annotator", "list", NULL);
 	assert_string_equal(list, "ID  NAME   OBSERVATIONS  DELETED  SCENES  FILMS\n"
 				  "1   ana    1             0        1       1\n"
 				  "2   Carla  3             0        3       1\n"
@@ -414,11 +376,11 @@ static void test_annotators(void **state)
 					"(id 2): 1 observation moved, each kept in "
 					"its history\n");
 	run_result_free(&result);
-	list = olhar_ok(fixture, "annotator", "list", "--format", "csv", NULL);
+	list = olhar_output(fixture->db, "annotator", "list", "--format", "csv", NULL);
 	assert_string_equal(list, "id,name,observations,deleted,scenes,films\n"
 				  "1,Ana,1,0,1,1\n2,Carla,4,0,4,1\n");
 	free(list);
-	char *history = olhar_ok(fixture, "annotate", "history", "5", NULL);
+	char *history = olhar_output(fixture->db, "annotate", "history", "5", NULL);
 	assert_non_null(strstr(history, " update\n  annotator: Rui -> Carla\n"));
 	free(history);
 	expect_sql(fixture, "SELECT annotator_id, change, name FROM "
@@ -434,15 +396,15 @@ static void test_annotators(void **state)
 	olhar(&result, fixture, NULL, "annotator", "rename", "Ana", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotator "
 				   "rename OLD NEW [--merge])\n");
-	free(olhar_ok(fixture, "db", "check", NULL));
+	olhar_ok(fixture->db, "db", "check", NULL);
 }
 
 /* ---- emotions ---- */
 
 static void test_emotions(void **state)
 {
-	struct fixture *fixture = *state;
-	char *out = olhar_ok(fixture, "emotion", "list", NULL);
+	struct scratch_project *fixture = *state;
+	char *out = olhar_output(fixture->db, "emotion", "list", NULL);
 	assert_int_equal(strncmp(out, "NAME ", 5), 0);
 	assert_non_null(strstr(out, "\nshame            attribution             "
 				    "negative  Vergonha\n"));
@@ -459,21 +421,21 @@ static void test_emotions(void **state)
 	expect_failure(&result, 1, "olhar: --valence: unknown valence 'negativ'; "
 				   "did you mean 'negative'? (allowed: positive "
 				   "negative neutral)\n");
-	free(olhar_ok(fixture, "emotion", "add", "boredom", "--group", "observed",
-		      "--valence", "negative", NULL));
-	free(olhar_ok(fixture, "emotion", "alias", "Tédio", "boredom", NULL));
+	olhar_ok(fixture->db, "emotion", "add", "boredom", "--group", "observed",
+		      "--valence", "negative", NULL);
+	olhar_ok(fixture->db, "emotion", "alias", "Tédio", "boredom", NULL);
 	olhar(&result, fixture, NULL, "emotion", "alias", "Tedio", "boredom", NULL);
 	expect_failure(&result, 1, "olhar: 'Tedio' already names the emotion "
 				   "'boredom'\n");
 	olhar(&result, fixture, NULL, "emotion", "alias", "Enfado", "boredum", NULL);
 	expect_failure(&result, 1, "olhar: unknown emotion 'boredum'; did you mean "
 				   "'boredom'? (see 'olhar emotion list')\n");
-	out = olhar_ok(fixture, "emotion", "list", NULL);
+	out = olhar_output(fixture->db, "emotion", "list", NULL);
 	assert_non_null(strstr(out, "\nboredom          observed                "
 				    "negative  Tédio\n"));
 	free(out);
 	/* The new alias works in observations, without its accent too. */
-	out = olhar_ok(fixture, "annotate", "add", "--film", "ice age", "--start",
+	out = olhar_output(fixture->db, "annotate", "add", "--film", "ice age", "--start",
 		       "0:10", "--end", "0:12", "--emotion", "TEDIO", NULL);
 	assert_string_equal(out, "1\n");
 	free(out);
@@ -486,7 +448,7 @@ static void test_emotions(void **state)
 
 static void test_add_prints_the_id_and_stores_the_values(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *id = add_anger(fixture);
 	assert_string_equal(id, "1\n");
 	free(id);
@@ -500,7 +462,7 @@ static void test_add_prints_the_id_and_stores_the_values(void **state)
 		   "o.emotion_id",
 		   "The Incredibles||1763000|1765000|ana|anger|listening|1|down|"
 		   "down|center|none|\n");
-	id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+	id = olhar_output(fixture->db, "annotate", "add", "--film", "Ice Age", "--start",
 		      "00:13:05:12", "--end", "00:13:06", "--emotion", "arrogancia",
 		      "--character", "Manny", "--intensity", "0.5",
 		      "eyes.direction=up-left", "--notes", "ironic", NULL);
@@ -515,7 +477,7 @@ static void test_add_prints_the_id_and_stores_the_values(void **state)
 
 static void test_portuguese_names_and_accents(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	static const char *const names[][2] = {
 		{ "Vergonha", "shame" },
 		{ "Medos-confirmados", "fears-confirmed" },
@@ -526,11 +488,11 @@ static void test_portuguese_names_and_accents(void **state)
 	for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
 		char start[16];
 		snprintf(start, sizeof start, "0:%02zu", i);
-		char *id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+		char *id = olhar_output(fixture->db, "annotate", "add", "--film", "Ice Age",
 				    "--start", start, "--end", "1:00", "--emotion",
 				    names[i][0], NULL);
 		id[strcspn(id, "\n")] = '\0';
-		char *show = olhar_ok(fixture, "annotate", "show", id, NULL);
+		char *show = olhar_output(fixture->db, "annotate", "show", id, NULL);
 		char line[64];
 		snprintf(line, sizeof line, "\nemotion: %s\n", names[i][1]);
 		if (strstr(show, line) == NULL)
@@ -548,7 +510,7 @@ static void test_portuguese_names_and_accents(void **state)
 
 static void test_add_refuses_bad_input(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	static const char *const timecodes[][3] = {
 		{ "00:04:", "00:05:00",
 		  "olhar: start: timecode '00:04:' is incomplete: the seconds are "
@@ -625,8 +587,8 @@ static void test_add_refuses_bad_input(void **state)
 
 static void test_create_film(void **state)
 {
-	struct fixture *fixture = *state;
-	char *id = olhar_ok(fixture, "annotate", "add", "--film",
+	struct scratch_project *fixture = *state;
+	char *id = olhar_output(fixture->db, "annotate", "add", "--film",
 			    "Ice Age: The Meltdown", "--start", "01:17:27", "--end",
 			    "01:27:34", "--emotion", "Vergonha", "--create-film",
 			    NULL);
@@ -638,24 +600,24 @@ static void test_create_film(void **state)
 
 static void test_sql_looking_text_is_stored_verbatim(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	const char *notes = "'); DROP TABLE observation;--";
-	char *id = olhar_ok(fixture, "annotate", "add", "--film", "Ice Age",
+	char *id = olhar_output(fixture->db, "annotate", "add", "--film", "Ice Age",
 			    "--start", "1:00", "--end", "1:01", "--emotion", "anger",
 			    "--character", "Robert'); DROP TABLE film;--",
 			    "--notes", notes, NULL);
 	free(id);
-	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	char *show = olhar_output(fixture->db, "annotate", "show", "1", NULL);
 	assert_non_null(strstr(show, "\nnotes: '); DROP TABLE observation;--\n"));
 	assert_non_null(strstr(show, "\ncharacter: Robert'); DROP TABLE film;--\n"));
 	free(show);
 	expect_sql(fixture, "SELECT notes FROM observation",
 		   "'); DROP TABLE observation;--\n");
 	expect_sql(fixture, "SELECT count(*) FROM film", "2\n");
-	char *list = olhar_ok(fixture, "annotate", "list", "--format", "csv", NULL);
+	char *list = olhar_output(fixture->db, "annotate", "list", "--format", "csv", NULL);
 	assert_non_null(strstr(list, ",'); DROP TABLE observation;--,"));
 	free(list);
-	char *check = olhar_ok(fixture, "db", "check", NULL);
+	char *check = olhar_output(fixture->db, "db", "check", NULL);
 	free(check);
 }
 
@@ -663,9 +625,9 @@ static void test_sql_looking_text_is_stored_verbatim(void **state)
 
 static void test_show(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
-	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	char *show = olhar_output(fixture->db, "annotate", "show", "1", NULL);
 	char *uuid = sql(fixture, "SELECT uuid FROM observation");
 	uuid[strlen(uuid) - 1] = '\0';
 	char *times = sql(fixture, "SELECT created_at FROM observation");
@@ -707,17 +669,17 @@ static void test_show(void **state)
 
 static void test_list_filters_and_formats(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
-	free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Ice Age", "--start",
 		      "00:13:05", "--end", "00:13:06", "--emotion", "Arrogância",
 		      "--character", "Manny", "--annotator", "rui",
 		      "eyes.direction=up", "head.pitch=down", "--intensity", "0.25",
-		      NULL));
-	free(olhar_ok(fixture, "annotate", "add", "--film", "Ice Age", "--start",
+		      NULL);
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Ice Age", "--start",
 		      "00:01:35", "--end", "00:01:40", "--emotion", "Surpresa",
-		      "--character", "Scrat", "lids.upper=raised", NULL));
-	char *out = olhar_ok(fixture, "annotate", "list", NULL);
+		      "--character", "Scrat", "lids.upper=raised", NULL);
+	char *out = olhar_output(fixture->db, "annotate", "list", NULL);
 	assert_string_equal(
 		out,
 		"ID  FILM             START         END           CHARACTER  "
@@ -730,13 +692,13 @@ static void test_list_filters_and_formats(void **state)
 		"    anger      role=listening brows.inner.l=down brows.inner.r=down "
 		"eyes.magnitude=none\n");
 	free(out);
-	out = olhar_ok(fixture, "annotate", "list", "--film", "ice age",
+	out = olhar_output(fixture->db, "annotate", "list", "--film", "ice age",
 		       "--emotion", "Surpresa", "--format", "csv", NULL);
 	assert_int_equal(strncmp(out, "id,uuid,film,", 13), 0);
 	assert_non_null(strstr(out, "\n3,"));
 	assert_null(strstr(out, "\n2,"));
 	free(out);
-	out = olhar_ok(fixture, "annotate", "list", "--annotator", "rui",
+	out = olhar_output(fixture->db, "annotate", "list", "--annotator", "rui",
 		       "--format", "json", NULL);
 	assert_int_equal(strncmp(out, "[\n{\"id\":2,", 10), 0);
 	assert_non_null(strstr(out, "\"intensity\":0.25,"));
@@ -760,7 +722,7 @@ static void test_list_filters_and_formats(void **state)
 
 static void test_edit_keeps_history(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
 	struct run_result result;
 	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "edit", "1",
@@ -786,8 +748,8 @@ static void test_edit_keeps_history(void **state)
 	run_result_free(&result);
 	expect_sql(fixture, "SELECT count(*) FROM observation_history", "1\n");
 	/* A scene change: another film and times. */
-	free(olhar_ok(fixture, "annotate", "edit", "1", "film=Ice Age",
-		      "start=00:13:05:05", "end=00:13:07", NULL));
+	olhar_ok(fixture->db, "annotate", "edit", "1", "film=Ice Age",
+		      "start=00:13:05:05", "end=00:13:07", NULL);
 	expect_sql(fixture, "SELECT f.title, s.start_ms, s.end_ms FROM observation "
 			    "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
 			    "f.id = s.film_id",
@@ -808,7 +770,7 @@ static void test_edit_keeps_history(void **state)
 	olhar(&result, fixture, NULL, "annotate", "edit", "1", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotate "
 				   "edit ID KEY=VALUE ...)\n");
-	char *history = olhar_ok(fixture, "annotate", "history", "1", NULL);
+	char *history = olhar_output(fixture->db, "annotate", "history", "1", NULL);
 	assert_non_null(strstr(history, " created\n  film: The Incredibles\n"
 					"  start: 00:29:23.000\n"
 					"  end: 00:29:25.000\n  annotator: ana\n"
@@ -830,7 +792,7 @@ static void test_edit_keeps_history(void **state)
 
 static void test_rm_and_restore(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
 	struct run_result result;
 	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL),
@@ -838,13 +800,13 @@ static void test_rm_and_restore(void **state)
 	assert_string_equal(result.err, "olhar: observation 1 deleted (bring it "
 					"back with 'olhar annotate restore 1')\n");
 	run_result_free(&result);
-	char *list = olhar_ok(fixture, "annotate", "list", NULL);
+	char *list = olhar_output(fixture->db, "annotate", "list", NULL);
 	assert_null(strstr(list, "\n1 "));
 	free(list);
-	list = olhar_ok(fixture, "annotate", "list", "--include-deleted", NULL);
+	list = olhar_output(fixture->db, "annotate", "list", "--include-deleted", NULL);
 	assert_non_null(strstr(list, "\n1 (deleted)  The Incredibles"));
 	free(list);
-	char *export = olhar_ok(fixture, "annotate", "export", NULL);
+	char *export = olhar_output(fixture->db, "annotate", "export", NULL);
 	assert_null(strstr(export, "\n1,"));
 	free(export);
 	olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL);
@@ -852,7 +814,7 @@ static void test_rm_and_restore(void **state)
 	olhar(&result, fixture, NULL, "annotate", "edit", "1", "emotion=fear", NULL);
 	expect_failure(&result, 1, "olhar: observation 1 is deleted; restore it "
 				   "first with 'olhar annotate restore 1'\n");
-	char *show = olhar_ok(fixture, "annotate", "show", "1", NULL);
+	char *show = olhar_output(fixture->db, "annotate", "show", "1", NULL);
 	assert_non_null(strstr(show, "\ndeleted: yes\n"));
 	free(show);
 	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "restore", "1",
@@ -862,24 +824,24 @@ static void test_rm_and_restore(void **state)
 	olhar(&result, fixture, NULL, "annotate", "restore", "1", NULL);
 	expect_failure(&result, 1, "olhar: observation 1 is not deleted; nothing to "
 				   "restore\n");
-	list = olhar_ok(fixture, "annotate", "list", NULL);
+	list = olhar_output(fixture->db, "annotate", "list", NULL);
 	assert_non_null(strstr(list, "\n1   The Incredibles"));
 	free(list);
 	expect_sql(fixture, "SELECT change, deleted FROM observation_history ORDER "
 			    "BY id",
 		   "delete|0\nrestore|1\n");
-	char *history = olhar_ok(fixture, "annotate", "history", "1", NULL);
+	char *history = olhar_output(fixture->db, "annotate", "history", "1", NULL);
 	assert_non_null(strstr(history, " delete\n"));
 	assert_non_null(strstr(history, " restore\nnow: live\n"));
 	free(history);
-	free(olhar_ok(fixture, "db", "check", NULL));
+	olhar_ok(fixture->db, "db", "check", NULL);
 }
 
 /* ---- import and export ---- */
 
 static void test_import_reports_every_bad_row(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *file = path_join(fixture->dir, "in.csv");
 	file_write(file, "film,start,end,emotion,notes\r\n"
 			 "Ice Age,00:01:35,00:01:40,Surpresa,\"a, b\"\r\n"
@@ -921,7 +883,7 @@ static void test_import_reports_every_bad_row(void **state)
 
 static void test_import_from_stdin_and_json(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	assert_int_equal(olhar(&result, fixture,
 			       "film,start,end,emotion\nIce Age,1:00,1:05,Raiva\n",
@@ -977,46 +939,46 @@ static char *without_ids(const char *csv)
 }
 
 /* Adds the fixture's films, and the Meltdown, as the fixture has them. */
-static void add_the_films(const struct fixture *copy)
+static void add_the_films(const struct scratch_project *copy)
 {
-	free(olhar_ok(copy, "film", "add", "The Incredibles", "--year", "2004",
-		      "--studio", "Pixar", "--style", "cartoon-human", NULL));
-	free(olhar_ok(copy, "film", "add", "Ice Age", "--year", "2002", "--studio",
-		      "Blue Sky", "--style", "cartoon-nonhuman", "--fps", "25", NULL));
-	free(olhar_ok(copy, "film", "add", "Ice Age: The Meltdown", NULL));
+	olhar_ok(copy->db, "film", "add", "The Incredibles", "--year", "2004",
+		 "--studio", "Pixar", "--style", "cartoon-human", NULL);
+	olhar_ok(copy->db, "film", "add", "Ice Age", "--year", "2002", "--studio",
+		 "Blue Sky", "--style", "cartoon-nonhuman", "--fps", "25", NULL);
+	olhar_ok(copy->db, "film", "add", "Ice Age: The Meltdown", NULL);
 }
 
 static void test_export_import_export_round_trip(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *example = source_path("examples/observations.csv");
-	free(olhar_ok(fixture, "film", "add", "Ice Age: The Meltdown", NULL));
-	char *out = olhar_ok(fixture, "annotate", "import", example, NULL);
+	olhar_ok(fixture->db, "film", "add", "Ice Age: The Meltdown", NULL);
+	char *out = olhar_output(fixture->db, "annotate", "import", example, NULL);
 	struct strbuf expected = {0};
 	strbuf_printf(&expected, "imported 8 observations from %s\n", example);
 	assert_string_equal(out, expected.data);
 	strbuf_free(&expected);
 	free(out);
 	free(example);
-	free(olhar_ok(fixture, "annotate", "edit", "3", "notes=edited, \"quoted\"",
-		      NULL));
+	olhar_ok(fixture->db, "annotate", "edit", "3", "notes=edited, \"quoted\"",
+		      NULL);
 	static const char *const formats[] = { "csv", "json" };
 	for (int f = 0; f < 2; f++) {
 		char *file = path_join(fixture->dir, f ? "all.json" : "all.csv");
-		out = olhar_ok(fixture, "annotate", "export", "-o", file, NULL);
+		out = olhar_output(fixture->db, "annotate", "export", "-o", file, NULL);
 		assert_string_equal(out, "");
 		free(out);
 		char *first = file_read(file);
-		char *stdout_copy = olhar_ok(fixture, "annotate", "export",
+		char *stdout_copy = olhar_output(fixture->db, "annotate", "export",
 					     "--format", formats[f], NULL);
 		assert_string_equal(stdout_copy, first);
 		free(stdout_copy);
-		struct fixture copy = { fixture->dir, NULL };
+		struct scratch_project copy = { fixture->dir, NULL };
 		copy.db = path_join(fixture->dir, f ? "copy-json.db" : "copy-csv.db");
-		free(olhar_ok(&copy, "db", "init", NULL));
+		olhar_ok(copy.db, "db", "init", NULL);
 		add_the_films(&copy);
-		free(olhar_ok(&copy, "annotate", "import", file, NULL));
-		char *second = olhar_ok(&copy, "annotate", "export", "--format",
+		olhar_ok(copy.db, "annotate", "import", file, NULL);
+		char *second = olhar_output(copy.db, "annotate", "export", "--format",
 					formats[f], NULL);
 		assert_string_equal(second, first);
 		free(second);
@@ -1031,17 +993,17 @@ static void test_export_import_export_round_trip(void **state)
 		free(file);
 	}
 	/* A deleted observation is left out; the others renumber. */
-	free(olhar_ok(fixture, "annotate", "rm", "2", NULL));
-	char *before = olhar_ok(fixture, "annotate", "export", NULL);
-	struct fixture copy = { fixture->dir, path_join(fixture->dir, "copy.db") };
-	free(olhar_ok(&copy, "db", "init", NULL));
+	olhar_ok(fixture->db, "annotate", "rm", "2", NULL);
+	char *before = olhar_output(fixture->db, "annotate", "export", NULL);
+	struct scratch_project copy = { fixture->dir, path_join(fixture->dir, "copy.db") };
+	olhar_ok(copy.db, "db", "init", NULL);
 	add_the_films(&copy);
 	struct run_result result;
 	assert_int_equal(olhar(&result, &copy, before, "annotate", "import", "-",
 			       NULL), 0);
 	assert_string_equal(result.out, "imported 7 observations from -\n");
 	run_result_free(&result);
-	char *after = olhar_ok(&copy, "annotate", "export", NULL);
+	char *after = olhar_output(copy.db, "annotate", "export", NULL);
 	assert_null(strstr(before, "\n2,"));
 	assert_non_null(strstr(before, "\n8,"));
 	assert_non_null(strstr(after, "\n2,"));
@@ -1057,7 +1019,7 @@ static void test_export_import_export_round_trip(void **state)
 
 static void test_export_errors(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	olhar(&result, fixture, NULL, "annotate", "export", "-o",
 	      "/nonexistent/dir/out.csv", NULL);
@@ -1080,10 +1042,10 @@ static void test_export_errors(void **state)
 	expect_failure(&result, 2, "olhar: unexpected argument 'extra' (usage: "
 				   "olhar annotate export [--format csv|json] "
 				   "[-o FILE])\n");
-	char *out = olhar_ok(fixture, "annotate", "export", "--format", "json", NULL);
+	char *out = olhar_output(fixture->db, "annotate", "export", "--format", "json", NULL);
 	assert_string_equal(out, "[]\n");
 	free(out);
-	out = olhar_ok(fixture, "annotate", "export", NULL);
+	out = olhar_output(fixture->db, "annotate", "export", NULL);
 	assert_int_equal(strncmp(out, "id,uuid,film,character,start,end,", 33), 0);
 	assert_int_equal(strchr(out, '\n') - out + 1, (long)strlen(out));
 	free(out);
@@ -1091,7 +1053,7 @@ static void test_export_errors(void **state)
 
 /* Runs olhar --db DB annotate import FILE on a pseudo-terminal and
  * returns all it wrote there (caller frees) and its exit status. */
-static char *import_on_a_terminal(const struct fixture *fixture,
+static char *import_on_a_terminal(const struct scratch_project *fixture,
 				  const char *file, int *status)
 {
 	int terminal;
@@ -1124,7 +1086,7 @@ static char *import_on_a_terminal(const struct fixture *fixture,
 
 static void test_import_progress_shows_on_a_terminal_only(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *file = path_join(fixture->dir, "many.csv");
 	struct strbuf rows = {0};
 	strbuf_append(&rows, "film,start,end,emotion,annotator\n");
@@ -1142,9 +1104,9 @@ static void test_import_progress_shows_on_a_terminal_only(void **state)
 	assert_non_null(strstr(seen, "imported 25000 observations from "));
 	free(seen);
 	/* Piped, there is no progress. */
-	struct fixture second = { fixture->dir, path_join(fixture->dir, "b.db") };
-	free(olhar_ok(&second, "db", "init", NULL));
-	free(olhar_ok(&second, "film", "add", "Ice Age", NULL));
+	struct scratch_project second = { fixture->dir, path_join(fixture->dir, "b.db") };
+	olhar_ok(second.db, "db", "init", NULL);
+	olhar_ok(second.db, "film", "add", "Ice Age", NULL);
 	struct run_result result;
 	assert_int_equal(olhar(&result, &second, NULL, "annotate", "import", file,
 			       NULL), 0);
@@ -1157,8 +1119,8 @@ static void test_import_progress_shows_on_a_terminal_only(void **state)
 
 static void test_a_missing_database(void **state)
 {
-	struct fixture *fixture = *state;
-	struct fixture missing = { fixture->dir, path_join(fixture->dir, "none.db") };
+	struct scratch_project *fixture = *state;
+	struct scratch_project missing = { fixture->dir, path_join(fixture->dir, "none.db") };
 	struct run_result result;
 	olhar(&result, &missing, NULL, "annotate", "list", NULL);
 	struct strbuf expected = {0};
@@ -1175,7 +1137,7 @@ static void test_a_missing_database(void **state)
 
 int main(void)
 {
-#define TEST(name) cmocka_unit_test_setup_teardown(name, setup, teardown)
+#define TEST(name) cmocka_unit_test_setup_teardown(name, setup, scratch_project_teardown)
 	const struct CMUnitTest tests[] = {
 		TEST(test_every_command_has_help),
 		TEST(test_films),

@@ -51,24 +51,8 @@ static void project_new(struct project *project, bool observations)
 	project->dir = scratch_dir();
 	project->db = path_join(project->dir, "olhar.db");
 	project->out = path_join(project->dir, "gdl");
-	struct run_result result;
-	run_db(&result, project, 0, "db", "init", NULL, NULL, NULL, NULL);
-	run_result_free(&result);
-	run_db(&result, project, 0, "film", "add", "The Incredibles", "--style",
-	       "cartoon-human", NULL);
-	run_result_free(&result);
-	run_db(&result, project, 0, "film", "add", "Ice Age", "--style",
-	       "cartoon-nonhuman", NULL);
-	run_result_free(&result);
-	run_db(&result, project, 0, "film", "add", "Ice Age: The Meltdown", "--style",
-	       "cartoon-nonhuman", NULL);
-	run_result_free(&result);
-	if (!observations)
-		return;
-	char *fixture = source_path("tests/fixtures/compile/table_6_2.csv");
-	run_db(&result, project, 0, "annotate", "import", fixture, NULL, NULL, NULL);
-	free(fixture);
-	run_result_free(&result);
+	olhar_ok(project->db, "db", "init", NULL);
+	table_6_2_add(project->db, observations);
 }
 
 static void project_free(struct project *project)

@@ -42,18 +42,6 @@ struct fixture {
 	char *new_rows;
 };
 
-/* Runs olhar with arguments and fails the test unless it exits 0. */
-static void olhar_ok(const char *db, const char *a, const char *b, const char *c,
-		     const char *d, const char *e, const char *f)
-{
-	const char *argv[] = { "--db", db, a, b, c, d, e, f, NULL };
-	struct run_result run;
-	if (run_olhar_argv(&run, NULL, argv) != 0)
-		fail_msg("olhar %s %s failed (%d): %s%s", a, b ? b : "", run.status,
-			 run.out, run.err);
-	run_result_free(&run);
-}
-
 /* The compiled rows of db, "NAME\nTEXT" each, in name order (a new
  * string the caller frees). */
 static char *compiled_rows(const char *db)
@@ -157,14 +145,9 @@ static int setup(void **state)
 	fixture->db = path_join(fixture->work, "olhar.db");
 	fixture->out = path_join(fixture->work, "gdl");
 	assert_int_equal(mkdir(fixture->work, 0755), 0);
-	olhar_ok(fixture->db, "db", "init", NULL, NULL, NULL, NULL);
-	olhar_ok(fixture->db, "film", "add", "The Incredibles", NULL, NULL, NULL);
-	olhar_ok(fixture->db, "film", "add", "Ice Age", NULL, NULL, NULL);
-	olhar_ok(fixture->db, "film", "add", "Ice Age: The Meltdown", NULL, NULL, NULL);
-	char *observations = source_path("tests/fixtures/compile/table_6_2.csv");
-	olhar_ok(fixture->db, "annotate", "import", observations, NULL, NULL, NULL);
-	free(observations);
-	olhar_ok(fixture->db, "compile", "--out-dir", fixture->out, NULL, NULL, NULL);
+	olhar_ok(fixture->db, "db", "init", NULL);
+	table_6_2_add(fixture->db, true);
+	olhar_ok(fixture->db, "compile", "--out-dir", fixture->out, NULL);
 	fixture->old_rows = compiled_rows(fixture->db);
 	static const char *const states[] = { "anger", "arrogance", "fears-confirmed",
 					      "shame" };
@@ -180,7 +163,7 @@ static int setup(void **state)
 	assert_int_equal(rename(fixture->work, fixture->pristine), 0);
 	/* What the compile gives when nothing stops it. */
 	reset_work(fixture);
-	olhar_ok(fixture->db, "compile", "--out-dir", fixture->out, NULL, NULL, NULL);
+	olhar_ok(fixture->db, "compile", "--out-dir", fixture->out, NULL);
 	fixture->new_rows = compiled_rows(fixture->db);
 	assert_string_not_equal(fixture->old_rows, fixture->new_rows);
 	*state = fixture;

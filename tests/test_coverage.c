@@ -208,37 +208,19 @@ static void test_writers(void **state)
 /* ---- end to end ---- */
 
 /* A scratch database with the films and observations of Table 6.2. */
-static char *project_with_table_6_2(char **db)
+static void project_with_table_6_2(struct scratch_project *project)
 {
-	char *dir = scratch_dir();
-	*db = path_join(dir, "olhar.db");
-	struct run_result result;
-	assert_int_equal(run_olhar(&result, NULL, "--db", *db, "db", "init", NULL), 0);
-	run_result_free(&result);
-	static const char *const films[][2] = {
-		{ "The Incredibles", "cartoon-human" },
-		{ "Ice Age", "cartoon-nonhuman" },
-		{ "Ice Age: The Meltdown", "cartoon-nonhuman" },
-	};
-	for (int i = 0; i < 3; i++) {
-		assert_int_equal(run_olhar(&result, NULL, "--db", *db, "film", "add",
-					   films[i][0], "--style", films[i][1], NULL), 0);
-		run_result_free(&result);
-	}
-	char *fixture = source_path("tests/fixtures/compile/table_6_2.csv");
-	assert_int_equal(run_olhar(&result, NULL, "--db", *db, "annotate", "import",
-				   fixture, NULL), 0);
-	run_result_free(&result);
-	free(fixture);
-	return dir;
+	scratch_project_create(project, true);
+	table_6_2_add(project->db, true);
 }
 
 /* The table, the expressions present, and the states with no data. */
 static void test_cli_table(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = project_with_table_6_2(&db);
+	struct scratch_project project;
+	project_with_table_6_2(&project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "compile", NULL), 0);
 	run_result_free(&result);
@@ -262,17 +244,16 @@ static void test_cli_table(void **state)
 	assert_non_null(strstr(result.out, "no data (30): admiration, annoyance, "));
 	assert_null(strstr(strstr(result.out, "no data"), "anger"));
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* CSV and JSON of the same database. */
 static void test_cli_csv_json(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = project_with_table_6_2(&db);
+	struct scratch_project project;
+	project_with_table_6_2(&project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format", "csv",
 				   NULL), 0);
@@ -306,9 +287,7 @@ static void test_cli_csv_json(void **state)
 	assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(root, "no_data")), 30);
 	cJSON_Delete(root);
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* --require makes coverage a check: exit 1 naming each state short of
@@ -316,8 +295,9 @@ static void test_cli_csv_json(void **state)
 static void test_cli_require(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = project_with_table_6_2(&db);
+	struct scratch_project project;
+	project_with_table_6_2(&project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--require",
 				   "Raiva, Vergonha", "--min-obs", "4", NULL), 0);
@@ -360,20 +340,17 @@ static void test_cli_require(void **state)
 	assert_string_equal(result.err, "olhar: --format: unknown format 'xml'; allowed: "
 					"table, csv, json, html\n");
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 /* An empty database: no rows, every state without data. */
 static void test_cli_empty(void **state)
 {
 	(void)state;
-	char *dir = scratch_dir();
-	char *db = path_join(dir, "olhar.db");
+	struct scratch_project project;
+	scratch_project_create(&project, true);
+	const char *db = project.db;
 	struct run_result result;
-	assert_int_equal(run_olhar(&result, NULL, "--db", db, "db", "init", NULL), 0);
-	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", NULL), 0);
 	assert_non_null(strstr(result.out, "(no observations and no expressions)\n"));
 	assert_non_null(strstr(result.out, "no data (34): admiration, anger, "));
@@ -387,9 +364,7 @@ static void test_cli_empty(void **state)
 	assert_non_null(strstr(result.out, "usage: olhar coverage [--format table|csv|json|html] "
 					   "[--min-obs N] [--require E,...]\n"));
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 int main(void)

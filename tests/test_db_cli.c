@@ -14,31 +14,16 @@
 #include "base/base.h"
 #include "tests/harness.h"
 
-struct fixture {
-	char *dir;
-	char *db;
-};
-
+/* Builds "PATH: rest" for expected messages. */
+/* A scratch folder whose database each test makes itself. */
 static int setup(void **state)
 {
-	struct fixture *fixture = xcalloc(1, sizeof *fixture);
-	fixture->dir = scratch_dir();
-	fixture->db = path_join(fixture->dir, "olhar.db");
-	*state = fixture;
+	struct scratch_project *project = xcalloc(1, sizeof *project);
+	scratch_project_create(project, false);
+	*state = project;
 	return 0;
 }
 
-static int teardown(void **state)
-{
-	struct fixture *fixture = *state;
-	scratch_remove(fixture->dir);
-	free(fixture->dir);
-	free(fixture->db);
-	free(fixture);
-	return 0;
-}
-
-/* Builds "PATH: rest" for expected messages. */
 static char *with_path(const char *path, const char *rest)
 {
 	struct strbuf buf = {0};
@@ -49,7 +34,7 @@ static char *with_path(const char *path, const char *rest)
 /* init creates, is idempotent, and the database checks healthy. */
 static void test_init_check_stats(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
 			 0);
@@ -90,7 +75,7 @@ static void test_init_check_stats(void **state)
 /* $OLHAR_DB names the database when --db is absent. */
 static void test_database_from_environment(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *out = NULL;
 	assert_int_equal(shell(&out, "cd '%s' && OLHAR_DB=env.db '%s' db init && "
 				     "ls", fixture->dir, olhar_binary()),
@@ -108,7 +93,7 @@ static void test_database_from_environment(void **state)
 /* A missing database is an I/O error that creates nothing. */
 static void test_missing_database(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "stats",
 				   NULL),
@@ -130,7 +115,7 @@ static void test_missing_database(void **state)
 /* check exits 1 and names each problem of a damaged database. */
 static void test_check_damaged(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
 			 0);
@@ -159,7 +144,7 @@ static void test_check_damaged(void **state)
  * db check itself; the file is not changed. */
 static void test_check_a_file_that_is_not_a_database(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	static const struct {
 		const char *content;  /* NULL: an SQLite file of another program */
 		const char *problem;
@@ -212,7 +197,7 @@ static void test_check_a_file_that_is_not_a_database(void **state)
 /* backup writes a healthy copy; a bad target is an I/O error. */
 static void test_backup(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
 			 0);
@@ -273,7 +258,7 @@ static void test_usage(void **state)
 /* db stats in its three formats. */
 static void test_stats_formats(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
 			 0);
@@ -305,16 +290,23 @@ static void test_stats_formats(void **state)
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
-		cmocka_unit_test_setup_teardown(test_init_check_stats, setup, teardown),
+		cmocka_unit_test_setup_teardown(test_init_check_stats, setup,
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_database_from_environment, setup,
-						teardown),
-		cmocka_unit_test_setup_teardown(test_missing_database, setup, teardown),
-		cmocka_unit_test_setup_teardown(test_check_damaged, setup, teardown),
+						scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_missing_database, setup,
+						scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_check_damaged, setup,
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_check_a_file_that_is_not_a_database,
-						setup, teardown),
-		cmocka_unit_test_setup_teardown(test_backup, setup, teardown),
-		cmocka_unit_test_setup_teardown(test_usage, setup, teardown),
-		cmocka_unit_test_setup_teardown(test_stats_formats, setup, teardown),
+						setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_backup, setup,
+						scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_usage, setup,
+						scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_stats_formats, setup,
+						scratch_project_teardown),
 	};
 	return cmocka_run_group_tests_name("db command line", tests, NULL, NULL);
 }

@@ -27,11 +27,6 @@
  * guard against a hung test, not a timing requirement. */
 #define PTY_WAIT_MS 30000
 
-struct fixture {
-	char *dir;
-	char *db;
-};
-
 /* The key questions, in the order the form asks them: a key with two
  * sides once. */
 #define KEY_QUESTIONS 14
@@ -41,33 +36,16 @@ struct key_answers {
 	const char *answers[KEY_QUESTIONS];
 };
 
+/* A database with one film, Ice Age at 24 fps. */
 static int setup(void **state)
 {
-	struct fixture *fixture = xcalloc(1, sizeof *fixture);
-	fixture->dir = scratch_dir();
-	fixture->db = path_join(fixture->dir, "olhar.db");
-	struct run_result result;
-	assert_int_equal(run_olhar(&result, NULL, "--db", fixture->db, "db", "init",
-				   NULL), 0);
-	run_result_free(&result);
-	assert_int_equal(run_olhar(&result, NULL, "--db", fixture->db, "film", "add",
-				   "Ice Age", "--fps", "24", NULL), 0);
-	run_result_free(&result);
-	*state = fixture;
+	scratch_project_setup(state);
+	struct scratch_project *project = *state;
+	olhar_ok(project->db, "film", "add", "Ice Age", "--fps", "24", NULL);
 	return 0;
 }
 
-static int teardown(void **state)
-{
-	struct fixture *fixture = *state;
-	scratch_remove(fixture->dir);
-	free(fixture->dir);
-	free(fixture->db);
-	free(fixture);
-	return 0;
-}
-
-static void expect_sql(const struct fixture *fixture, const char *query,
+static void expect_sql(const struct scratch_project *fixture, const char *query,
 		       const char *expected)
 {
 	char *out = NULL;
@@ -93,7 +71,7 @@ static void observation_answers(struct strbuf *input, const char *emotion,
 
 static void test_piped_answers_save_observations(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct strbuf input = {0};
 	strbuf_append(&input, "ana\n"                 /* annotator */
 			      "ice age\n00:01:35\n00:01:40\nScrat\nl\n");
@@ -161,7 +139,7 @@ static void test_piped_answers_save_observations(void **state)
  * apart; one letter is one value (d is down for head.pitch). */
 static void test_key_value_answers_and_sides(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	const char *input =
 		"Ice Age\n1:00\n1:05\nManny\n"
@@ -215,7 +193,7 @@ static void test_key_value_answers_and_sides(void **state)
 
 static void test_the_end_of_input_saves_nothing_half_entered(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	/* The input ends in the middle of the keys of the second observation. */
 	struct strbuf input = {0};
@@ -253,7 +231,7 @@ static void test_the_end_of_input_saves_nothing_half_entered(void **state)
 
 static void test_bad_options_are_errors(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, "", "--db", fixture->db, "annotate",
 				   "form", "--film", "Ice Ag", NULL), 1);
@@ -370,7 +348,7 @@ static const char *const key_questions[KEY_QUESTIONS] = {
 
 static void test_a_session_on_a_terminal(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct pty_session session;
 	pty_start(&session, fixture->db, NULL);
 	pty_answer(&session, "annotator (your name; Enter: none): ", "");
@@ -442,7 +420,7 @@ static void test_a_session_on_a_terminal(void **state)
 
 static void test_ctrl_d_on_a_terminal_ends_the_form(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	struct pty_session session;
 	pty_start(&session, fixture->db, "--film=Ice Age");
 	pty_answer(&session, "annotator (your name; Enter: none): ", "ana");
@@ -464,18 +442,20 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(test_piped_answers_save_observations,
-						setup, teardown),
+						setup,
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_key_value_answers_and_sides,
-						setup, teardown),
+						setup, scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(
 			test_the_end_of_input_saves_nothing_half_entered, setup,
-			teardown),
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_bad_options_are_errors, setup,
-						teardown),
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_a_session_on_a_terminal, setup,
-						teardown),
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(
-			test_ctrl_d_on_a_terminal_ends_the_form, setup, teardown),
+			test_ctrl_d_on_a_terminal_ends_the_form, setup,
+			scratch_project_teardown),
 	};
 	return cmocka_run_group_tests_name("form", tests, NULL, NULL);
 }

@@ -17,36 +17,6 @@
 #include "tests/harness.h"
 
 /* A scratch folder with a fresh database in it. */
-struct fixture {
-	char *dir;
-	char *db;
-};
-
-static int setup(void **state)
-{
-	struct fixture *f = xcalloc(1, sizeof *f);
-	f->dir = scratch_dir();
-	f->db = path_join(f->dir, "olhar.db");
-	struct run_result result;
-	if (run_olhar(&result, NULL, "--db", f->db, "db", "init", NULL) != 0) {
-		fprintf(stderr, "db init failed: %s\n", result.err);
-		return -1;
-	}
-	run_result_free(&result);
-	*state = f;
-	return 0;
-}
-
-static int teardown(void **state)
-{
-	struct fixture *f = *state;
-	scratch_remove(f->dir);
-	free(f->db);
-	free(f->dir);
-	free(f);
-	return 0;
-}
-
 /* The canonical text of a source-tree file, by the library. */
 static char *canonical_of(const char *relative)
 {
@@ -84,7 +54,7 @@ static const char tidy[] =
 
 static void test_check(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *good = write_file(f->dir, "good.gdl", messy);
 	char *bad = write_file(f->dir, "bad.gdl",
 			       "Animation = { mouth = \"grin\",\n"
@@ -137,7 +107,7 @@ static void test_check(void **state)
 
 static void test_fmt(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *path = write_file(f->dir, "messy.gdl", messy);
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "gdl", "fmt", path, NULL), 0);
@@ -225,7 +195,7 @@ static void test_fmt_of_the_examples_is_stable(void **state)
 
 /* Runs `olhar --db DB gdl show NAME` and returns its stdout (caller
  * frees); asserts exit status. */
-static char *show(const struct fixture *f, const char *name, int status)
+static char *show(const struct scratch_project *f, const char *name, int status)
 {
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "show",
@@ -238,7 +208,7 @@ static char *show(const struct fixture *f, const char *name, int status)
 
 static void test_import_and_show(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *anger = source_path("examples/gdl/anger.gdl");
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "import",
@@ -304,7 +274,7 @@ static void test_import_and_show(void **state)
 }
 
 /* Counts the expressions stored in the fixture's database. */
-static int expression_count(const struct fixture *f)
+static int expression_count(const struct scratch_project *f)
 {
 	char *out = NULL;
 	shell(&out, "sqlite3 '%s' 'SELECT count(*) FROM expression'", f->db);
@@ -315,7 +285,7 @@ static int expression_count(const struct fixture *f)
 
 static void test_invalid_import_changes_nothing(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *fixture = source_path(
 		"tests/fixtures/gdl/thesis/appendix-c2-fears-confirmed.gdl");
 	struct run_result result;
@@ -364,7 +334,7 @@ static void test_invalid_import_changes_nothing(void **state)
 }
 
 /* Stores a compiled expression for name directly through the db API. */
-static void put_compiled(const struct fixture *f, const char *name,
+static void put_compiled(const struct scratch_project *f, const char *name,
 			 const char *text)
 {
 	struct db *db = NULL;
@@ -384,7 +354,7 @@ static const char joy_compiled[] =
 
 static void test_export_round_trip(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	static const char *const names[] = { "anger", "arrogance",
 					     "fears-confirmed", "shame" };
 	struct run_result result;
@@ -471,7 +441,7 @@ static void test_export_round_trip(void **state)
 /* Several files, or a folder of NAME.gdl files, import all or nothing. */
 static void test_import_many_files_or_a_folder(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *anger = source_path("examples/gdl/anger.gdl");
 	char *shame = source_path("examples/gdl/shame.gdl");
 	char *folder = source_path("examples/gdl");
@@ -578,7 +548,7 @@ static void test_import_many_files_or_a_folder(void **state)
  * folder, and says so in a notice. */
 static void test_export_of_nothing_says_so(void **state)
 {
-	struct fixture *f = *state;
+	struct scratch_project *f = *state;
 	char *out_dir = path_join(f->dir, "exported");
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", f->db, "gdl", "export",
@@ -617,19 +587,28 @@ static void test_help(void **state)
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
-		cmocka_unit_test_setup_teardown(test_check, setup, teardown),
-		cmocka_unit_test_setup_teardown(test_fmt, setup, teardown),
+		cmocka_unit_test_setup_teardown(
+			test_check, scratch_project_setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(
+			test_fmt, scratch_project_setup,
+			scratch_project_teardown),
 		cmocka_unit_test(test_fmt_of_the_examples_is_stable),
-		cmocka_unit_test_setup_teardown(test_import_and_show, setup,
-						teardown),
-		cmocka_unit_test_setup_teardown(test_invalid_import_changes_nothing,
-						setup, teardown),
-		cmocka_unit_test_setup_teardown(test_export_round_trip, setup,
-						teardown),
-		cmocka_unit_test_setup_teardown(test_import_many_files_or_a_folder,
-						setup, teardown),
-		cmocka_unit_test_setup_teardown(test_export_of_nothing_says_so, setup,
-						teardown),
+		cmocka_unit_test_setup_teardown(
+			test_import_and_show, scratch_project_setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(
+			test_invalid_import_changes_nothing, scratch_project_setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(
+			test_export_round_trip, scratch_project_setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(
+			test_import_many_files_or_a_folder, scratch_project_setup,
+			scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(
+			test_export_of_nothing_says_so, scratch_project_setup,
+			scratch_project_teardown),
 		cmocka_unit_test(test_help),
 	};
 	return cmocka_run_group_tests_name("gdl cli", tests, NULL, NULL);

@@ -409,16 +409,22 @@ static void test_bad_options(void **state)
 	const char *dir = *state;
 	const char *story = "Storyboard = { { \"static\", 5 } }\n";
 	const char *fps0[] = { "--fps", "0", NULL };
-	expect_refused(dir, story, 2, "--fps", fps0);
+	expect_refused(dir, story, 2,
+		       "olhar: --fps: 0 is out of range; allowed: 1 to 1000\n", fps0);
 	const char *fps1001[] = { "--fps", "1001", NULL };
-	expect_refused(dir, story, 2, "--fps", fps1001);
+	expect_refused(dir, story, 2,
+		       "olhar: --fps: 1001 is out of range; allowed: 1 to 1000\n",
+		       fps1001);
 	const char *seed[] = { "--seed", "-1", NULL };
-	expect_refused(dir, story, 2, "--seed", seed);
+	expect_refused(dir, story, 2,
+		       "olhar: --seed: -1 is out of range; allowed: 0 to "
+		       "9223372036854775807\n", seed);
 	const char *word[] = { "--seed", "one", NULL };
-	expect_refused(dir, story, 2, "--seed", word);
+	expect_refused(dir, story, 2,
+		       "olhar: --seed: 'one' is not a whole number\n", word);
 	const char *jitter[] = { "--blink-jitter", "11", NULL };
-	expect_refused(dir, story, 2, "option '--blink-jitter': 11 seconds is out "
-				      "of [0, 10]",
+	expect_refused(dir, story, 2, "olhar: --blink-jitter: 11 seconds is out "
+				      "of [0, 10]\n",
 		       jitter);
 	const char *unknown[] = { "--frames", "10", NULL };
 	expect_refused(dir, story, 2, "unknown option '--frames'", unknown);

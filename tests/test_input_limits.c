@@ -32,34 +32,12 @@
 #endif
 
 /* A scratch folder with a database that has the film "Up". */
-struct fixture {
-	char *dir;
-	char *db;
-};
-
+/* A database with one film, Up. */
 static int setup(void **state)
 {
-	struct fixture *fixture = xcalloc(1, sizeof *fixture);
-	fixture->dir = scratch_dir();
-	fixture->db = path_join(fixture->dir, "t.db");
-	struct run_result result;
-	if (run_olhar(&result, NULL, "--db", fixture->db, "db", "init", NULL) ||
-	    (run_result_free(&result),
-	     run_olhar(&result, NULL, "--db", fixture->db, "film", "add", "Up",
-		       NULL)))
-		fail_msg("setup: %s", result.err);
-	run_result_free(&result);
-	*state = fixture;
-	return 0;
-}
-
-static int teardown(void **state)
-{
-	struct fixture *fixture = *state;
-	scratch_remove(fixture->dir);
-	free(fixture->db);
-	free(fixture->dir);
-	free(fixture);
+	scratch_project_setup(state);
+	struct scratch_project *project = *state;
+	olhar_ok(project->db, "film", "add", "Up", NULL);
 	return 0;
 }
 
@@ -106,7 +84,8 @@ static char *quoted_form(char c, size_t count)
 /* Runs `olhar --db DB annotate import PATH`, checks that it fails with
  * status 1 within the refusal's time and memory, and returns its standard
  * error (the caller frees). */
-static char *refused_import(const struct fixture *fixture, const char *path)
+static char *refused_import(const struct scratch_project *fixture,
+			    const char *path)
 {
 	const char *argv[] = { "--db", fixture->db, "annotate", "import", path,
 			       NULL };
@@ -124,7 +103,7 @@ static char *refused_import(const struct fixture *fixture, const char *path)
 
 static void test_a_100_mb_csv_header_or_field_is_refused(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *path = path_join(fixture->dir, "long.csv");
 	size_t size = 100u * 1000u * 1000u;
 	write_long_file(path, "film,start,end,emotion,", 'q', size,
@@ -171,7 +150,7 @@ static void test_a_100_mb_csv_header_or_field_is_refused(void **state)
 
 static void test_long_csv_names_and_values_are_quoted_short(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *path = path_join(fixture->dir, "ten.csv");
 	size_t size = 10u * 1000u * 1000u;
 	char *shown = quoted_form('q', size);
@@ -228,7 +207,7 @@ static void test_long_csv_names_and_values_are_quoted_short(void **state)
 
 static void test_long_json_keys_and_values_are_quoted_short(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *path = path_join(fixture->dir, "ten.json");
 	size_t size = 10u * 1000u * 1000u;
 	char *shown = quoted_form('q', size);
@@ -264,7 +243,7 @@ static void test_long_json_keys_and_values_are_quoted_short(void **state)
 
 static void test_deep_json_says_how_deep(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *path = path_join(fixture->dir, "deep.json");
 	/* A million levels, then one level past cJSON's 1000, then at it. */
 	FILE *stream = fopen(path, "wb");
@@ -310,7 +289,7 @@ static void test_deep_json_says_how_deep(void **state)
 
 /* Runs olhar with argv (after --db DB), checks the status, that it took
  * under REFUSAL_SECONDS, and that its message is wanted exactly. */
-static void expect_refusal(const struct fixture *fixture, int status,
+static void expect_refusal(const struct scratch_project *fixture, int status,
 			   const char *const *words, const char *wanted)
 {
 	const char *argv[32] = { "--db", fixture->db };
@@ -331,7 +310,7 @@ static void expect_refusal(const struct fixture *fixture, int status,
 
 static void test_long_words_on_the_command_line(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	/* Linux takes at most 128 KiB in one argument. */
 	size_t size = 100000;
 	char *word = repeated('q', size);
@@ -412,7 +391,7 @@ static void test_long_words_on_the_command_line(void **state)
 
 static void test_long_gdl_names_are_quoted_short(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *path = path_join(fixture->dir, "s.gdl");
 	/* GDL strings hold at most 1024 bytes; a storyboard state of 1000
 	 * characters, and a direction with a terminal escape in it. */
@@ -455,7 +434,7 @@ static void test_long_gdl_names_are_quoted_short(void **state)
 
 static void test_numbers_are_decimal_only(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	static const char *const hostile[] = { "0x1p-2", "inf", "nan", "1e400",
 					       "0x0.4" };
 	for (size_t i = 0; i < sizeof hostile / sizeof hostile[0]; i++) {
@@ -497,7 +476,7 @@ static void test_numbers_are_decimal_only(void **state)
 
 static void test_control_characters_are_escaped_where_printed(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	const char *title = "Bad\x1b[2JFilm";
 	const char *notes = "evil\x1b]0;owned\x07\nsecond\tline \\ \xc2\x9b";
 	struct run_result result;
@@ -631,24 +610,27 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(
-			test_a_100_mb_csv_header_or_field_is_refused, setup, teardown),
+			test_a_100_mb_csv_header_or_field_is_refused, setup,
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(
 			test_long_csv_names_and_values_are_quoted_short, setup,
-			teardown),
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(
 			test_long_json_keys_and_values_are_quoted_short, setup,
-			teardown),
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_deep_json_says_how_deep, setup,
-						teardown),
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_long_words_on_the_command_line,
-						setup, teardown),
+						setup,
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_long_gdl_names_are_quoted_short,
-						setup, teardown),
+						setup,
+			scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_numbers_are_decimal_only, setup,
-						teardown),
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(
 			test_control_characters_are_escaped_where_printed, setup,
-			teardown),
+			scratch_project_teardown),
 		cmocka_unit_test(test_the_fuzzers_reach_long_inputs),
 	};
 	return cmocka_run_group_tests_name("input limits", tests, NULL, NULL);

@@ -46,26 +46,8 @@ static int setup(void **state)
 	fixture->story = path_join(fixture->dir, "story.gdl");
 	file_write(fixture->story, "Storyboard = {\n  { \"default\", \"talking\", 60 },\n"
 				   "  { \"lookTo\", \"up\", 17.0, 20 },\n}\n");
-	struct run_result run;
-	const char *const commands[][8] = {
-		{ "db", "init", NULL },
-		{ "film", "add", "The Incredibles", NULL },
-		{ "film", "add", "Ice Age", NULL },
-		{ "film", "add", "Ice Age: The Meltdown", NULL },
-	};
-	for (size_t i = 0; i < 4; i++) {
-		const char *argv[10] = { "--db", fixture->db };
-		for (size_t j = 0; commands[i][j]; j++)
-			argv[2 + j] = commands[i][j];
-		assert_int_equal(run_olhar_argv(&run, NULL, argv), 0);
-		run_result_free(&run);
-	}
-	char *observations = source_path("tests/fixtures/compile/table_6_2.csv");
-	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "annotate", "import",
-				   observations, NULL),
-			 0);
-	run_result_free(&run);
-	free(observations);
+	olhar_ok(fixture->db, "db", "init", NULL);
+	table_6_2_add(fixture->db, true);
 	*state = fixture;
 	return 0;
 }

@@ -95,7 +95,7 @@ static void test_bad_values_are_refused(void **state)
 		       "--seed: -1 is out of range; allowed: 0 to "
 		       "9223372036854775807");
 	assert_refused(PLAY_OPTION_BLINK_JITTER, "11",
-		       "option '--blink-jitter': 11 seconds is out of [0, 10]");
+		       "--blink-jitter: 11 seconds is out of [0, 10]");
 	assert_refused(PLAY_OPTION_BLINK_JITTER, "soon",
 		       "--blink-jitter: 'soon' is not a number");
 	assert_refused(PLAY_OPTION_MODEL, "thesys",

@@ -200,8 +200,9 @@ static void test_plot_reads_a_trace_and_standard_input(void **state)
 	free(trace);
 }
 
-/* Runs plot on input and expects status, a message containing want, and
- * the output file untouched (absent, or still holding "old"). */
+/* Runs plot on input (a file of the fixture's folder) and expects status,
+ * the message "olhar: DIR/" followed by want on stderr, and the output
+ * file untouched (absent, or still holding "old"). */
 static void expect_refusal(struct plot_fixture *fixture, const char *input,
 			   const char *content, int status, const char *want)
 {
@@ -212,9 +213,10 @@ static void expect_refusal(struct plot_fixture *fixture, const char *input,
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "plot", in, "-o", svg, NULL),
 			 status);
-	if (strstr(result.err, want) == NULL)
-		fail_msg("stderr '%s' lacks '%s'", result.err, want);
-	assert_true(strncmp(result.err, "olhar: ", 7) == 0);
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s/%s", fixture->dir, want);
+	assert_string_equal(result.err, expected.data);
+	strbuf_free(&expected);
 	assert_string_equal(result.out, "");
 	assert_false(file_exists(svg));
 	run_result_free(&result);
@@ -238,13 +240,8 @@ static void expect_refusal(struct plot_fixture *fixture, const char *input,
 static void test_plot_refuses_a_missing_file(void **state)
 {
 	struct plot_fixture *fixture = *state;
-	char *missing = path_join(fixture->dir, "missing.fap");
-	struct strbuf want = {0};
-	strbuf_printf(&want, "olhar: %s: cannot open: No such file or directory\n",
-		      missing);
-	expect_refusal(fixture, "missing.fap", NULL, 3, want.data);
-	strbuf_free(&want);
-	free(missing);
+	expect_refusal(fixture, "missing.fap", NULL, 3,
+		       "missing.fap: cannot open: No such file or directory\n");
 }
 
 static void test_plot_refuses_empty_files(void **state)
@@ -253,27 +250,37 @@ static void test_plot_refuses_empty_files(void **state)
 	expect_refusal(fixture, "empty.fap", "", 1,
 		       "empty.fap: empty file; a FAP file starts with the header "
 		       "'2.1 NAME FPS NFRAMES'\n");
-	expect_refusal(fixture, "empty.csv", "", 1, "empty.csv: empty file");
+	expect_refusal(fixture, "empty.csv", "", 1,
+		       "empty.csv: empty file; a trace starts with the header "
+		       "frame,time_s,action,behaviour,...\n");
 	expect_refusal(fixture, "header.csv",
 		       "frame,time_s,action,behaviour,fap23\n", 1,
 		       "header.csv: the trace has a header but no frame\n");
-	expect_refusal(fixture, "empty.gdl", "", 1, "empty.gdl");
+	expect_refusal(fixture, "empty.gdl", "", 1,
+		       "empty.gdl: assigns no Storyboard; a storyboard file is "
+		       "Storyboard = { ... }\n");
 }
 
 static void test_plot_refuses_malformed_files(void **state)
 {
 	struct plot_fixture *fixture = *state;
 	expect_refusal(fixture, "short.fap", "2.1 a 25 1\n0 0 0\n0\n", 1,
-		       "short.fap:2: mask: 3 flags; a FAP mask has exactly 68");
+		       "short.fap:2: mask: 3 flags; a FAP mask has exactly 68, "
+		       "single spaces between them\n");
 	expect_refusal(fixture, "bad.fap", "2.1 a 25\n", 1,
-		       "bad.fap:1: header: expected '2.1 NAME FPS NFRAMES'");
+		       "bad.fap:1: header: expected '2.1 NAME FPS NFRAMES' (four "
+		       "fields, single spaces)\n");
 	expect_refusal(fixture, "bad.csv", "frame,time_s,action,behavior,fap3\n", 1,
 		       "bad.csv:1: header: unknown column 'behavior'; a trace has "
-		       "frame, time_s, action, behaviour");
-	expect_refusal(fixture, "bad.gdl", "Storyboard = {\n", 1, "bad.gdl:");
+		       "frame, time_s, action, behaviour, gaze_x_deg, gaze_y_deg, "
+		       "head_pitch, head_yaw, head_roll, blink, target, look_x_deg, "
+		       "look_y_deg and fap1..fap68; did you mean 'behaviour'?\n");
+	expect_refusal(fixture, "bad.gdl", "Storyboard = {\n", 1,
+		       "bad.gdl:2: syntax error: unexpected symbol near <eof>\n");
 	expect_refusal(fixture, "unknown.gdl",
 		       "Storyboard = { { \"glumm\", 10 } }\n", 1,
-		       "unknown state 'glumm'");
+		       "unknown.gdl: Storyboard[1]: unknown state 'glumm' (looked "
+		       "in no database: olhar.db does not exist)\n");
 }
 
 static void test_plot_refuses_bad_options(void **state)
@@ -296,25 +303,30 @@ static void test_plot_refuses_bad_options(void **state)
 	assert_int_equal(run_olhar(&result, NULL, "plot", fixture->fap, "--outptu",
 				   "x.svg", NULL),
 			 2);
-	assert_non_null(strstr(result.err, "unknown option '--outptu'; did you mean "
-					   "'--output'?"));
+	snprintf(expected, sizeof expected,
+		 "olhar: unknown option '--outptu'; did you mean '--output'? %s",
+		 usage);
+	assert_string_equal(result.err, expected);
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "plot", fixture->fap, "--seed", "4",
 				   "-o", "x.svg", NULL),
 			 2);
-	assert_non_null(strstr(result.err, "--seed applies to a storyboard; '"));
-	assert_non_null(strstr(result.err, "looks.fap' already holds its frames"));
+	snprintf(expected, sizeof expected,
+		 "olhar: --seed applies to a storyboard; '%s' already holds its "
+		 "frames\n", fixture->fap);
+	assert_string_equal(result.err, expected);
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "plot", fixture->storyboard,
 				   "--fps", "0", "-o", "x.svg", NULL),
 			 2);
-	assert_non_null(strstr(result.err, "--fps: 0 is out of range; allowed: 1 to 1000"));
+	assert_string_equal(result.err,
+			    "olhar: --fps: 0 is out of range; allowed: 1 to 1000\n");
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "plot", fixture->storyboard,
 				   "--blink-jitter", "11", "-o", "x.svg", NULL),
 			 2);
-	assert_non_null(strstr(result.err, "'--blink-jitter': 11 seconds is out of "
-					   "[0, 10]"));
+	assert_string_equal(result.err, "olhar: --blink-jitter: 11 seconds is out "
+					"of [0, 10]\n");
 	run_result_free(&result);
 	assert_false(file_exists("x.svg"));
 }
@@ -327,7 +339,11 @@ static void test_plot_reports_an_unwritable_output(void **state)
 	assert_int_equal(run_olhar(&result, NULL, "plot", fixture->fap, "-o", svg,
 				   NULL),
 			 3);
-	assert_non_null(strstr(result.err, svg));
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s: cannot write: No such file or "
+				 "directory\n", svg);
+	assert_string_equal(result.err, expected.data);
+	strbuf_free(&expected);
 	assert_false(file_exists(svg));
 	run_result_free(&result);
 	free(svg);

@@ -264,41 +264,19 @@ static void require_browser(void)
 			 "check' installs it (mk/browser-deps.sh)");
 }
 
-/* Runs olhar with the arguments and fails the setup when it fails;
- * returns what it printed on standard output (caller frees). */
-static char *olhar_ok(const char *first, ...)
-{
-	const char *argv[32];
-	size_t count = 0;
-	va_list args;
-	va_start(args, first);
-	for (const char *arg = first; arg && count < 31; arg = va_arg(args, const char *))
-		argv[count++] = arg;
-	va_end(args);
-	argv[count] = NULL;
-	struct run_result result;
-	run_olhar_argv(&result, NULL, argv);
-	if (result.status != 0)
-		fail_msg("olhar %s failed (%d): %s", first, result.status, result.err);
-	char *out = result.out;
-	result.out = NULL;
-	run_result_free(&result);
-	return out;
-}
-
 /* Writes coverage --format html of a small database to path. */
 static void write_coverage_page(const char *dir, const char *path)
 {
 	char *db = path_join(dir, "coverage.db");
-	free(olhar_ok("--db", db, "db", "init", NULL));
-	free(olhar_ok("--db", db, "film", "add", "Up", NULL));
-	free(olhar_ok("--db", db, "annotate", "add", "--film", "Up", "--start",
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Up", NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start",
 		      "00:01:00", "--end", "00:01:02", "--emotion", "anger",
-		      "brows.inner=down", "eyes.direction=down", NULL));
-	free(olhar_ok("--db", db, "annotate", "add", "--film", "Up", "--start",
+		      "brows.inner=down", "eyes.direction=down", NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start",
 		      "00:02:00", "--end", "00:02:02", "--emotion", "anger",
-		      "brows.inner=down", NULL));
-	char *page = olhar_ok("--db", db, "coverage", "--format", "html", NULL);
+		      "brows.inner=down", NULL);
+	char *page = olhar_output(db, "coverage", "--format", "html", NULL);
 	file_write(path, page);
 	free(page);
 	free(db);
@@ -322,12 +300,12 @@ static int setup(void **state)
 	shell(NULL, "mkdir -p '%s'", gdl_dir);
 	file_write(storyboard, storyboard_text);
 	file_write(talk, talk_text);
-	free(olhar_ok("--db", db, "preview", storyboard, "--gdl-dir", gdl_dir,
-		      "--seed", "7", "-o", fixture->page, NULL));
-	free(olhar_ok("--db", db, "generate", storyboard, "--gdl-dir", gdl_dir,
-		      "--seed", "7", "-o", fap, "--trace", fixture->trace, NULL));
-	free(olhar_ok("plot", fixture->trace, "-o", trace_svg, NULL));
-	free(olhar_ok("plot", fap, "-o", fap_svg, NULL));
+	olhar_ok(db, "preview", storyboard, "--gdl-dir", gdl_dir,
+		      "--seed", "7", "-o", fixture->page, NULL);
+	olhar_ok(db, "generate", storyboard, "--gdl-dir", gdl_dir,
+		      "--seed", "7", "-o", fap, "--trace", fixture->trace, NULL);
+	olhar_ok(NULL, "plot", fixture->trace, "-o", trace_svg, NULL);
+	olhar_ok(NULL, "plot", fap, "-o", fap_svg, NULL);
 	char *coverage = path_join(fixture->dir, "coverage.html");
 	write_coverage_page(fixture->dir, coverage);
 	free(coverage);

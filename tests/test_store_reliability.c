@@ -24,36 +24,12 @@
 #include "base/base.h"
 #include "tests/harness.h"
 
-struct fixture {
-	char *dir;
-	char *db;
-};
-
 /* A scratch folder with a database holding the film "Ice Age". */
 static int setup(void **state)
 {
-	struct fixture *fixture = xcalloc(1, sizeof *fixture);
-	fixture->dir = scratch_dir();
-	fixture->db = path_join(fixture->dir, "olhar.db");
-	struct run_result run;
-	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "init", NULL),
-			 0);
-	run_result_free(&run);
-	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "film", "add",
-				   "Ice Age", NULL),
-			 0);
-	run_result_free(&run);
-	*state = fixture;
-	return 0;
-}
-
-static int teardown(void **state)
-{
-	struct fixture *fixture = *state;
-	scratch_remove(fixture->dir);
-	free(fixture->dir);
-	free(fixture->db);
-	free(fixture);
+	scratch_project_setup(state);
+	struct scratch_project *project = *state;
+	olhar_ok(project->db, "film", "add", "Ice Age", NULL);
 	return 0;
 }
 
@@ -84,7 +60,7 @@ static void assert_healthy(const char *db)
  * same time; all 1000 arrive and the database stays healthy. */
 static void test_four_annotators_at_once(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	pid_t writers[4];
 	for (int w = 0; w < 4; w++) {
 		writers[w] = fork();
@@ -150,7 +126,7 @@ static void sleep_ms(long ms)
  * healthy database with none or all of its rows. */
 static void test_import_killed(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	char *csv = path_join(fixture->dir, "big.csv");
 	write_import(csv, 200000);
 	char *wal = path_join(fixture->dir, "olhar.db-wal");
@@ -191,7 +167,7 @@ static void test_import_killed(void **state)
  * with exit 3 and a clear message, and nothing changes. */
 static void test_read_only_database(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	/* The file stays in the WAL mode olhar leaves it in, and the folder
 	 * is read-only too, so no -shm can be made beside it. */
 	assert_int_equal(chmod(fixture->db, 0444), 0);
@@ -255,7 +231,7 @@ static void add_observation(const char *db, int second)
  */
 static void test_read_only_copy_with_pending_changes(void **state)
 {
-	struct fixture *fixture = *state;
+	struct scratch_project *fixture = *state;
 	for (int i = 0; i < 8; i++)
 		add_observation(fixture->db, i);
 	/* An annotator keeps the database open, so the next three commits stay
@@ -324,12 +300,12 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(test_four_annotators_at_once, setup,
-						teardown),
-		cmocka_unit_test_setup_teardown(test_import_killed, setup, teardown),
+						scratch_project_teardown),
+		cmocka_unit_test_setup_teardown(test_import_killed, setup, scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_read_only_database, setup,
-						teardown),
+						scratch_project_teardown),
 		cmocka_unit_test_setup_teardown(test_read_only_copy_with_pending_changes,
-						setup, teardown),
+						setup, scratch_project_teardown),
 	};
 	return cmocka_run_group_tests_name("observation store reliability", tests,
 					   NULL, NULL);

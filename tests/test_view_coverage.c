@@ -20,52 +20,33 @@
 #include "compile/compile.h"
 #include "db/db.h"
 
-/* Runs olhar on db with the arguments; fails unless it exits 0. */
-static void olhar_ok(const char *db, const char *first, ...)
-{
-	const char *argv[32] = { "--db", db };
-	size_t count = 2;
-	va_list args;
-	va_start(args, first);
-	for (const char *arg = first; arg && count < 31; arg = va_arg(args, const char *))
-		argv[count++] = arg;
-	va_end(args);
-	argv[count] = NULL;
-	struct run_result result;
-	run_olhar_argv(&result, NULL, argv);
-	if (result.status != 0)
-		fail_msg("olhar %s failed (%d): %s", first, result.status, result.err);
-	run_result_free(&result);
-}
-
 /* A database with three anger observations (two with lowered inner brows,
  * all talking) and one of joy. */
-static char *project(char **db)
+static void project_with_observations(struct scratch_project *project)
 {
-	char *dir = scratch_dir();
-	*db = path_join(dir, "olhar.db");
-	olhar_ok(*db, "db", "init", NULL);
-	olhar_ok(*db, "film", "add", "Up", "--style", "cartoon-human", NULL);
-	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
+	scratch_project_create(project, true);
+	const char *db = project->db;
+	olhar_ok(db, "film", "add", "Up", "--style", "cartoon-human", NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
 		 "--end", "00:01:02", "--emotion", "anger", "--annotator", "ana",
 		 "--role", "talking", "brows.inner=down", NULL);
-	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start", "00:01:00",
 		 "--end", "00:01:02", "--emotion", "Raiva", "--annotator", "rui",
 		 "--role", "talking", "brows.inner=down", "eyes.direction=down", NULL);
-	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:02:00",
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start", "00:02:00",
 		 "--end", "00:02:05", "--emotion", "anger", "--annotator", "ana",
 		 "--role", "talking", NULL);
-	olhar_ok(*db, "annotate", "add", "--film", "Up", "--start", "00:03:00",
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start", "00:03:00",
 		 "--end", "00:03:01", "--emotion", "joy", "--annotator", "ana",
 		 "head.pitch=up", NULL);
-	return dir;
 }
 
 static void test_coverage_html_is_a_heat_map_of_support(void **state)
 {
 	(void)state;
-	char *db;
-	char *dir = project(&db);
+	struct scratch_project project;
+	project_with_observations(&project);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format",
 				   "html", "--min-obs", "2", NULL),
@@ -111,19 +92,20 @@ static void test_coverage_html_is_a_heat_map_of_support(void **state)
 				   "html", "--min-obs", "2", "--require", "joy", NULL),
 			 1);
 	assert_non_null(strstr(result.out, "<h1>olhar coverage</h1>"));
-	assert_non_null(strstr(result.err, "joy"));
+	assert_string_equal(result.err,
+			    "olhar: coverage: 1 of 1 required state falls "
+			    "short of --min-obs 2: joy: 1 live observation, "
+			    "fewer than --min-obs 2\n");
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(dir);
-	free(db);
+	scratch_project_remove(&project);
 }
 
 static void test_coverage_html_of_an_empty_database_lists_every_state(void **state)
 {
 	(void)state;
-	char *dir = scratch_dir();
-	char *db = path_join(dir, "olhar.db");
-	olhar_ok(db, "db", "init", NULL);
+	struct scratch_project project;
+	scratch_project_create(&project, true);
+	const char *db = project.db;
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--format",
 				   "html", NULL),
@@ -134,9 +116,7 @@ static void test_coverage_html_of_an_empty_database_lists_every_state(void **sta
 					   "state)</li>"));
 	assert_non_null(strstr(result.out, "<li>neutral: no observations"));
 	run_result_free(&result);
-	scratch_remove(dir);
-	free(db);
-	free(dir);
+	scratch_project_remove(&project);
 }
 
 /* The page drawn from a report built by hand, without the binary: a row
