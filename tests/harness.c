@@ -231,18 +231,41 @@ int run_olhar_cost(struct run_result *result, struct run_cost *cost,
 	return result->status;
 }
 
-int run_olhar(struct run_result *result, const char *input, ...)
+/* Runs olhar with first (when not NULL) and second before the argument
+ * list. */
+static int run_olhar_list(struct run_result *result, const char *input,
+			  const char *first, const char *second, va_list args)
 {
 	const char *argv[64];
 	size_t count = 0;
-	va_list args;
-	va_start(args, input);
+	if (first) {
+		argv[count++] = first;
+		argv[count++] = second;
+	}
 	const char *arg;
 	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
 		argv[count++] = arg;
-	va_end(args);
 	argv[count] = NULL;
 	return run_olhar_argv(result, input, argv);
+}
+
+int run_olhar(struct run_result *result, const char *input, ...)
+{
+	va_list args;
+	va_start(args, input);
+	int status = run_olhar_list(result, input, NULL, NULL, args);
+	va_end(args);
+	return status;
+}
+
+int run_olhar_on(struct run_result *result, const char *db, const char *input,
+		 ...)
+{
+	va_list args;
+	va_start(args, input);
+	int status = run_olhar_list(result, input, "--db", db, args);
+	va_end(args);
+	return status;
 }
 
 void run_result_free(struct run_result *result)
@@ -316,24 +339,20 @@ int scratch_project_teardown(void **state)
  * exits 0. Returns its standard output (the caller frees). */
 static char *olhar_must_succeed(const char *db, va_list args)
 {
-	const char *argv[64];
-	size_t count = 0;
-	if (db) {
-		argv[count++] = "--db";
-		argv[count++] = db;
-	}
-	const char *arg;
-	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
-		argv[count++] = arg;
-	argv[count] = NULL;
+	va_list copy;
+	va_copy(copy, args);
 	struct run_result result;
-	if (run_olhar_argv(&result, NULL, argv) != 0) {
+	if (run_olhar_list(&result, NULL, db ? "--db" : NULL, db, args) != 0) {
 		struct strbuf command = {0};
-		for (size_t i = 0; i < count; i++)
-			strbuf_printf(&command, " %s", argv[i]);
+		if (db)
+			strbuf_printf(&command, " --db %s", db);
+		const char *arg;
+		while ((arg = va_arg(copy, const char *)) != NULL)
+			strbuf_printf(&command, " %s", arg);
 		fail_msg("olhar%s: exit status %d, not 0; stderr: %s",
 			 command.data, result.status, result.err);
 	}
+	va_end(copy);
 	free(result.err);
 	return result.out;
 }

@@ -23,6 +23,9 @@ struct run_result {
 int run_olhar(struct run_result *result, const char *input, ...);
 int run_olhar_argv(struct run_result *result, const char *input,
 		   const char *const *argv);
+/* The same with "--db db" before the arguments. */
+int run_olhar_on(struct run_result *result, const char *db, const char *input,
+		 ...);
 void run_result_free(struct run_result *result);
 
 /* What one run cost: CPU seconds (user and system) and the most memory

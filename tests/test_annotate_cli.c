@@ -20,22 +20,6 @@
 #include "base/base.h"
 #include "tests/harness.h"
 
-/* Runs olhar --db fixture->db with the NULL-terminated arguments. */
-static int olhar(struct run_result *result, const struct scratch_project *fixture,
-		 const char *input, ...)
-{
-	const char *argv[64] = { "--db", fixture->db };
-	size_t count = 2;
-	va_list args;
-	va_start(args, input);
-	const char *arg;
-	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
-		argv[count++] = arg;
-	va_end(args);
-	argv[count] = NULL;
-	return run_olhar_argv(result, input, argv);
-}
-
 /* Checks a run's status and its exact stderr. */
 static void expect_failure(struct run_result *result, int status,
 			   const char *stderr_text)
@@ -111,7 +95,7 @@ static void test_every_command_has_help(void **state)
 	};
 	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
 		struct run_result result;
-		assert_int_equal(olhar(&result, fixture, NULL, commands[i][0],
+		assert_int_equal(run_olhar_on(&result, fixture->db, NULL, commands[i][0],
 				       commands[i][1], "--help", NULL), 0);
 		char usage[64];
 		snprintf(usage, sizeof usage, "usage: olhar %s %s", commands[i][0],
@@ -121,11 +105,11 @@ static void test_every_command_has_help(void **state)
 		run_result_free(&result);
 	}
 	struct run_result result;
-	assert_int_equal(olhar(&result, fixture, NULL, "help", "annotate", NULL), 0);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "help", "annotate", NULL), 0);
 	assert_non_null(strstr(result.out, "  olhar annotate form [--film F] "
 					   "[--annotator A] [--sides]\n"));
 	run_result_free(&result);
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "imprt", NULL), 2);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "imprt", NULL), 2);
 	assert_string_equal(result.err, "olhar: unknown command 'annotate imprt'; "
 					"did you mean 'import'? (see 'olhar help')\n");
 	run_result_free(&result);
@@ -143,25 +127,25 @@ static void test_films(void **state)
 			    "1   The Incredibles  2004  Pixar     cartoon-human     24\n");
 	free(out);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "film", "add", "Ice Age", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Ice Age", NULL);
 	expect_failure(&result, 1, "olhar: film 'Ice Age' already exists (id 2); "
 				   "see 'olhar film list'\n");
-	olhar(&result, fixture, NULL, "film", "add", "Up", "--style", "cartoon-humam",
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Up", "--style", "cartoon-humam",
 	      NULL);
 	expect_failure(&result, 1, "olhar: --style: unknown film style "
 				   "'cartoon-humam'; did you mean 'cartoon-human'? "
 				   "(allowed: cartoon-human realistic-human "
 				   "cartoon-nonhuman other)\n");
-	olhar(&result, fixture, NULL, "film", "add", "Up", "--year", "soon", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Up", "--year", "soon", NULL);
 	expect_failure(&result, 2, "olhar: --year: 'soon' is not a whole number\n");
-	olhar(&result, fixture, NULL, "film", "add", "Up", "--fps", "0", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Up", "--fps", "0", NULL);
 	expect_failure(&result, 1, "olhar: --fps: 0 is out of range; allowed: more "
 				   "than 0 and at most 1000\n");
-	olhar(&result, fixture, NULL, "film", "add", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar film add "
 				   "TITLE [--year Y] [--studio S] [--style S] "
 				   "[--fps F])\n");
-	olhar(&result, fixture, NULL, "film", "add", "  ", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "  ", NULL);
 	expect_failure(&result, 1, "olhar: TITLE: a film needs a title in UTF-8 "
 				   "text\n");
 	out = olhar_output(fixture->db, "film", "add", " Up ", NULL);
@@ -180,7 +164,7 @@ static void test_titles_cannot_split(void **state)
 	static const char *const twins[] = { "up", "UP", "Úp", " up " };
 	for (size_t i = 0; i < sizeof twins / sizeof twins[0]; i++) {
 		struct run_result result;
-		olhar(&result, fixture, NULL, "film", "add", twins[i], NULL);
+		run_olhar_on(&result, fixture->db, NULL, "film", "add", twins[i], NULL);
 		char *trimmed = text_trimmed(twins[i], strlen(twins[i]));
 		struct strbuf wanted = {0};
 		strbuf_printf(&wanted, "olhar: film '%s' is already in the database "
@@ -211,7 +195,7 @@ static void test_film_edit_rm_and_history(void **state)
 {
 	struct scratch_project *fixture = *state;
 	struct run_result result;
-	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "ice age",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "film", "edit", "ice age",
 			       "--title", "Ice Age (2002)", "--studio", "", "--year",
 			       "", "--style", "other", "--fps", "23,976", NULL),
 			 0);
@@ -222,32 +206,32 @@ static void test_film_edit_rm_and_history(void **state)
 	expect_sql(fixture, "SELECT title, year IS NULL, studio IS NULL, style, fps "
 			    "FROM film WHERE id = 2",
 		   "Ice Age (2002)|1|1|other|23.976\n");
-	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "2",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2",
 			       "--title", "ICE AGE (2002)", NULL), 0);
 	run_result_free(&result);
-	assert_int_equal(olhar(&result, fixture, NULL, "film", "edit", "2",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2",
 			       "--title", "ICE AGE (2002)", NULL), 0);
 	assert_string_equal(result.err, "olhar: film 2 ('ICE AGE (2002)') "
 					"unchanged\n");
 	run_result_free(&result);
-	olhar(&result, fixture, NULL, "film", "edit", "2", "--title",
+	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2", "--title",
 	      "the incredibles", NULL);
 	expect_failure(&result, 1, "olhar: film 'the incredibles' is already in the "
 				   "database as 'The Incredibles' (id 1): titles "
 				   "match in any case and without accents; see "
 				   "'olhar film list'\n");
-	olhar(&result, fixture, NULL, "film", "edit", "2", "--style", "cartoon",
+	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2", "--style", "cartoon",
 	      NULL);
 	expect_failure(&result, 1, "olhar: --style: unknown film style 'cartoon'; "
 				   "did you mean 'cartoon-human'? (allowed: "
 				   "cartoon-human realistic-human cartoon-nonhuman "
 				   "other)\n");
-	olhar(&result, fixture, NULL, "film", "edit", "2", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2", NULL);
 	expect_failure(&result, 2, "olhar: nothing to change: give --title, --year, "
 				   "--studio, --style or --fps (usage: olhar film "
 				   "edit FILM [--title T] [--year Y] [--studio S] "
 				   "[--style S] [--fps F])\n");
-	olhar(&result, fixture, NULL, "film", "edit", "Ice Ag", "--year", "2002",
+	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "Ice Ag", "--year", "2002",
 	      NULL);
 	expect_failure(&result, 1, "olhar: unknown film 'Ice Ag'; did you mean "
 				   "'ICE AGE (2002)'? (add it with 'olhar film "
@@ -268,7 +252,7 @@ static void test_film_edit_rm_and_history(void **state)
 	/* rm: refused while an observation, even a deleted one, is of it. */
 	free(add_anger(fixture));
 	olhar_ok(fixture->db, "annotate", "rm", "1", NULL);
-	olhar(&result, fixture, NULL, "film", "rm", "the incredibles", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "rm", "the incredibles", NULL);
 	expect_failure(&result, 1, "olhar: film 'The Incredibles' (id 1) has 1 "
 				   "observation (1 of them deleted, which 'olhar "
 				   "annotate restore' can bring back); it is "
@@ -276,7 +260,7 @@ static void test_film_edit_rm_and_history(void **state)
 				   "another film with 'olhar annotate edit ID "
 				   "film=TITLE' (see 'olhar annotate list --film "
 				   "...')\n");
-	assert_int_equal(olhar(&result, fixture, NULL, "film", "rm", "2", NULL), 0);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "film", "rm", "2", NULL), 0);
 	assert_string_equal(result.err, "olhar: film 2 ('ICE AGE (2002)') removed "
 					"(its history: 'olhar film history 2')\n");
 	run_result_free(&result);
@@ -290,7 +274,7 @@ static void test_film_edit_rm_and_history(void **state)
 	history = olhar_output(fixture->db, "film", "history", "2", NULL);
 	assert_non_null(strstr(history, " delete\nnow: removed\n"));
 	free(history);
-	olhar(&result, fixture, NULL, "film", "rm", "2", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "rm", "2", NULL);
 	expect_failure(&result, 1, "olhar: film 2, 'ICE AGE (2002)', was removed "
 				   "(see 'olhar film history 2')\n");
 	expect_sql(fixture, "SELECT film_id, change FROM film_history ORDER BY id",
@@ -316,7 +300,7 @@ static void test_film_list_formats(void **state)
 				    "\t\t\"year\":\t2002,"));
 	free(out);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "film", "list", "--format", "jsn", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "film", "list", "--format", "jsn", NULL);
 	expect_failure(&result, 2, "olhar: --format: unknown format 'jsn'; allowed: "
 				   "table, csv, json; did you mean 'json'?\n");
 }
@@ -347,7 +331,7 @@ static void test_annotators(void **state)
 	assert_int_equal(rows, 4);
 	free(list);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "list", "--annotator", "Karla",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "list", "--annotator", "Karla",
 	      NULL);
 	expect_failure(&result, 1, "olhar: --annotator: unknown annotator 'Karla'; "
 				   "did you mean 'Carla'? (see 'olhar annotator "
@@ -359,18 +343,18 @@ static void test_annotators(void **state)
 				  "3   Rui    1             0        1       1\n");
 	free(list);
 	/* A new spelling of the same name is a rename. */
-	assert_int_equal(olhar(&result, fixture, NULL, "annotator", "rename", "ana",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "ana",
 			       "Ana", NULL), 0);
 	assert_string_equal(result.err, "olhar: annotator 'ana' renamed 'Ana' (id "
 					"1)\n");
 	run_result_free(&result);
 	/* Another annotator's name is a merge, only with --merge. */
-	olhar(&result, fixture, NULL, "annotator", "rename", "rui", "carla", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "rui", "carla", NULL);
 	expect_failure(&result, 1, "olhar: annotator 'Carla' already exists (id 2, "
 				   "3 observations): names match in any case and "
 				   "without accents; add --merge to move the 1 "
 				   "observation of 'Rui' to it\n");
-	assert_int_equal(olhar(&result, fixture, NULL, "annotator", "rename", "rui",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "rui",
 			       "carla", "--merge", NULL), 0);
 	assert_string_equal(result.err, "olhar: merged annotator 'rui' into 'Carla' "
 					"(id 2): 1 observation moved, each kept in "
@@ -386,14 +370,14 @@ static void test_annotators(void **state)
 	expect_sql(fixture, "SELECT annotator_id, change, name FROM "
 			    "annotator_history ORDER BY id",
 		   "1|rename|ana\n3|merge|Rui\n");
-	olhar(&result, fixture, NULL, "annotator", "rename", "bia", "Bia", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "bia", "Bia", NULL);
 	expect_failure(&result, 1, "olhar: unknown annotator 'bia' (see 'olhar "
 				   "annotator list')\n");
-	olhar(&result, fixture, NULL, "annotator", "rename", "Ana", "", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "Ana", "", NULL);
 	expect_failure(&result, 1, "olhar: an annotator's name must not be empty (to "
 				   "give observations without one a name, use "
 				   "'olhar annotate edit ID annotator=NAME')\n");
-	olhar(&result, fixture, NULL, "annotator", "rename", "Ana", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotator", "rename", "Ana", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotator "
 				   "rename OLD NEW [--merge])\n");
 	olhar_ok(fixture->db, "db", "check", NULL);
@@ -412,11 +396,11 @@ static void test_emotions(void **state)
 				    "negative  Medos-confirmados\n"));
 	free(out);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "emotion", "add", "boredom", "--group",
+	run_olhar_on(&result, fixture->db, NULL, "emotion", "add", "boredom", "--group",
 	      "observed", NULL);
 	expect_failure(&result, 2, "olhar: missing --valence V (usage: olhar "
 				   "emotion add NAME --group G --valence V)\n");
-	olhar(&result, fixture, NULL, "emotion", "add", "boredom", "--group",
+	run_olhar_on(&result, fixture->db, NULL, "emotion", "add", "boredom", "--group",
 	      "observed", "--valence", "negativ", NULL);
 	expect_failure(&result, 1, "olhar: --valence: unknown valence 'negativ'; "
 				   "did you mean 'negative'? (allowed: positive "
@@ -424,10 +408,10 @@ static void test_emotions(void **state)
 	olhar_ok(fixture->db, "emotion", "add", "boredom", "--group", "observed",
 		      "--valence", "negative", NULL);
 	olhar_ok(fixture->db, "emotion", "alias", "Tédio", "boredom", NULL);
-	olhar(&result, fixture, NULL, "emotion", "alias", "Tedio", "boredom", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "emotion", "alias", "Tedio", "boredom", NULL);
 	expect_failure(&result, 1, "olhar: 'Tedio' already names the emotion "
 				   "'boredom'\n");
-	olhar(&result, fixture, NULL, "emotion", "alias", "Enfado", "boredum", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "emotion", "alias", "Enfado", "boredum", NULL);
 	expect_failure(&result, 1, "olhar: unknown emotion 'boredum'; did you mean "
 				   "'boredom'? (see 'olhar emotion list')\n");
 	out = olhar_output(fixture->db, "emotion", "list", NULL);
@@ -501,7 +485,7 @@ static void test_portuguese_names_and_accents(void **state)
 		free(id);
 	}
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "0:10", "--end", "0:12", "--emotion", "shamme", NULL);
 	expect_failure(&result, 1, "olhar: emotion: unknown emotion 'shamme'; did "
 				   "you mean 'shame'? (see 'olhar emotion list')\n");
@@ -531,38 +515,38 @@ static void test_add_refuses_bad_input(void **state)
 	};
 	for (size_t i = 0; i < sizeof timecodes / sizeof timecodes[0]; i++) {
 		struct run_result result;
-		olhar(&result, fixture, NULL, "annotate", "add", "--film",
+		run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film",
 		      "The Incredibles", "--start", timecodes[i][0], "--end",
 		      timecodes[i][1], "--emotion", "anger", NULL);
 		expect_failure(&result, 1, timecodes[i][2]);
 	}
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Ag",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Ag",
 	      "--start", "1:00", "--end", "1:01", "--emotion", "anger", NULL);
 	expect_failure(&result, 1, "olhar: film: unknown film 'Ice Ag'; did you "
 				   "mean 'Ice Age'? (add it with 'olhar film add', "
 				   "or see 'olhar film list')\n");
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "1:00", "--end", "1:01", "--emotion", "anger",
 	      "eyes.direction=upleft", NULL);
 	expect_failure(&result, 1, "olhar: eyes.direction: unknown value 'upleft'; "
 				   "did you mean 'up-left'? (allowed: default, "
 				   "left, up-left, up, up-right, right, down-right, "
 				   "down, down-left)\n");
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "1:00", "--end", "1:01", "--emotion", "anger",
 	      "eyes.directoin=up", NULL);
 	expect_failure(&result, 1, "olhar: unknown key 'eyes.directoin' in "
 				   "'eyes.directoin=up'; did you mean "
 				   "'eyes.direction'?\n");
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "1:00", "--emotion", "anger", NULL);
 	expect_failure(&result, 2, "olhar: missing --end TC (usage: olhar annotate "
 				   "add [KEY=VALUE ...] --film F --start TC --end TC "
 				   "--emotion E [--character C] [--annotator A] "
 				   "[--role R] [--intensity X] [--notes TEXT] "
 				   "[--create-film])\n");
-	olhar(&result, fixture, NULL, "annotate", "add", "--film", "Ice Age",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "1:00", "--end", "0:30", "--emotion", "shamme", "--role",
 	      "talkin", "--intensity", "2", NULL);
 	expect_failure(&result, 1,
@@ -575,7 +559,7 @@ static void test_add_refuses_bad_input(void **state)
 		       "olhar: end: 00:00:30.000 is before the start "
 		       "00:01:00.000 (allowed: an end at or after the start)\n"
 		       "olhar: 4 problems; nothing was saved\n");
-	olhar(&result, fixture, NULL, "annotate", "add", "--flim", "Ice Age", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--flim", "Ice Age", NULL);
 	assert_int_equal(result.status, 2);
 	assert_int_equal(strncmp(result.err, "olhar: unknown option '--flim'; did "
 					     "you mean '--film'?",
@@ -657,12 +641,12 @@ static void test_show(void **state)
 	free(times);
 	free(show);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "show", "99", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "show", "99", NULL);
 	expect_failure(&result, 1, "olhar: no observation with id 99 (see 'olhar "
 				   "annotate list')\n");
-	olhar(&result, fixture, NULL, "annotate", "show", "first", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "show", "first", NULL);
 	expect_failure(&result, 2, "olhar: ID: 'first' is not a whole number\n");
-	olhar(&result, fixture, NULL, "annotate", "show", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "show", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotate "
 				   "show ID)\n");
 }
@@ -705,15 +689,15 @@ static void test_list_filters_and_formats(void **state)
 	assert_null(strstr(out, "\"id\":1,"));
 	free(out);
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "list", "--film", "Ice Ag", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "list", "--film", "Ice Ag", NULL);
 	expect_failure(&result, 1, "olhar: --film: unknown film 'Ice Ag'; did you "
 				   "mean 'Ice Age'? (add it with 'olhar film add', "
 				   "or see 'olhar film list')\n");
-	olhar(&result, fixture, NULL, "annotate", "list", "--emotion", "shamme",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "list", "--emotion", "shamme",
 	      NULL);
 	expect_failure(&result, 1, "olhar: --emotion: unknown emotion 'shamme'; did "
 				   "you mean 'shame'? (see 'olhar emotion list')\n");
-	olhar(&result, fixture, NULL, "annotate", "list", "--format", "xml", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "list", "--format", "xml", NULL);
 	expect_failure(&result, 2, "olhar: --format: unknown format 'xml'; allowed: "
 				   "table, csv, json\n");
 }
@@ -725,7 +709,7 @@ static void test_edit_keeps_history(void **state)
 	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
 	struct run_result result;
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "edit", "1",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1",
 			       "emotion=Vergonha", "eyes.direction=down",
 			       "brows.inner.l=", "notes=looked away", NULL),
 			 0);
@@ -742,7 +726,7 @@ static void test_edit_keeps_history(void **state)
 			    "h.emotion_id",
 		   "update|anger|default\n");
 	/* The same values again change nothing and add no history. */
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "edit", "1",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1",
 			       "emotion=shame", NULL), 0);
 	assert_string_equal(result.err, "olhar: observation 1 unchanged\n");
 	run_result_free(&result);
@@ -754,20 +738,20 @@ static void test_edit_keeps_history(void **state)
 			    "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
 			    "f.id = s.film_id",
 		   "Ice Age|785200|787000\n");
-	olhar(&result, fixture, NULL, "annotate", "edit", "1", "end=00:13:00",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1", "end=00:13:00",
 	      NULL);
 	expect_failure(&result, 1, "olhar: end: 00:13:00.000 is before the start "
 				   "00:13:05.200 (allowed: an end at or after the "
 				   "start)\n");
-	olhar(&result, fixture, NULL, "annotate", "edit", "1", "emotoin=anger",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1", "emotoin=anger",
 	      NULL);
 	expect_failure(&result, 1, "olhar: unknown key 'emotoin' in "
 				   "'emotoin=anger'; did you mean 'emotion'?\n");
-	olhar(&result, fixture, NULL, "annotate", "edit", "7", "emotion=anger",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "7", "emotion=anger",
 	      NULL);
 	expect_failure(&result, 1, "olhar: no observation with id 7 (see 'olhar "
 				   "annotate list')\n");
-	olhar(&result, fixture, NULL, "annotate", "edit", "1", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar annotate "
 				   "edit ID KEY=VALUE ...)\n");
 	char *history = olhar_output(fixture->db, "annotate", "history", "1", NULL);
@@ -795,7 +779,7 @@ static void test_rm_and_restore(void **state)
 	struct scratch_project *fixture = *state;
 	free(add_anger(fixture));
 	struct run_result result;
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL),
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "rm", "1", NULL),
 			 0);
 	assert_string_equal(result.err, "olhar: observation 1 deleted (bring it "
 					"back with 'olhar annotate restore 1')\n");
@@ -809,19 +793,19 @@ static void test_rm_and_restore(void **state)
 	char *export = olhar_output(fixture->db, "annotate", "export", NULL);
 	assert_null(strstr(export, "\n1,"));
 	free(export);
-	olhar(&result, fixture, NULL, "annotate", "rm", "1", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "rm", "1", NULL);
 	expect_failure(&result, 1, "olhar: observation 1 is already deleted\n");
-	olhar(&result, fixture, NULL, "annotate", "edit", "1", "emotion=fear", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1", "emotion=fear", NULL);
 	expect_failure(&result, 1, "olhar: observation 1 is deleted; restore it "
 				   "first with 'olhar annotate restore 1'\n");
 	char *show = olhar_output(fixture->db, "annotate", "show", "1", NULL);
 	assert_non_null(strstr(show, "\ndeleted: yes\n"));
 	free(show);
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "restore", "1",
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "restore", "1",
 			       NULL), 0);
 	assert_string_equal(result.err, "olhar: observation 1 restored\n");
 	run_result_free(&result);
-	olhar(&result, fixture, NULL, "annotate", "restore", "1", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "restore", "1", NULL);
 	expect_failure(&result, 1, "olhar: observation 1 is not deleted; nothing to "
 				   "restore\n");
 	list = olhar_output(fixture->db, "annotate", "list", NULL);
@@ -848,7 +832,7 @@ static void test_import_reports_every_bad_row(void **state)
 			 "Ice Age,00:04:,00:04:10,Aborrecimento,\"two\r\nlines\"\r\n"
 			 "Ice Age,00:05:00,00:05:10,shamme,\r\n");
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "import", file, NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "import", file, NULL);
 	struct strbuf expected = {0};
 	strbuf_printf(&expected,
 		      "%s:3: start: timecode '00:04:' is incomplete: the seconds are "
@@ -861,7 +845,7 @@ static void test_import_reports_every_bad_row(void **state)
 		      file, file, file);
 	expect_failure(&result, 1, expected.data);
 	expect_sql(fixture, "SELECT count(*) FROM observation", "0\n");
-	assert_int_equal(olhar(&result, fixture, NULL, "annotate", "import", file,
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "import", file,
 			       "--skip-invalid", NULL), 0);
 	strbuf_reset(&expected);
 	strbuf_printf(&expected, "imported 1 observation from %s; skipped 2 "
@@ -871,10 +855,10 @@ static void test_import_reports_every_bad_row(void **state)
 	run_result_free(&result);
 	expect_sql(fixture, "SELECT notes FROM observation", "a, b\n");
 	strbuf_free(&expected);
-	olhar(&result, fixture, NULL, "annotate", "import", "missing.csv", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "import", "missing.csv", NULL);
 	expect_failure(&result, 3, "olhar: missing.csv: cannot open: No such file "
 				   "or directory\n");
-	olhar(&result, fixture, NULL, "annotate", "import", file, "--format", "jsno",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "import", file, "--format", "jsno",
 	      NULL);
 	expect_failure(&result, 2, "olhar: --format: unknown format 'jsno'; did you "
 				   "mean 'json'? (allowed: csv, json)\n");
@@ -885,18 +869,18 @@ static void test_import_from_stdin_and_json(void **state)
 {
 	struct scratch_project *fixture = *state;
 	struct run_result result;
-	assert_int_equal(olhar(&result, fixture,
+	assert_int_equal(run_olhar_on(&result, fixture->db,
 			       "film,start,end,emotion\nIce Age,1:00,1:05,Raiva\n",
 			       "annotate", "import", "-", NULL), 0);
 	assert_string_equal(result.out, "imported 1 observation from -\n");
 	run_result_free(&result);
-	assert_int_equal(olhar(&result, fixture,
+	assert_int_equal(run_olhar_on(&result, fixture->db,
 			       "[{\"film\": \"Ice Age\", \"start\": \"2:00\", "
 			       "\"end\": \"2:05\", \"emotion\": \"Medo\"}]",
 			       "annotate", "import", "-", "--format", "json", NULL),
 			 0);
 	run_result_free(&result);
-	olhar(&result, fixture, "[\n{\"film\": \"Ice Age\", \"emotoin\": \"x\"}\n]",
+	run_olhar_on(&result, fixture->db, "[\n{\"film\": \"Ice Age\", \"emotoin\": \"x\"}\n]",
 	      "annotate", "import", "-", "--format", "json", NULL);
 	struct strbuf wanted = {0};
 	strbuf_append(&wanted, "stdin:2: unknown column 'emotoin'; did you mean "
@@ -984,7 +968,7 @@ static void test_export_import_export_round_trip(void **state)
 		free(second);
 		/* The uuids are kept: importing again is refused. */
 		struct run_result result;
-		olhar(&result, &copy, NULL, "annotate", "import", file, NULL);
+		run_olhar_on(&result, copy.db, NULL, "annotate", "import", file, NULL);
 		assert_int_equal(result.status, 1);
 		assert_non_null(strstr(result.err, ": uuid: an observation with uuid "));
 		run_result_free(&result);
@@ -999,7 +983,7 @@ static void test_export_import_export_round_trip(void **state)
 	olhar_ok(copy.db, "db", "init", NULL);
 	add_the_films(&copy);
 	struct run_result result;
-	assert_int_equal(olhar(&result, &copy, before, "annotate", "import", "-",
+	assert_int_equal(run_olhar_on(&result, copy.db, before, "annotate", "import", "-",
 			       NULL), 0);
 	assert_string_equal(result.out, "imported 7 observations from -\n");
 	run_result_free(&result);
@@ -1021,7 +1005,7 @@ static void test_export_errors(void **state)
 {
 	struct scratch_project *fixture = *state;
 	struct run_result result;
-	olhar(&result, fixture, NULL, "annotate", "export", "-o",
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "export", "-o",
 	      "/nonexistent/dir/out.csv", NULL);
 	expect_failure(&result, 3, "olhar: /nonexistent/dir/out.csv: cannot write: "
 				   "the folder '/nonexistent/dir' does not exist "
@@ -1030,7 +1014,7 @@ static void test_export_errors(void **state)
 	char *file = path_join(fixture->dir, "plain");
 	file_write(file, "not a folder\n");
 	char *inside = path_join(file, "out.csv");
-	olhar(&result, fixture, NULL, "annotate", "export", "-o", inside, NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "export", "-o", inside, NULL);
 	struct strbuf wanted = {0};
 	strbuf_printf(&wanted, "olhar: %s: cannot write: '%s' is a file, not a "
 		      "folder\n", inside, file);
@@ -1038,7 +1022,7 @@ static void test_export_errors(void **state)
 	strbuf_free(&wanted);
 	free(inside);
 	free(file);
-	olhar(&result, fixture, NULL, "annotate", "export", "extra", NULL);
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "export", "extra", NULL);
 	expect_failure(&result, 2, "olhar: unexpected argument 'extra' (usage: "
 				   "olhar annotate export [--format csv|json] "
 				   "[-o FILE])\n");
@@ -1108,7 +1092,7 @@ static void test_import_progress_shows_on_a_terminal_only(void **state)
 	olhar_ok(second.db, "db", "init", NULL);
 	olhar_ok(second.db, "film", "add", "Ice Age", NULL);
 	struct run_result result;
-	assert_int_equal(olhar(&result, &second, NULL, "annotate", "import", file,
+	assert_int_equal(run_olhar_on(&result, second.db, NULL, "annotate", "import", file,
 			       NULL), 0);
 	assert_string_equal(result.err, "");
 	run_result_free(&result);
@@ -1122,13 +1106,13 @@ static void test_a_missing_database(void **state)
 	struct scratch_project *fixture = *state;
 	struct scratch_project missing = { fixture->dir, path_join(fixture->dir, "none.db") };
 	struct run_result result;
-	olhar(&result, &missing, NULL, "annotate", "list", NULL);
+	run_olhar_on(&result, missing.db, NULL, "annotate", "list", NULL);
 	struct strbuf expected = {0};
 	strbuf_printf(&expected, "olhar: %s: no such database; create it with "
 		      "'olhar --db %s db init'\n", missing.db, missing.db);
 	expect_failure(&result, 3, expected.data);
 	strbuf_free(&expected);
-	olhar(&result, &missing, NULL, "film", "add", "Up", NULL);
+	run_olhar_on(&result, missing.db, NULL, "film", "add", "Up", NULL);
 	assert_int_equal(result.status, 3);
 	run_result_free(&result);
 	assert_false(file_exists(missing.db));
