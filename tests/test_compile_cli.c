@@ -296,7 +296,9 @@ static void test_min_obs(void **state)
 			    "observation (allowed: 1 or more)\n");
 	run_result_free(&result);
 	run_db(&result, &project, 2, "compile", "--min-obs", "-3", NULL, NULL, NULL);
-	assert_non_null(strstr(result.err, "--min-obs: -3 is too small"));
+	assert_string_equal(result.err,
+			    "olhar: --min-obs: -3 is too small; a state needs at least 1 live "
+			    "observation (allowed: 1 or more)\n");
 	run_result_free(&result);
 	run_db(&result, &project, 2, "compile", "--min-obs", "many", NULL, NULL, NULL);
 	assert_string_equal(result.err, "olhar: --min-obs: 'many' is not a whole number\n");
@@ -364,7 +366,11 @@ static void test_nothing_to_compile(void **state)
 	char *missing = path_join(project.dir, "missing.db");
 	run_olhar(&result, NULL, "--db", missing, "compile", NULL);
 	expect_status(&result, 3);
-	assert_non_null(strstr(result.err, "no such database"));
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s: no such database; create it with "
+				 "'olhar --db %s db init'\n", missing, missing);
+	assert_string_equal(result.err, expected.data);
+	strbuf_free(&expected);
 	run_result_free(&result);
 	free(missing);
 	project_free(&project);
@@ -590,11 +596,17 @@ static void test_help_and_usage(void **state)
 	run_result_free(&result);
 	run_olhar(&result, NULL, "compile", "extra", NULL);
 	expect_status(&result, 2);
-	assert_non_null(strstr(result.err, "unexpected argument 'extra'"));
+	assert_string_equal(result.err,
+			    "olhar: unexpected argument 'extra' (usage: olhar compile "
+			    "[--out-dir DIR] [--min-obs N] [--emotion E ...] "
+			    "[--behaviour seed|observed])\n");
 	run_result_free(&result);
 	run_olhar(&result, NULL, "compile", "--out-directory", "x", NULL);
 	expect_status(&result, 2);
-	assert_non_null(strstr(result.err, "unknown option '--out-directory'"));
+	assert_string_equal(result.err,
+			    "olhar: unknown option '--out-directory' (usage: olhar "
+			    "compile [--out-dir DIR] [--min-obs N] [--emotion E ...] "
+			    "[--behaviour seed|observed])\n");
 	run_result_free(&result);
 }
 

@@ -325,7 +325,9 @@ static void test_cli_require(void **state)
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--require",
 				   "anger,,fear", NULL), 2);
-	assert_non_null(strstr(result.err, "--require 'anger,,fear': an empty name"));
+	assert_string_equal(result.err, "olhar: --require 'anger,,fear': an empty name; "
+					"give states separated by commas (--require "
+					"anger,fear)\n");
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "coverage", "--min-obs", "0",
 				   NULL), 2);

@@ -190,7 +190,13 @@ static void test_check_a_file_that_is_not_a_database(void **state)
 	struct run_result run;
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "check", NULL),
 			 3);
-	assert_non_null(strstr(run.err, "no such database"));
+	char *missing = with_path(fixture->db, ": no such database; create it with "
+					       "'olhar --db ");
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s%s db init'\n", missing, fixture->db);
+	assert_string_equal(run.err, expected.data);
+	strbuf_free(&expected);
+	free(missing);
 	run_result_free(&run);
 }
 
@@ -212,7 +218,8 @@ static void test_backup(void **state)
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
 				   "/nonexistent/dir/copy.db", NULL),
 			 3);
-	assert_non_null(strstr(run.err, "/nonexistent/dir/copy.db: cannot write"));
+	assert_string_equal(run.err, "olhar: /nonexistent/dir/copy.db: cannot write: "
+				     "No such file or directory\n");
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
 				   NULL),

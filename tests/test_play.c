@@ -223,7 +223,11 @@ static void test_model_option_end_to_end(void **state)
 	assert_int_equal(run_olhar(&result, NULL, "preview", trace, "--model",
 				   "thesis", "-o", out, NULL),
 			 2);
-	assert_non_null(strstr(result.err, "--model applies to a storyboard"));
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: --model applies to a storyboard; '%s' "
+				 "already holds its frames\n", trace);
+	assert_string_equal(result.err, expected.data);
+	strbuf_free(&expected);
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "model", "check", "--model",
 				   "thesis", "--samples", "20000", "--seed", "2",

@@ -240,13 +240,20 @@ static void test_preview_refuses_a_missing_face(void **state)
 	assert_int_equal(run_olhar(&result, NULL, "preview", fixture->storyboard,
 				   "--face", face, "-o", html, NULL),
 			 3);
-	assert_non_null(strstr(result.err, face));
+	struct strbuf expected = {0};
+	strbuf_printf(&expected, "olhar: %s: cannot open: No such file or "
+				 "directory\n", face);
+	assert_string_equal(result.err, expected.data);
+	strbuf_reset(&expected);
 	assert_false(file_exists(html));
 	run_result_free(&result);
 	assert_int_equal(run_olhar(&result, NULL, "preview", fixture->trace,
 				   "--face", face, "-o", html, NULL),
 			 2);
-	assert_non_null(strstr(result.err, "--face applies to a storyboard"));
+	strbuf_printf(&expected, "olhar: --face applies to a storyboard; '%s' "
+				 "already holds its frames\n", fixture->trace);
+	assert_string_equal(result.err, expected.data);
+	strbuf_free(&expected);
 	run_result_free(&result);
 	free(html);
 	free(face);
