@@ -20,7 +20,7 @@ static int report_problems(const char *what, const struct gdl_problems *problems
 	if (problems->count <= 1)
 		return err->status;
 	for (size_t i = 0; i < problems->count; i++)
-		fprintf(stderr, "%s\n", problems->messages[i]);
+		cli_problem(problems->messages[i]);
 	return error_set(err, OLHAR_INVALID, "%s: %zu problems; %s", what,
 			 problems->count, outcome);
 }
@@ -96,7 +96,7 @@ const struct cmd_entry cmd_study_make_entry = {
 static void print_problem(const char *message, void *data)
 {
 	(void)data;
-	fprintf(stderr, "%s\n", message);
+	cli_problem(message);
 }
 
 static int study_import_exec(struct cli_context *context, struct olhar_error *err)

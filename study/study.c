@@ -74,14 +74,7 @@ static void finish_study(struct study *study, const char *path)
 	if (study->spec->name) {
 		study->name = xstrdup(study->spec->name);
 	} else {
-		const char *base = strrchr(path, '/');
-		base = base ? base + 1 : path;
-		size_t length = strlen(base);
-		if (length > 4 && strcmp(base + length - 4, ".gdl") == 0)
-			length -= 4;
-		study->name = xmalloc(length + 1);
-		memcpy(study->name, base, length);
-		study->name[length] = '\0';
+		study->name = path_stem(path, ".gdl");
 	}
 	struct strbuf source = { 0 };
 	gdl_emit(&study->document, NULL, &source);
