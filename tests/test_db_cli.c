@@ -219,7 +219,9 @@ static void test_backup(void **state)
 				   "/nonexistent/dir/copy.db", NULL),
 			 3);
 	assert_string_equal(run.err, "olhar: /nonexistent/dir/copy.db: cannot write: "
-				     "No such file or directory\n");
+				     "the folder '/nonexistent/dir' does not exist "
+				     "(create it first, e.g. mkdir -p "
+				     "'/nonexistent/dir')\n");
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "--db", fixture->db, "db", "backup",
 				   NULL),

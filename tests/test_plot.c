@@ -340,8 +340,11 @@ static void test_plot_reports_an_unwritable_output(void **state)
 				   NULL),
 			 3);
 	struct strbuf expected = {0};
-	strbuf_printf(&expected, "olhar: %s: cannot write: No such file or "
-				 "directory\n", svg);
+	char *folder = path_join(fixture->dir, "no/such/folder");
+	strbuf_printf(&expected, "olhar: %s: cannot write: the folder '%s' does "
+				 "not exist (create it first, e.g. mkdir -p '%s')\n",
+		      svg, folder, folder);
+	free(folder);
 	assert_string_equal(result.err, expected.data);
 	strbuf_free(&expected);
 	assert_false(file_exists(svg));
