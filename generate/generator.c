@@ -74,6 +74,8 @@ struct head_axis {
 
 struct generator {
 	struct gdl_face face;
+	/* each FAP's range under face, made once (face_fap_range) */
+	struct fap_range fap_ranges[69];
 	uint64_t seed;
 	int fps;
 	enum generator_model model;
@@ -149,9 +151,28 @@ double generator_model_look_limit(enum generator_model model)
 					       : GDL_LOOK_MAGNITUDE_MAX;
 }
 
+/*
+ * lround(value) without the call: the nearest integer, halves away from
+ * zero. Within +-2^31 (every FAP value) the cast truncates exactly and
+ * value - whole is exact (Sterbenz), so the comparison with 0.5 decides as
+ * lround does; anything else (huge, infinite, NaN) goes to lround itself.
+ */
+static long round_to_integer(double value)
+{
+	if (!(fabs(value) < 2147483648.0))
+		return lround(value);
+	long whole = (long)value;
+	double rest = value - (double)whole;
+	if (rest >= 0.5)
+		whole++;
+	else if (rest <= -0.5)
+		whole--;
+	return whole;
+}
+
 long generator_degrees_to_au(double degrees)
 {
-	return lround(degrees * GAZE_PI / 180.0 * 1e5);
+	return round_to_integer(degrees * GAZE_PI / 180.0 * 1e5);
 }
 
 /* Rounds a position to the micro-degree, so that the trace's six decimals
@@ -293,8 +314,8 @@ static void head_faps(const struct generator *g, double t,
 }
 
 static void gaze_at(const struct generator *g, double t, double *x, double *y);
-static void face_at(const struct generator *g, double t,
-		    struct face_values *values);
+static const struct face_values *face_at(const struct generator *g, double t,
+					 struct face_values *blended);
 
 /*
  * The calibrated eye at t: the planned line of sight less the head (so
@@ -329,10 +350,10 @@ static void calibrated_gaze(const struct generator *g, double t,
 static void calibrated_look(const struct generator *g, double t, double *x,
 			    double *y)
 {
-	struct face_values base;
-	face_at(g, t, &base);
+	struct face_values blended;
+	const struct face_values *base = face_at(g, t, &blended);
 	double eye_x, eye_y, pitch, yaw;
-	calibrated_gaze(g, t, &base, &eye_x, &eye_y, x, y, &pitch, &yaw);
+	calibrated_gaze(g, t, base, &eye_x, &eye_y, x, y, &pitch, &yaw);
 }
 
 /*
@@ -603,17 +624,19 @@ static void decide(struct generator *g, double t)
 /* ---- the face between events ---- */
 
 /* The expression part of the face at time t: the blend from the previous
- * action's face to this one's over FACE_BLEND_S. */
-static void face_at(const struct generator *g, double t,
-		    struct face_values *values)
+ * action's face to this one's over FACE_BLEND_S. Returns the generator's
+ * own face (valid until the next event) or, while two faces blend,
+ * `blended`, filled. */
+static const struct face_values *face_at(const struct generator *g, double t,
+					 struct face_values *blended)
 {
 	double weight = (t - g->blend_start) / FACE_BLEND_S;
 	if (weight >= 1.0)
-		*values = g->face_to;
-	else if (weight <= 0.0)
-		*values = g->face_from;
-	else
-		face_values_blend(&g->face_from, &g->face_to, weight, values);
+		return &g->face_to;
+	if (weight <= 0.0)
+		return &g->face_from;
+	face_values_blend(&g->face_from, &g->face_to, weight, blended);
+	return blended;
 }
 
 /* How far the jaw of a talking mouth is open at t, 0..1. */
@@ -737,8 +760,8 @@ static void start_action(struct generator *g)
 	g->action_start = t;
 	g->action_end = (double)(action->start_frame + action->frames) /
 			GENERATOR_STORYBOARD_FPS;
-	struct face_values now;
-	face_at(g, t, &now);
+	struct face_values blended;
+	struct face_values now = *face_at(g, t, &blended);
 	const struct gdl_expression *expression =
 		action->has_expression ? &action->expression : NULL;
 	face_values_of(&g->face, expression, &g->face_to);
@@ -867,10 +890,57 @@ static void advance(struct generator *g, double t, bool inclusive)
 
 /* ---- frames ---- */
 
-/* Clamps a value into FAP number's range under the generator's face. */
+/* Clamps a value into FAP number's range under the generator's face
+ * (face_clamp, from the table made when the generator was created). */
 static double clamp_fap(const struct generator *g, int number, double value)
 {
-	return face_clamp(&g->face, number, value);
+	const struct fap_range *range = &g->fap_ranges[number];
+	if (value < range->low)
+		return range->low;
+	if (value > range->high)
+		return range->high;
+	return value;
+}
+
+/* value[n] = the expression's FAP n clamped into its range, for each FAP
+ * a frame writes (the other entries are left alone and never read). */
+static void clamp_written_faps(const struct generator *g,
+			       const struct face_values *base, double value[69])
+{
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		int number = generator_fap_numbers[i];
+		value[number] = clamp_fap(g, number, base->fap[number]);
+	}
+}
+
+/* How open a talking mouth's jaw is at t: the expression's share of
+ * talking, the syllable and the profile's jaw (no syllable is read while
+ * the mouth does not talk). */
+static double jaw_at(const struct generator *g, const struct face_values *base,
+		     double t)
+{
+	if (base->talking == 0.0)
+		return 0.0;
+	return base->talking * syllable_at(g, t) * g->face.jaw_talking;
+}
+
+/* Fills the frame's FAP values, rounded: the eyes' from the gaze (x, y)
+ * in degrees, every other from value. */
+static void round_faps(struct generator_frame *frame, const double value[69],
+		       double x, double y)
+{
+	int eye_yaw = (int)generator_degrees_to_au(-x);
+	int eye_pitch = (int)generator_degrees_to_au(-y);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		int number = generator_fap_numbers[i];
+		if (number == FAP_EYE_YAW_LEFT || number == FAP_EYE_YAW_LEFT + 1)
+			frame->faps[i] = eye_yaw;
+		else if (number == FAP_EYE_PITCH_LEFT ||
+			 number == FAP_EYE_PITCH_LEFT + 1)
+			frame->faps[i] = eye_pitch;
+		else
+			frame->faps[i] = (int)round_to_integer(value[number]);
+	}
 }
 
 /* Adds the calibrated lid-eye coupling and blink to the lid FAPs of
@@ -910,20 +980,17 @@ static void calibrated_lids(const struct generator *g, const struct face_values 
 static void compose_calibrated(struct generator *g, long long index, double t,
 			       struct generator_frame *frame)
 {
-	const struct gdl_face *face = &g->face;
-	struct face_values base;
-	face_at(g, t, &base);
+	struct face_values blended;
+	const struct face_values *base = face_at(g, t, &blended);
 	double x, y, look_x, look_y, pitch, yaw;
-	calibrated_gaze(g, t, &base, &x, &y, &look_x, &look_y, &pitch, &yaw);
+	calibrated_gaze(g, t, base, &x, &y, &look_x, &look_y, &pitch, &yaw);
 	double value[69];
-	for (int i = 0; i < 69; i++)
-		value[i] = clamp_fap(g, i, base.fap[i]);
+	clamp_written_faps(g, base, value);
 	value[FAP_HEAD_PITCH] = pitch;
 	value[FAP_HEAD_YAW] = yaw;
 	double closed = blink_at(g, t);
-	calibrated_lids(g, &base, y, closed, value, frame->expression_lids);
-	value[FAP_JAW] = clamp_fap(g, FAP_JAW, base.talking * syllable_at(g, t) *
-						       face->jaw_talking);
+	calibrated_lids(g, base, y, closed, value, frame->expression_lids);
+	value[FAP_JAW] = clamp_fap(g, FAP_JAW, jaw_at(g, base, t));
 	frame->index = index;
 	frame->time_s = t;
 	frame->action = g->first->name;
@@ -938,21 +1005,12 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 	frame->look_x_deg = look_x;
 	frame->look_y_deg = look_y;
 	frame->expression_head_pitch_deg =
-		clamp_fap(g, FAP_HEAD_PITCH, base.fap[FAP_HEAD_PITCH]) *
+		clamp_fap(g, FAP_HEAD_PITCH, base->fap[FAP_HEAD_PITCH]) *
 		DEGREES_PER_AU;
 	frame->expression_head_yaw_deg =
-		clamp_fap(g, FAP_HEAD_YAW, base.fap[FAP_HEAD_YAW]) * DEGREES_PER_AU;
+		clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) * DEGREES_PER_AU;
 	frame->expression_head_roll_deg = frame->head_roll_deg;
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		int number = generator_fap_numbers[i];
-		if (number == FAP_EYE_YAW_LEFT || number == FAP_EYE_YAW_LEFT + 1)
-			frame->faps[i] = (int)generator_degrees_to_au(-x);
-		else if (number == FAP_EYE_PITCH_LEFT ||
-			 number == FAP_EYE_PITCH_LEFT + 1)
-			frame->faps[i] = (int)generator_degrees_to_au(-y);
-		else
-			frame->faps[i] = (int)lround(value[number]);
-	}
+	round_faps(frame, value, x, y);
 }
 
 /* Composes the frame at time t from the state after every event up to t. */
@@ -964,24 +1022,23 @@ static void compose(struct generator *g, long long index, double t,
 		return;
 	}
 	const struct gdl_face *face = &g->face;
-	struct face_values base;
-	face_at(g, t, &base);
+	struct face_values blended;
+	const struct face_values *base = face_at(g, t, &blended);
 	double x, y;
 	gaze_at(g, t, &x, &y);
 	x = quantize_degrees(x);
 	y = quantize_degrees(y);
 	double value[69];
-	for (int i = 0; i < 69; i++)
-		value[i] = clamp_fap(g, i, base.fap[i]);
+	clamp_written_faps(g, base, value);
 	double expression_pitch = value[FAP_HEAD_PITCH];
 	double expression_yaw = value[FAP_HEAD_YAW];
 
 	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
-					  base.fap[FAP_HEAD_PITCH] +
+					  base->fap[FAP_HEAD_PITCH] +
 						  head_value(&g->head_pitch, t) *
 							  face->head_pitch);
 	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
-					base.fap[FAP_HEAD_YAW] +
+					base->fap[FAP_HEAD_YAW] +
 						head_value(&g->head_yaw, t) *
 							face->head_yaw);
 
@@ -992,15 +1049,14 @@ static void compose(struct generator *g, long long index, double t,
 		int lower = FAP_LOWER_LID_LEFT + side;
 		frame->expression_lids[side] = value[upper];
 		frame->expression_lids[2 + side] = value[lower];
-		double lid = clamp_fap(g, upper, base.fap[upper] +
+		double lid = clamp_fap(g, upper, base->fap[upper] +
 							 closing * face->upper_lid_lowered);
 		lid += (face->upper_lid_closed - lid) * closed;
 		value[upper] = clamp_fap(g, upper, lid);
-		value[lower] = clamp_fap(g, lower, base.fap[lower] +
+		value[lower] = clamp_fap(g, lower, base->fap[lower] +
 							   raise * face->lower_lid_raised);
 	}
-	value[FAP_JAW] = clamp_fap(g, FAP_JAW, base.talking * syllable_at(g, t) *
-						       face->jaw_talking);
+	value[FAP_JAW] = clamp_fap(g, FAP_JAW, jaw_at(g, base, t));
 
 	frame->index = index;
 	frame->time_s = t;
@@ -1019,16 +1075,7 @@ static void compose(struct generator *g, long long index, double t,
 	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
 	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
 	frame->expression_head_roll_deg = frame->head_roll_deg;
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		int number = generator_fap_numbers[i];
-		if (number == FAP_EYE_YAW_LEFT || number == FAP_EYE_YAW_LEFT + 1)
-			frame->faps[i] = (int)generator_degrees_to_au(-x);
-		else if (number == FAP_EYE_PITCH_LEFT ||
-			 number == FAP_EYE_PITCH_LEFT + 1)
-			frame->faps[i] = (int)generator_degrees_to_au(-y);
-		else
-			frame->faps[i] = (int)lround(value[number]);
-	}
+	round_faps(frame, value, x, y);
 }
 
 long long generator_frame_count(const struct generator *g)
@@ -1114,6 +1161,8 @@ int generator_create(const struct gdl_face *face, uint64_t seed,
 	} else {
 		gdl_face_default(&g->face);
 	}
+	for (int number = 0; number < 69; number++)
+		g->fap_ranges[number] = face_fap_range(&g->face, number);
 	g->seed = seed;
 	g->fps = fps;
 	g->model = options->model;
