@@ -126,7 +126,7 @@ static int generate(long frames, FILE *stream, int *sample,
 		fprintf(stderr, "bench_generate: %s\n", err.message);
 		return 1;
 	}
-	fap_write_header(stream, "bench", FPS, frames);
+	struct fap_writer *writer = fap_writer_create(stream, "bench", FPS, frames);
 	struct generator_frame frame;
 	long done = 0, pushed = 0;
 	while (done < frames) {
@@ -134,17 +134,20 @@ static int generate(long frames, FILE *stream, int *sample,
 			struct generator_action action = cycle_action(pushed++, &sad);
 			if (generator_push(generator, &action, &err)) {
 				fprintf(stderr, "bench_generate: %s\n", err.message);
+				fap_writer_free(writer);
 				generator_free(generator);
 				return 1;
 			}
 			continue;
 		}
-		fap_write_frame(stream, &frame);
+		fap_writer_frame(writer, &frame);
 		if (sample)
 			memcpy(sample + done * GENERATOR_FAP_COUNT, frame.faps,
 			       sizeof frame.faps);
 		done++;
 	}
+	fap_writer_flush(writer);
+	fap_writer_free(writer);
 	generator_free(generator);
 	return 0;
 }
@@ -193,7 +196,7 @@ static void write_all(int descriptor, const char *buffer, size_t length)
 }
 
 /* The hand-formatted writer: the FAP file of frames whose values are in
- * sample, in the bytes fap_write_header and fap_write_frame write, made in
+ * sample, in the bytes olhar's FAP writer writes, made in
  * a 64 KiB buffer and written with write(2). */
 static void bare_writer(long frames, const char *path, const int *sample)
 {

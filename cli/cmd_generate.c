@@ -48,6 +48,7 @@ struct output {
 /* Everything being written, and what the writers need. */
 struct outputs {
 	struct output slots[SLOT_COUNT];
+	struct fap_writer *fap;       /* of the output in FAP, if any */
 	struct bml_writer *bml;       /* of the output in BML, if any */
 	const struct gdl_face *face;  /* the generator's */
 	int fps;
@@ -260,6 +261,8 @@ static void outputs_abort(struct outputs *outputs)
 			atomic_file_abort(&outputs->slots[slot].file);
 			outputs->slots[slot].open = false;
 		}
+	fap_writer_free(outputs->fap);
+	outputs->fap = NULL;
 	bml_writer_free(outputs->bml);
 	outputs->bml = NULL;
 }
@@ -347,7 +350,7 @@ static void write_headers(struct outputs *outputs, const char *name,
 {
 	FILE *stream;
 	if ((stream = stream_of(outputs, GENERATOR_FORMAT_FAP)))
-		fap_write_header(stream, name, outputs->fps, frames);
+		outputs->fap = fap_writer_create(stream, name, outputs->fps, frames);
 	if ((stream = stream_of(outputs, GENERATOR_FORMAT_ARKIT)))
 		arkit_write_header(stream);
 	if ((stream = stream_of(outputs, GENERATOR_FORMAT_BVH)))
@@ -371,7 +374,7 @@ static void write_frame(struct outputs *outputs,
 		FILE *stream = output->file.stream;
 		switch (output->format) {
 		case GENERATOR_FORMAT_FAP:
-			fap_write_frame(stream, frame);
+			fap_writer_frame(outputs->fap, frame);
 			break;
 		case GENERATOR_FORMAT_ARKIT:
 			arkit_write_frame(stream, frame, outputs->face, outputs->fps);
@@ -402,6 +405,8 @@ static int write_frames(struct generator *generator, struct outputs *outputs,
 		    outputs_check(outputs, err))
 			return err->status;
 	}
+	if (outputs->fap)
+		fap_writer_flush(outputs->fap);
 	if (outputs->bml)
 		bml_write_end(outputs->bml, (double)frames / outputs->fps);
 	return outputs_check(outputs, err);
@@ -471,6 +476,8 @@ static int generate_exec(struct cli_context *context, struct olhar_error *err)
 	if (status == OLHAR_OK) {
 		status = write_frames(generator, &outputs, name, arguments.play.model,
 				      err);
+		fap_writer_free(outputs.fap);
+		outputs.fap = NULL;
 		bml_writer_free(outputs.bml);
 		outputs.bml = NULL;
 		if (status == OLHAR_OK)

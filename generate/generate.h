@@ -198,6 +198,11 @@ extern const int generator_fap_numbers[GENERATOR_FAP_COUNT];
  * is 1e-5 rad; the result is rounded half away from zero. */
 long generator_degrees_to_au(double degrees);
 
+/* The FAP value of a frame's value: exactly lround(value) (the nearest
+ * integer, halves away from zero), without the library call where value
+ * is within +-2^31. */
+long generator_round(double value);
+
 /* ---- the generator ---- */
 
 /* Storyboard lengths count frames at this rate. */
@@ -377,7 +382,23 @@ size_t fap_header_name_length(const char *name);
 #define FAP_GRETA_FPS 25
 void fap_write_header(FILE *stream, const char *name, int fps,
 		      long long frame_count);
-void fap_write_frame(FILE *stream, const struct generator_frame *frame);
+/*
+ * A FAP file being written to a stream: fap_writer_create formats the
+ * header and each fap_writer_frame a frame straight into the writer's own
+ * 64 KiB buffer, which goes to the stream whenever it fills and at
+ * fap_writer_flush (stdio passes most of each 64 KiB to the system
+ * without copying it, in two writes instead of sixteen). The
+ * caller owns the writer (freed by fap_writer_free, which writes nothing)
+ * and the stream; errors show on the stream (generator_stream_check) once
+ * flushed.
+ */
+struct fap_writer;
+struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
+				     long long frame_count);
+void fap_writer_frame(struct fap_writer *writer,
+		      const struct generator_frame *frame);
+void fap_writer_flush(struct fap_writer *writer);
+void fap_writer_free(struct fap_writer *writer);
 
 /* The trace CSV: header, then one row per frame (docs/generate.md). */
 void trace_write_header(FILE *stream);

@@ -152,27 +152,29 @@ double generator_model_look_limit(enum generator_model model)
 }
 
 /*
- * lround(value) without the call: the nearest integer, halves away from
- * zero. Within +-2^31 (every FAP value) the cast truncates exactly and
+ * Within +-2^31 (every FAP value) the cast truncates exactly and
  * value - whole is exact (Sterbenz), so the comparison with 0.5 decides as
  * lround does; anything else (huge, infinite, NaN) goes to lround itself.
  */
-static long round_to_integer(double value)
+long generator_round(double value)
 {
 	if (!(fabs(value) < 2147483648.0))
 		return lround(value);
 	long whole = (long)value;
 	double rest = value - (double)whole;
-	if (rest >= 0.5)
-		whole++;
-	else if (rest <= -0.5)
-		whole--;
-	return whole;
+	/* Without branches: the fraction of a FAP value is not predictable. */
+	return whole + (rest >= 0.5) - (rest <= -0.5);
+}
+
+/* Degrees in FAP angle units (1e-5 rad), unrounded. */
+static double degrees_in_au(double degrees)
+{
+	return degrees * GAZE_PI / 180.0 * 1e5;
 }
 
 long generator_degrees_to_au(double degrees)
 {
-	return round_to_integer(degrees * GAZE_PI / 180.0 * 1e5);
+	return generator_round(degrees_in_au(degrees));
 }
 
 /* Rounds a position to the micro-degree, so that the trace's six decimals
@@ -925,22 +927,16 @@ static double jaw_at(const struct generator *g, const struct face_values *base,
 }
 
 /* Fills the frame's FAP values, rounded: the eyes' from the gaze (x, y)
- * in degrees, every other from value. */
-static void round_faps(struct generator_frame *frame, const double value[69],
+ * in degrees (generator_degrees_to_au; set into value first), every
+ * other from value. */
+static void round_faps(struct generator_frame *frame, double value[69],
 		       double x, double y)
 {
-	int eye_yaw = (int)generator_degrees_to_au(-x);
-	int eye_pitch = (int)generator_degrees_to_au(-y);
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		int number = generator_fap_numbers[i];
-		if (number == FAP_EYE_YAW_LEFT || number == FAP_EYE_YAW_LEFT + 1)
-			frame->faps[i] = eye_yaw;
-		else if (number == FAP_EYE_PITCH_LEFT ||
-			 number == FAP_EYE_PITCH_LEFT + 1)
-			frame->faps[i] = eye_pitch;
-		else
-			frame->faps[i] = (int)round_to_integer(value[number]);
-	}
+	value[FAP_EYE_YAW_LEFT] = value[FAP_EYE_YAW_LEFT + 1] = degrees_in_au(-x);
+	value[FAP_EYE_PITCH_LEFT] = value[FAP_EYE_PITCH_LEFT + 1] =
+		degrees_in_au(-y);
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		frame->faps[i] = (int)generator_round(value[generator_fap_numbers[i]]);
 }
 
 /* Adds the calibrated lid-eye coupling and blink to the lid FAPs of

@@ -8,6 +8,8 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "generate/internal.h"
@@ -95,33 +97,113 @@ size_t fap_header_name_length(const char *name)
 	return cut;
 }
 
-void fap_write_header(FILE *stream, const char *name, int fps,
-		      long long frame_count)
+/* The most bytes a header takes: "2.1 ", the name, two numbers. */
+#define FAP_HEADER_MAX (4 + FAP_NAME_MAX + 2 * 24)
+
+/* Writes the header line at p (at most FAP_HEADER_MAX bytes); returns the
+ * end. */
+static char *format_header(char *p, const char *name, int fps,
+			   long long frame_count)
 {
-	fputs("2.1 ", stream);
+	memcpy(p, "2.1 ", 4);
+	p += 4;
 	if (name == NULL || name[0] == '\0')
 		name = "olhar";
 	size_t length = fap_header_name_length(name);
 	for (size_t i = 0; i < length; i++) {
 		unsigned char c = (unsigned char)name[i];
-		fputc(c <= ' ' || c == 0x7F ? '_' : c, stream);
+		*p++ = (char)(c <= ' ' || c == 0x7F ? '_' : c);
 	}
-	fprintf(stream, " %d %lld\n", fps, frame_count);
+	*p++ = ' ';
+	p = format_integer(p, fps);
+	*p++ = ' ';
+	p = format_integer(p, frame_count);
+	*p++ = '\n';
+	return p;
 }
 
-void fap_write_frame(FILE *stream, const struct generator_frame *frame)
+void fap_write_header(FILE *stream, const char *name, int fps,
+		      long long frame_count)
 {
-	/* The mask line and the values line, made in one buffer and handed
-	 * to stdio at once. */
-	char lines[sizeof fap_mask_line + 24 + GENERATOR_FAP_COUNT * 21];
-	memcpy(lines, fap_mask_line, sizeof fap_mask_line - 1);
-	char *p = format_integer(lines + sizeof fap_mask_line - 1, frame->index);
+	char line[FAP_HEADER_MAX];
+	char *end = format_header(line, name, fps, frame_count);
+	fwrite(line, 1, (size_t)(end - line), stream);
+}
+
+/* The most bytes one frame takes: the mask line, the frame number, and
+ * per FAP a space, a sign and ten digits. */
+#define FAP_FRAME_MAX (sizeof fap_mask_line + 24 + GENERATOR_FAP_COUNT * 12)
+/* The writer's buffer: frames are handed to the stream this much at a
+ * time. */
+#define FAP_WRITER_BUFFER (64 * 1024)
+
+struct fap_writer {
+	FILE *stream;                   /* not owned */
+	size_t used;                    /* bytes of buffer holding frames */
+	char buffer[FAP_WRITER_BUFFER];
+};
+
+/* Writes a FAP value in decimal at p; returns the end. The digits are
+ * counted first and made from the right straight into place, two at a
+ * time, in 32 bits (a FAP value is an int). */
+static char *format_fap_value(char *p, int value)
+{
+	uint32_t magnitude = value < 0 ? 0U - (uint32_t)value : (uint32_t)value;
+	if (value < 0)
+		*p++ = '-';
+	int digits = 1;
+	for (uint32_t limit = 10; digits < 10 && magnitude >= limit; limit *= 10)
+		digits++;
+	char *end = p + digits, *first = end;
+	while (magnitude >= 100) {
+		first -= 2;
+		memcpy(first, digit_pairs + 2 * (magnitude % 100), 2);
+		magnitude /= 100;
+	}
+	if (magnitude >= 10)
+		memcpy(first - 2, digit_pairs + 2 * magnitude, 2);
+	else
+		first[-1] = (char)('0' + magnitude);
+	return end;
+}
+
+struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
+				     long long frame_count)
+{
+	struct fap_writer *writer = xmalloc(sizeof *writer);
+	writer->stream = stream;
+	writer->used = (size_t)(format_header(writer->buffer, name, fps,
+					      frame_count) -
+				writer->buffer);
+	return writer;
+}
+
+void fap_writer_frame(struct fap_writer *writer,
+		      const struct generator_frame *frame)
+{
+	if (writer->used > sizeof writer->buffer - FAP_FRAME_MAX)
+		fap_writer_flush(writer);
+	char *start = writer->buffer + writer->used;
+	memcpy(start, fap_mask_line, sizeof fap_mask_line - 1);
+	char *p = format_integer(start + sizeof fap_mask_line - 1, frame->index);
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
 		*p++ = ' ';
-		p = format_integer(p, frame->faps[i]);
+		p = format_fap_value(p, frame->faps[i]);
 	}
 	*p++ = '\n';
-	fwrite(lines, 1, (size_t)(p - lines), stream);
+	writer->used += (size_t)(p - start);
+}
+
+void fap_writer_flush(struct fap_writer *writer)
+{
+	if (writer->used > 0)
+		fwrite(writer->buffer, 1, writer->used, writer->stream);
+	writer->used = 0;
+}
+
+void fap_writer_free(struct fap_writer *writer)
+{
+	free(writer);
 }
 
 /* Writes ",value" with six decimals, never "-0.000000". */

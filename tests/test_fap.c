@@ -481,6 +481,57 @@ static void test_standard_output(void **state)
 	free(storyboard);
 }
 
+/* The mask line fap_writer_frame writes before each frame's values. */
+static const char writer_mask_line[] =
+	"0 0 1 0 0 1 1 0 0 0 0 1 1 0 0 0 0 0 1 1 1 1 1 1 1 1 0 0 1 1 1 1 1 1 "
+	"1 1 0 0 0 0 0 0 0 0 0 0 0 1 1 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
+
+/* The FAP writer formats every int as printf's "%d" would, at every
+ * number of digits and both signs, over enough frames to fill its buffer
+ * many times; frames formatted but not flushed are not written. */
+static void test_writer_formats_every_value(void **state)
+{
+	(void)state;
+	static const int edges[] = {
+		0, 1, -1, 9, -9, 10, -10, 99, -99, 100, -100, 101, 999, 1000,
+		-1000, 9999, 10000, 99999, 100000, 999999, 1000000, 9999999,
+		10000000, 99999999, 100000000, 999999999, 1000000000,
+		-999999999, -1000000000, 2147483647, -2147483647 - 1, 36000, -200,
+	};
+	const size_t edge_count = sizeof edges / sizeof edges[0];
+	const long frames = 3000; /* about 900 KB: the buffer fills 13 times */
+	char *written = NULL, *expected = NULL;
+	size_t written_size = 0, expected_size = 0;
+	FILE *stream = open_memstream(&written, &written_size);
+	FILE *reference = open_memstream(&expected, &expected_size);
+	assert_non_null(stream);
+	assert_non_null(reference);
+	struct fap_writer *writer = fap_writer_create(stream, "edges", 30, frames);
+	fprintf(reference, "2.1 edges 30 %ld\n", frames);
+	struct generator_frame frame;
+	memset(&frame, 0, sizeof frame);
+	for (long f = 0; f < frames; f++) {
+		frame.index = f;
+		fprintf(reference, "%s%ld", writer_mask_line, f);
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+			frame.faps[i] = edges[((size_t)f * 7 + (size_t)i) % edge_count];
+			fprintf(reference, " %d", frame.faps[i]);
+		}
+		fputc('\n', reference);
+		fap_writer_frame(writer, &frame);
+	}
+	fap_writer_flush(writer);
+	frame.index = frames; /* formatted, never flushed */
+	fap_writer_frame(writer, &frame);
+	fap_writer_free(writer);
+	assert_int_equal(fclose(stream), 0);
+	assert_int_equal(fclose(reference), 0);
+	assert_int_equal(written_size, expected_size);
+	assert_memory_equal(written, expected, expected_size);
+	free(written);
+	free(expected);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -498,6 +549,7 @@ int main(void)
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_standard_output, scratch_setup,
 						scratch_teardown),
+		cmocka_unit_test(test_writer_formats_every_value),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

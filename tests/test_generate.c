@@ -1466,6 +1466,43 @@ static void test_storyboard_push(void **state)
 	generator_free(generator);
 }
 
+/* generator_round gives lround's result for every kind of double: halves
+ * of both signs, the doubles next to them, whole numbers, the edges of its
+ * fast range and beyond, and a million random values of FAP sizes. */
+static void test_round_is_lround(void **state)
+{
+	(void)state;
+	static const double edges[] = {
+		0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+		-0.49999999999999994, 0.5000000000000001, 4503599627370495.5,
+		4503599627370497.0, 1e-300, -1e-300, 36000.5, -36000.5, 999999.5,
+		2147483647.4, 2147483647.5, -2147483647.5, -2147483648.4,
+		2147483648.0, -2147483648.0, 3e9, -3e9, 1e15 + 0.5,
+	};
+	for (size_t i = 0; i < sizeof edges / sizeof edges[0]; i++) {
+		double value = edges[i];
+		for (int step = -2; step <= 2; step++) {
+			double near = value;
+			for (int k = 0; k < abs(step); k++)
+				near = nextafter(near, step < 0 ? -HUGE_VAL : HUGE_VAL);
+			if (generator_round(near) != lround(near))
+				fail_msg("generator_round(%.17g) = %ld, lround %ld", near,
+					 generator_round(near), lround(near));
+		}
+	}
+	uint64_t bits = 0x9E3779B97F4A7C15ULL;
+	for (int i = 0; i < 1000000; i++) {
+		bits ^= bits << 13;
+		bits ^= bits >> 7;
+		bits ^= bits << 17;
+		double unit = (double)(bits >> 11) / 9007199254740992.0;
+		double value = (unit - 0.5) * 2e6 / (double)(1 + (bits & 1023));
+		if (generator_round(value) != lround(value))
+			fail_msg("generator_round(%.17g) = %ld, lround %ld", value,
+				 generator_round(value), lround(value));
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1498,6 +1535,7 @@ int main(void)
 		cmocka_unit_test(test_push_bounds_are_the_files),
 		cmocka_unit_test(test_bad_options),
 		cmocka_unit_test(test_storyboard_push),
+		cmocka_unit_test(test_round_is_lround),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
