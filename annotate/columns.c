@@ -228,16 +228,24 @@ static int vocabulary_match(const char *kind, const char *text,
 			    const char *const *names, int count, int *index,
 			    struct olhar_error *err)
 {
-	char *trimmed = text_trimmed(text, strlen(text));
-	int found = trimmed[0] == '\0' ? 0 : -1;
+	/* The trimmed text is compared where it lies: this runs for every
+	 * key of every imported row. */
+	const char *start = text, *end = text + strlen(text);
+	while (start < end && (*start == ' ' || *start == '\t'))
+		start++;
+	while (end > start && (end[-1] == ' ' || end[-1] == '\t'))
+		end--;
+	size_t length = (size_t)(end - start);
+	int found = length == 0 ? 0 : -1;
 	for (int i = 0; found < 0 && i < count; i++)
-		if (strcasecmp(trimmed, names[i]) == 0)
+		if (strncasecmp(start, names[i], length) == 0 &&
+		    names[i][length] == '\0')
 			found = i;
 	if (found >= 0) {
 		*index = found;
-		free(trimmed);
 		return OLHAR_OK;
 	}
+	char *trimmed = text_trimmed(text, strlen(text));
 	struct strbuf message = {0};
 	char shown[QUOTED_SIZE];
 	strbuf_printf(&message, "unknown %s %s", kind, text_quoted(trimmed, shown));
