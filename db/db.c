@@ -155,15 +155,39 @@ int db_exec(struct db *db, const char *sql, const char *doing,
 	return OLHAR_OK;
 }
 
+/* Writes value as `digits` decimal digits at p (value fits them). */
+static void put_digits(char *p, int value, int digits)
+{
+	for (int i = digits - 1; i >= 0; i--) {
+		p[i] = (char)('0' + value % 10);
+		value /= 10;
+	}
+}
+
 void db_now(char out[40])
 {
 	struct timespec now;
 	clock_gettime(CLOCK_REALTIME, &now);
 	struct tm utc;
 	gmtime_r(&now.tv_sec, &utc);
-	char seconds[20];
-	strftime(seconds, sizeof seconds, "%Y-%m-%dT%H:%M:%S", &utc);
-	snprintf(out, 40, "%s.%03dZ", seconds, (int)(now.tv_nsec / 1000000L));
+	int year = utc.tm_year + 1900;
+	int milliseconds = (int)(now.tv_nsec / 1000000L);
+	if (year < 1000 || year > 9999) { /* not four digits: let strftime */
+		char seconds[24];
+		strftime(seconds, sizeof seconds, "%Y-%m-%dT%H:%M:%S", &utc);
+		snprintf(out, 40, "%s.%03dZ", seconds, milliseconds);
+		return;
+	}
+	/* Every stored row gets one: formatted by hand, as strftime would
+	 * ("YYYY-MM-DDTHH:MM:SS.mmmZ"). */
+	memcpy(out, "0000-00-00T00:00:00.000Z", 25);
+	put_digits(out, year, 4);
+	put_digits(out + 5, utc.tm_mon + 1, 2);
+	put_digits(out + 8, utc.tm_mday, 2);
+	put_digits(out + 11, utc.tm_hour, 2);
+	put_digits(out + 14, utc.tm_min, 2);
+	put_digits(out + 17, utc.tm_sec, 2);
+	put_digits(out + 20, milliseconds, 3);
 }
 
 /* Refills the buffer of random bytes, from /dev/urandom, else from
