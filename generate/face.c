@@ -169,16 +169,6 @@ struct fap_range face_fap_range(const struct gdl_face *face, int number)
 	}
 }
 
-double face_clamp(const struct gdl_face *face, int number, double value)
-{
-	struct fap_range range = face_fap_range(face, number);
-	if (value < range.low)
-		return range.low;
-	if (value > range.high)
-		return range.high;
-	return value;
-}
-
 /*
  * How much a direction of sine `sine` (of the gaze's angle) counts as one
  * of the three upward directions: 1 from 45° to 135° (up-right, up,

@@ -124,6 +124,19 @@ struct generator {
 
 /* ---- small pieces ---- */
 
+/* Clamps a value into FAP number's range under the generator's face
+ * (face_fap_range's, from the table made when the generator was
+ * created). */
+static double clamp_fap(const struct generator *g, int number, double value)
+{
+	const struct fap_range *range = &g->fap_ranges[number];
+	if (value < range->low)
+		return range->low;
+	if (value > range->high)
+		return range->high;
+	return value;
+}
+
 /* The models' names, by enum generator_model. */
 static const char *const model_names[GENERATOR_MODEL_COUNT] = {
 	"calibrated", "thesis",
@@ -309,10 +322,9 @@ static void head_faps(const struct generator *g, double t,
 		coupling_pitch *= g->face.head_pitch;
 		coupling_yaw *= g->face.head_yaw;
 	}
-	*pitch = face_clamp(&g->face, FAP_HEAD_PITCH,
-			    base->fap[FAP_HEAD_PITCH] + coupling_pitch);
-	*yaw = face_clamp(&g->face, FAP_HEAD_YAW,
-			  base->fap[FAP_HEAD_YAW] + coupling_yaw);
+	*pitch = clamp_fap(g, FAP_HEAD_PITCH,
+			   base->fap[FAP_HEAD_PITCH] + coupling_pitch);
+	*yaw = clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW] + coupling_yaw);
 }
 
 static void gaze_at(const struct generator *g, double t, double *x, double *y);
@@ -891,18 +903,6 @@ static void advance(struct generator *g, double t, bool inclusive)
 }
 
 /* ---- frames ---- */
-
-/* Clamps a value into FAP number's range under the generator's face
- * (face_clamp, from the table made when the generator was created). */
-static double clamp_fap(const struct generator *g, int number, double value)
-{
-	const struct fap_range *range = &g->fap_ranges[number];
-	if (value < range->low)
-		return range->low;
-	if (value > range->high)
-		return range->high;
-	return value;
-}
 
 /* value[n] = the expression's FAP n clamped into its range, for each FAP
  * a frame writes (the other entries are left alone and never read). */

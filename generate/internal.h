@@ -250,9 +250,6 @@ void face_values_blend(const struct face_values *from,
 /* The range of FAP number under face. */
 struct fap_range face_fap_range(const struct gdl_face *face, int number);
 
-/* Clamps value into the FAP's range. */
-double face_clamp(const struct gdl_face *face, int number, double value);
-
 /* The lid coupling of a gaze position (Eqs. 4.7 and 4.8): the intensity
  * added to the upper lids' closing and to the lower lids' raise. */
 void face_lid_coupling(double x_deg, double y_deg, double *upper_closing,
