@@ -164,19 +164,29 @@ double generator_model_look_limit(enum generator_model model)
 					       : GDL_LOOK_MAGNITUDE_MAX;
 }
 
+/* The largest magnitude (exclusive) round_small takes: every FAP value
+ * is far within it. */
+#define ROUND_SMALL_LIMIT 1073741824.0 /* 2^30 */
+
 /*
- * Within +-2^31 (every FAP value) the cast truncates exactly and
- * value - whole is exact (Sterbenz), so the comparison with 0.5 decides as
- * lround does; anything else (huge, infinite, NaN) goes to lround itself.
+ * lround(value) for |value| < ROUND_SMALL_LIMIT: there the cast truncates
+ * exactly, value - whole is exact (Sterbenz) and whole +- 1 fits an int,
+ * so the comparisons with 0.5 decide as lround does. Without branches:
+ * the fraction of a FAP value is not predictable.
  */
+static int round_small(double value)
+{
+	double whole = (double)(int)value;
+	double rest = value - whole;
+	double up = rest >= 0.5 ? 1.0 : 0.0, down = rest <= -0.5 ? 1.0 : 0.0;
+	return (int)(whole + up - down);
+}
+
 long generator_round(double value)
 {
-	if (!(fabs(value) < 2147483648.0))
+	if (!(fabs(value) < ROUND_SMALL_LIMIT)) /* huge, infinite, NaN */
 		return lround(value);
-	long whole = (long)value;
-	double rest = value - (double)whole;
-	/* Without branches: the fraction of a FAP value is not predictable. */
-	return whole + (rest >= 0.5) - (rest <= -0.5);
+	return round_small(value);
 }
 
 /* Degrees in FAP angle units (1e-5 rad), unrounded. */
@@ -935,8 +945,21 @@ static void round_faps(struct generator_frame *frame, double value[69],
 	value[FAP_EYE_YAW_LEFT] = value[FAP_EYE_YAW_LEFT + 1] = degrees_in_au(-x);
 	value[FAP_EYE_PITCH_LEFT] = value[FAP_EYE_PITCH_LEFT + 1] =
 		degrees_in_au(-y);
+	/* Gathered first, then rounded in a loop without a call or a branch,
+	 * which the compiler does two or four values at a time. */
+	double written[GENERATOR_FAP_COUNT];
+	bool small = true;
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+		written[i] = value[generator_fap_numbers[i]];
+		small &= fabs(written[i]) < ROUND_SMALL_LIMIT;
+	}
+	if (small) {
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			frame->faps[i] = round_small(written[i]);
+		return;
+	}
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-		frame->faps[i] = (int)generator_round(value[generator_fap_numbers[i]]);
+		frame->faps[i] = (int)generator_round(written[i]);
 }
 
 /* Adds the calibrated lid-eye coupling and blink to the lid FAPs of
