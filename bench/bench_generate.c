@@ -10,7 +10,7 @@
  *      write(2), no stdio.
  *      That is the least writing the file can cost, so the ratio is what
  *      generating the frames adds. The two files must be equal, byte for
- *      byte. Each side runs three times, interleaved; the fastest counts,
+ *      byte. Each side runs five times, interleaved; the fastest counts,
  *      in CPU seconds of this process (the machine may be shared).
  *      Target: at least 0.7 of the hand-formatted writer's frames/s.
  *   2. Peak memory (VmHWM) of a process generating 10 minutes against one
@@ -33,7 +33,7 @@
 #define FPS 25
 #define TEN_HOURS (10L * 3600 * FPS)
 #define TEN_MINUTES (10L * 60 * FPS)
-#define RUNS 3
+#define RUNS 5
 #define TARGET_RATIO 0.7
 
 /* The mask line, as the hand-formatted writer copies it. */

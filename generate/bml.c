@@ -51,6 +51,7 @@ struct face_element {
 /* A channel's values on the previous frame and the change under way. */
 struct channel_state {
 	double last[3];
+	double raw[3];  /* the amounts last stepped into `last` (NaN: none) */
 	bool moving;
 	double move_start;
 	struct face_element held;
@@ -75,7 +76,7 @@ struct bml_writer {
 /* value rounded to the step written. */
 static double stepped(double value)
 {
-	double rounded = round(value / BML_STEP) * BML_STEP;
+	double rounded = generator_round_half_away(value / BML_STEP) * BML_STEP;
 	return rounded == 0.0 ? 0.0 : rounded;
 }
 
@@ -136,6 +137,11 @@ struct bml_writer *bml_writer_create(FILE *stream, const char *name,
 	}
 	writer->face.name = NULL;
 	writer->model = model;
+	for (int channel = 0; channel < CHANNEL_COUNT; channel++)
+		for (int i = 0; i < 3; i++)
+			writer->channels[channel].raw[i] = NAN;
+	for (int i = 0; i < 3; i++)
+		writer->head.raw[i] = NAN;
 	fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
 	      "<bml xmlns=\"" BML_NAMESPACE "\" xmlns:olhar=\"" BML_OLHAR_NAMESPACE
 	      "\" id=\"",
@@ -306,7 +312,13 @@ static void follow_face(struct bml_writer *writer, int channel,
 			const double amounts[2])
 {
 	struct channel_state *state = &writer->channels[channel];
-	double now[2] = { stepped(amounts[0]), stepped(amounts[1]) };
+	/* The same amounts as the last frame's (the face between blends):
+	 * the same steps. */
+	bool same = amounts[0] == state->raw[0] && amounts[1] == state->raw[1];
+	double now[2] = { same ? state->last[0] : stepped(amounts[0]),
+			  same ? state->last[1] : stepped(amounts[1]) };
+	state->raw[0] = amounts[0];
+	state->raw[1] = amounts[1];
 	bool changed = now[0] != state->last[0] || now[1] != state->last[1];
 	if (changed && !state->moving) {
 		state->moving = true;
@@ -338,9 +350,13 @@ static void follow_head(struct bml_writer *writer,
 			const struct generator_frame *frame)
 {
 	struct channel_state *state = &writer->head;
-	double now[3] = { stepped(frame->expression_head_pitch_deg),
-			  stepped(frame->expression_head_yaw_deg),
-			  stepped(frame->expression_head_roll_deg) };
+	const double raw[3] = { frame->expression_head_pitch_deg,
+				frame->expression_head_yaw_deg,
+				frame->expression_head_roll_deg };
+	double now[3];
+	for (int i = 0; i < 3; i++)
+		now[i] = raw[i] == state->raw[i] ? state->last[i] : stepped(raw[i]);
+	memcpy(state->raw, raw, sizeof raw);
 	bool changed = now[0] != state->last[0] || now[1] != state->last[1] ||
 		       now[2] != state->last[2];
 	if (changed && !state->moving) {

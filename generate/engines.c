@@ -35,10 +35,8 @@ void generator_frame_rotations(const struct generator_frame *frame,
 /* The value of FAP number on the frame (0 when olhar does not write it). */
 static int fap_of(const struct generator_frame *frame, int number)
 {
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-		if (generator_fap_numbers[i] == number)
-			return frame->faps[i];
-	return 0;
+	int index = generator_fap_index(number);
+	return index < 0 ? 0 : frame->faps[index];
 }
 
 /* value as a share of full, the profile's value for the channel: in

@@ -193,6 +193,9 @@ double calibrated_peak_velocity(double delta_deg);
  * set (never 1 or 2). */
 #define GENERATOR_FAP_COUNT 24
 extern const int generator_fap_numbers[GENERATOR_FAP_COUNT];
+/* The index of FAP number in generator_fap_numbers, or -1 when a frame
+ * does not hold it. */
+int generator_fap_index(int number);
 
 /* The degrees -> FAP angle units conversion of the eyes and head: one AU
  * is 1e-5 rad; the result is rounded half away from zero. */
@@ -202,6 +205,9 @@ long generator_degrees_to_au(double degrees);
  * integer, halves away from zero), without the library call where value
  * is within +-2^31. */
 long generator_round(double value);
+/* Exactly round(value) (halves away from zero, the sign of zero kept),
+ * without the library call where value is within +-2^30. */
+double generator_round_half_away(double value);
 
 /* ---- the generator ---- */
 

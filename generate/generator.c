@@ -43,6 +43,22 @@ const int generator_fap_numbers[GENERATOR_FAP_COUNT] = {
 	26, 29, 30, 31, 32, 33, 34, 35, 36, 48, 49, 50,
 };
 
+/* Each FAP number's index in generator_fap_numbers plus one (0: not
+ * written); tests/test_generate.c checks the two agree. */
+static const signed char fap_positions[69] = {
+	[3] = 1,   [6] = 2,   [7] = 3,   [12] = 4,  [13] = 5,  [19] = 6,
+	[20] = 7,  [21] = 8,  [22] = 9,  [23] = 10, [24] = 11, [25] = 12,
+	[26] = 13, [29] = 14, [30] = 15, [31] = 16, [32] = 17, [33] = 18,
+	[34] = 19, [35] = 20, [36] = 21, [48] = 22, [49] = 23, [50] = 24,
+};
+
+int generator_fap_index(int number)
+{
+	if (number < 0 || number >= 69)
+		return -1;
+	return fap_positions[number] - 1;
+}
+
 /* An action waiting in the queue, or playing at its head. */
 struct queued_action {
 	struct queued_action *next;
@@ -174,19 +190,26 @@ double generator_model_look_limit(enum generator_model model)
  * so the comparisons with 0.5 decide as lround does. Without branches:
  * the fraction of a FAP value is not predictable.
  */
-static int round_small(double value)
+static double round_small(double value)
 {
 	double whole = (double)(int)value;
 	double rest = value - whole;
 	double up = rest >= 0.5 ? 1.0 : 0.0, down = rest <= -0.5 ? 1.0 : 0.0;
-	return (int)(whole + up - down);
+	return whole + up - down;
 }
 
 long generator_round(double value)
 {
 	if (!(fabs(value) < ROUND_SMALL_LIMIT)) /* huge, infinite, NaN */
 		return lround(value);
-	return round_small(value);
+	return (long)round_small(value);
+}
+
+double generator_round_half_away(double value)
+{
+	if (!(fabs(value) < ROUND_SMALL_LIMIT))
+		return round(value);
+	return copysign(round_small(value), value); /* round(-0.2) is -0.0 */
 }
 
 /* Degrees in FAP angle units (1e-5 rad), unrounded. */
@@ -204,7 +227,7 @@ long generator_degrees_to_au(double degrees)
  * give back exactly the value the eye FAPs were computed from. */
 static double quantize_degrees(double degrees)
 {
-	double value = round(degrees * 1e6) / 1e6;
+	double value = generator_round_half_away(degrees * 1e6) / 1e6;
 	return value == 0.0 ? 0.0 : value; /* no "-0.000000" */
 }
 
@@ -955,7 +978,7 @@ static void round_faps(struct generator_frame *frame, double value[69],
 	}
 	if (small) {
 		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-			frame->faps[i] = round_small(written[i]);
+			frame->faps[i] = (int)round_small(written[i]);
 		return;
 	}
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)

@@ -1466,9 +1466,11 @@ static void test_storyboard_push(void **state)
 	generator_free(generator);
 }
 
-/* generator_round gives lround's result for every kind of double: halves
- * of both signs, the doubles next to them, whole numbers, the edges of its
- * fast range and beyond, and a million random values of FAP sizes. */
+/* generator_round and generator_round_half_away give lround's and
+ * round's results (bit for bit, the sign of zero too) for every kind of
+ * double: halves of both signs, the doubles next to them, whole numbers,
+ * the edges of the fast range and beyond, and a million random values of
+ * FAP sizes; generator_fap_index agrees with generator_fap_numbers. */
 static void test_round_is_lround(void **state)
 {
 	(void)state;
@@ -1490,6 +1492,16 @@ static void test_round_is_lround(void **state)
 					 generator_round(near), lround(near));
 		}
 	}
+	for (size_t i = 0; i < sizeof edges / sizeof edges[0]; i++) {
+		for (int sign = -1; sign <= 1; sign += 2) {
+			double value = sign * edges[i];
+			double mine = generator_round_half_away(value);
+			double theirs = round(value);
+			if (memcmp(&mine, &theirs, sizeof mine) != 0)
+				fail_msg("generator_round_half_away(%.17g) = %.17g, "
+					 "round %.17g", value, mine, theirs);
+		}
+	}
 	uint64_t bits = 0x9E3779B97F4A7C15ULL;
 	for (int i = 0; i < 1000000; i++) {
 		bits ^= bits << 13;
@@ -1500,6 +1512,19 @@ static void test_round_is_lround(void **state)
 		if (generator_round(value) != lround(value))
 			fail_msg("generator_round(%.17g) = %ld, lround %ld", value,
 				 generator_round(value), lround(value));
+		double mine = generator_round_half_away(value / 1000.0);
+		double theirs = round(value / 1000.0);
+		if (memcmp(&mine, &theirs, sizeof mine) != 0)
+			fail_msg("generator_round_half_away(%.17g) = %.17g, round "
+				 "%.17g", value / 1000.0, mine, theirs);
+	}
+	/* Every FAP number's index, written or not. */
+	for (int number = -1; number <= 69; number++) {
+		int expected = -1;
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			if (generator_fap_numbers[i] == number)
+				expected = i;
+		assert_int_equal(generator_fap_index(number), expected);
 	}
 }
 
