@@ -7,6 +7,7 @@
 
 #include "tests/harness.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -436,4 +437,24 @@ int shell(char **out, const char *format, ...)
 	else
 		strbuf_free(&buf);
 	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+char *write_in(const char *dir, const char *name, const char *content)
+{
+	char *path = path_join(dir, name);
+	file_write(path, content);
+	return path;
+}
+
+int entries_in(const char *dir)
+{
+	DIR *folder = opendir(dir);
+	assert_non_null(folder);
+	int count = 0;
+	struct dirent *entry;
+	while ((entry = readdir(folder)) != NULL)
+		if (strcmp(entry->d_name, ".") != 0 && strcmp(entry->d_name, "..") != 0)
+			count++;
+	closedir(folder);
+	return count;
 }

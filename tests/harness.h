@@ -96,9 +96,44 @@ void file_write(const char *path, const char *content);
 char *file_read(const char *path);
 bool file_exists(const char *path);
 
+/* Writes content to dir/name; returns the path (the caller frees). */
+char *write_in(const char *dir, const char *name, const char *content);
+
+/* How many entries dir holds besides . and .. (fails the test when it
+ * cannot be read). */
+int entries_in(const char *dir);
+
 /* Runs a shell command (for sqlite3 and friends); returns its exit status
  * and, when out is not NULL, its standard output (caller frees). */
 int shell(char **out, const char *format, ...)
 	__attribute__((format(printf, 2, 3)));
+
+/* The lines of a storyboard that plays every behaviour once and a state
+ * of examples/gdl, without its closing brace: tests add their own lines
+ * and "}\n". */
+#define EVERY_BEHAVIOUR_STORYBOARD_LINES                                     \
+	"Storyboard = {\n"                                                   \
+	"  { \"default\", \"talking\", 200 },\n"                              \
+	"  { \"default\", \"listening\", 100 },\n"                            \
+	"  { \"static\", 30 },\n"                                            \
+	"  { \"perlin\", 60 },\n"                                            \
+	"  { \"perlin\", 3.0, 30 },\n"                                       \
+	"  { \"lookTo\", \"rup\", 12.0, 30 },\n"                             \
+	"  { \"visualConstruct\", 20 },\n"                                   \
+	"  { \"visualRecall\", 10.0, 20 },\n"                                \
+	"  { \"audioConstruct\", 20 },\n"                                    \
+	"  { \"audioRecall\", 20 },\n"                                       \
+	"  { \"kinesthetic\", 20 },\n"                                       \
+	"  { \"internalDialogue\", 20 },\n"                                  \
+	"  { \"concentration\", 0.5, 40 },\n"                                \
+	"  { \"concentration\", 0.5, 1.0, 50 },\n"                           \
+	"  { \"discomfort\", 0.9, 0.5, 100 },\n"                             \
+	"  { \"distress\", 320 },\n"                                         \
+	"  { \"irony\", 0.7, 60 },\n"                                        \
+	"  { \"slideDown\", 300 },\n"                                        \
+	"  { \"turnEyes\", 40 },\n"                                          \
+	"  { \"observed\", directions = { 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, "     \
+	"0.2, 0.1 }, magnitude = 0.8, interval = 1.2, mutual = 0.5, 100 },\n"  \
+	"  { state = \"anger\", 50 },\n"
 
 #endif

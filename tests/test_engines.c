@@ -37,28 +37,6 @@
 
 /* ---- helpers ---- */
 
-/* Writes content to dir/name; returns the path (caller frees). */
-static char *write_in(const char *dir, const char *name, const char *content)
-{
-	char *path = path_join(dir, name);
-	file_write(path, content);
-	return path;
-}
-
-/* How many entries dir holds (besides . and ..). */
-static int entries_in(const char *dir)
-{
-	DIR *folder = opendir(dir);
-	assert_non_null(folder);
-	int count = 0;
-	struct dirent *entry;
-	while ((entry = readdir(folder)) != NULL)
-		if (strcmp(entry->d_name, ".") != 0 && strcmp(entry->d_name, "..") != 0)
-			count++;
-	closedir(folder);
-	return count;
-}
-
 /* Runs olhar with the NULL-terminated arguments; checks the status and
  * that stderr holds `message` (when not NULL). Returns stdout (caller
  * frees). */

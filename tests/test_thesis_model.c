@@ -26,29 +26,7 @@
 
 /* A storyboard of every behaviour and a state of examples/gdl. */
 static const char every_behaviour[] =
-	"Storyboard = {\n"
-	"  { \"default\", \"talking\", 200 },\n"
-	"  { \"default\", \"listening\", 100 },\n"
-	"  { \"static\", 30 },\n"
-	"  { \"perlin\", 60 },\n"
-	"  { \"perlin\", 3.0, 30 },\n"
-	"  { \"lookTo\", \"rup\", 12.0, 30 },\n"
-	"  { \"visualConstruct\", 20 },\n"
-	"  { \"visualRecall\", 10.0, 20 },\n"
-	"  { \"audioConstruct\", 20 },\n"
-	"  { \"audioRecall\", 20 },\n"
-	"  { \"kinesthetic\", 20 },\n"
-	"  { \"internalDialogue\", 20 },\n"
-	"  { \"concentration\", 0.5, 40 },\n"
-	"  { \"concentration\", 0.5, 1.0, 50 },\n"
-	"  { \"discomfort\", 0.9, 0.5, 100 },\n"
-	"  { \"distress\", 320 },\n"
-	"  { \"irony\", 0.7, 60 },\n"
-	"  { \"slideDown\", 300 },\n"
-	"  { \"turnEyes\", 40 },\n"
-	"  { \"observed\", directions = { 0.1, 0.1, 0.2, 0.1, 0.1, 0.1, 0.2, 0.1 },"
-	" magnitude = 0.8, interval = 1.2, mutual = 0.5, 100 },\n"
-	"  { state = \"anger\", 50 },\n"
+	EVERY_BEHAVIOUR_STORYBOARD_LINES
 	"  { \"distress\", 0.9, 400 },\n"
 	"}\n";
 
