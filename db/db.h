@@ -145,6 +145,9 @@ struct db_film {
 	double fps;
 	bool deleted;        /* removed with film rm */
 	int64_t merged_into; /* the film it was merged into; 0: none */
+	/* The film's media file, a path or URL; NULL: unknown. db_film_add
+	 * stores it; lookups leave it NULL (db_film_media reads it). */
+	char *media;
 };
 void db_film_free(struct db_film *film);
 
@@ -153,6 +156,12 @@ void db_film_free(struct db_film *film);
  * message names it) or style is unknown (with a suggestion). */
 int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 		struct olhar_error *err);
+
+/* The media file of film id into *media (a new string the caller frees),
+ * or NULL when none is known, as in a database older than the media
+ * column (schema/006_film_media.sql), which olhar reads as it is. */
+int db_film_media(struct db *db, int64_t id, char **media,
+		  struct olhar_error *err);
 
 /* Looks a film in use up by title, in any case and without accents.
  * Fails (INVALID) naming the title, with a suggestion, when there is

@@ -12,6 +12,7 @@ void db_film_free(struct db_film *film)
 	free(film->title);
 	free(film->studio);
 	free(film->style);
+	free(film->media);
 	memset(film, 0, sizeof *film);
 }
 
@@ -28,6 +29,7 @@ void db_film_from_row(sqlite3_stmt *statement, int first, struct db_film *film)
 	film->fps = sqlite3_column_double(statement, first + 5);
 	film->deleted = sqlite3_column_int(statement, first + 6) != 0;
 	film->merged_into = sqlite3_column_int64(statement, first + 7);
+	film->media = NULL;
 }
 
 /* Checks a style name; INVALID with the allowed ones and a suggestion. */
@@ -139,8 +141,8 @@ int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 		return db_begin(db, err);
 	sqlite3_stmt *statement;
 	if (db_prepare(db,
-		       "INSERT INTO film (title, folded, year, studio, style, fps) "
-		       "VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+		       "INSERT INTO film (title, folded, year, studio, style, fps, "
+		       "media) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
 		       &statement, err))
 		return err->status;
 	char *folded = name_fold(film->title);
@@ -151,6 +153,7 @@ int db_film_add(struct db *db, const struct db_film *film, int64_t *id,
 	db_bind_text(statement, 4, film->studio);
 	db_bind_text(statement, 5, stored.style);
 	sqlite3_bind_double(statement, 6, stored.fps);
+	db_bind_text(statement, 7, film->media);
 	int result = sqlite3_step(statement);
 	sqlite3_finalize(statement);
 	free(folded);
@@ -441,4 +444,36 @@ int db_film_history(struct db *db, int64_t id,
 		status = db_fail(db, "reading the film's history", err);
 	sqlite3_finalize(statement);
 	return status;
+}
+
+/* True when the film table has the media column (a database read as it
+ * is may be older than schema/006_film_media.sql). */
+static bool film_has_media_column(struct db *db)
+{
+	int64_t count = 0;
+	struct olhar_error ignored;
+	return db_query_integer(db,
+				"SELECT count(*) FROM pragma_table_info('film') "
+				"WHERE name = 'media'",
+				&count, &ignored) == OLHAR_OK &&
+	       count == 1;
+}
+
+int db_film_media(struct db *db, int64_t id, char **media,
+		  struct olhar_error *err)
+{
+	*media = NULL;
+	if (!film_has_media_column(db))
+		return OLHAR_OK;
+	sqlite3_stmt *statement;
+	if (db_prepare(db, "SELECT media FROM film WHERE id = ?1", &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW && sqlite3_column_type(statement, 0) != SQLITE_NULL)
+		*media = db_column_strdup(statement, 0);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "reading the film's media file", err);
+	return OLHAR_OK;
 }

@@ -140,13 +140,13 @@ static char *upgrade_notice(const char *db)
 	return strbuf_take(&line);
 }
 
-/* The migrations are 001 to 005 here; only 002 to 004 may be skipped by
- * a reader of a read-only database (005 adds the folded names olhar
- * reads). */
+/* The migrations are 001 to 006 here; only 002 to 004 and 006 may be
+ * skipped by a reader of a read-only database (005 adds the folded names
+ * olhar reads; olhar reads 006's media columns only where they exist). */
 static void test_migrations_marked(void **state)
 {
 	(void)state;
-	assert_int_equal(schema_migration_count, 5);
+	assert_int_equal(schema_migration_count, 6);
 	assert_string_equal(schema_migrations[0].name, "001_init.sql");
 	assert_false(schema_migrations[0].read_compatible);
 	assert_string_equal(schema_migrations[1].name, "002_equality_checks.sql");
@@ -157,6 +157,8 @@ static void test_migrations_marked(void **state)
 	assert_true(schema_migrations[3].read_compatible);
 	assert_string_equal(schema_migrations[4].name, "005_folded_names.sql");
 	assert_false(schema_migrations[4].read_compatible);
+	assert_string_equal(schema_migrations[5].name, "006_film_media.sql");
+	assert_true(schema_migrations[5].read_compatible);
 }
 
 /* An upgraded database has exactly the schema of a fresh one; db init says
@@ -224,6 +226,12 @@ static void test_upgrade_keeps_everything(void **state)
 	run_result_free(&run);
 	assert_int_equal(version_of(db), schema_migration_count);
 	assert_same_rows(db, pristine);
+	/* The films of an upgraded database have no media file yet. */
+	char *media = query(db, "SELECT count(*) FROM film WHERE media IS NULL");
+	char *films = query(db, "SELECT count(*) FROM film");
+	assert_string_equal(media, films);
+	free(media);
+	free(films);
 	char *history = query(db, "SELECT observation_id, change FROM "
 				  "observation_history ORDER BY id");
 	assert_string_equal(history, "2|update\n2|update\n3|delete\n4|delete\n"
