@@ -30,7 +30,7 @@ SANFLAGS :=
 OPT      := -O2
 endif
 
-PKGS     := sqlite3 lua5.4 libcjson
+PKGS     := sqlite3 lua5.4 libcjson expat
 WARN     := -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
 ifeq ($(CI),true)
 WARN     += -Werror
@@ -102,11 +102,7 @@ $(BUILD)/olhar: $(CLI_OBJ) $(LIBOLHAR)
 # can read the command table itself; end-to-end tests run the binary.
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_LIB_OBJ) $(LIBCLI) $(LIBOLHAR)
 	@mkdir -p $(@D)
-	$(CC) $(LDFLAGS_ALL) -o $@ $< $(TEST_LIB_OBJ) $(LIBCLI) $(LIBOLHAR) $(PKG_LIBS) $(shell pkg-config --libs cmocka) -lutil $(TEST_LIBS)
-
-# test_engines reads the BML it makes olhar write back with expat; no
-# other program links it.
-$(BUILD)/tests/test_engines: TEST_LIBS := -lexpat
+	$(CC) $(LDFLAGS_ALL) -o $@ $< $(TEST_LIB_OBJ) $(LIBCLI) $(LIBOLHAR) $(PKG_LIBS) $(shell pkg-config --libs cmocka) -lutil
 
 $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(LIBOLHAR)
 	@mkdir -p $(@D)

@@ -3,8 +3,9 @@
  *
  * This module turns text into observations and observations into text:
  * timecodes, the KEY=VALUE words of `olhar annotate add|edit`, the columns
- * of CSV and JSON files, streaming import and export, the tables of
- * `annotate list`, and the interactive form of `annotate form`. It checks
+ * of CSV and JSON files, ELAN documents (EAF 3.0, read with expat),
+ * streaming import and export, the tables of `annotate list`, and the
+ * interactive form of `annotate form`. It checks
  * every value against the vocabulary of db/db.h before the database sees
  * it, so errors name where, what was found and what is allowed.
  *
@@ -208,19 +209,43 @@ int annotate_fields_require(const struct annotate_fields *fields,
 
 /* ---- reading files ---- */
 
-enum annotate_format { ANNOTATE_FORMAT_CSV, ANNOTATE_FORMAT_JSON };
+enum annotate_format {
+	ANNOTATE_FORMAT_CSV,
+	ANNOTATE_FORMAT_JSON,
+	ANNOTATE_FORMAT_EAF,     /* an ELAN document (EAF 3.0) */
+};
 
-/* Finds a format by name ("csv", "json"); usage error naming option. */
+/* The format a file name implies: json for *.json, eaf for *.eaf (in any
+ * case), else csv. */
+enum annotate_format annotate_format_of_path(const char *path);
+
+/* Finds a format by name ("csv", "json", "eaf"); usage error naming
+ * option. */
 int annotate_format_parse(const char *option, const char *text,
 			  enum annotate_format *format,
 			  struct olhar_error *err);
 
 /*
- * One record of a CSV or JSON file, valid during the visit only. line is
- * the physical line it starts on (CSV: its first field; JSON: its '{'),
- * item its number among the records (1 for the first after the header).
- * problems are the record's own faults the reader found ("row has 3
- * fields; the header has 5", "notes: not valid UTF-8"), one per line.
+ * Where a value of a record came from, for a format whose values each
+ * come from a place of their own: an ELAN document's tiers and
+ * annotations. Messages about the value then say "tier T, annotation A"
+ * at line.
+ */
+struct annotate_origin {
+	uint64_t line;
+	const char *tier;         /* NULL: the value has no place of its own */
+	const char *annotation;
+};
+
+/*
+ * One record of a CSV or JSON file or one observation of an ELAN
+ * document, valid during the visit only. line is the physical line it
+ * starts on (CSV: its first field; JSON: its '{'; EAF: its emotion
+ * annotation), item its number among the records (1 for the first after
+ * the header). problems are the record's own faults the reader found
+ * ("row has 3 fields; the header has 5", "notes: not valid UTF-8"), one
+ * per line, each complete. origins is NULL, or where each column's value
+ * came from (indexed by enum annotate_column).
  */
 struct annotate_record {
 	uint64_t line;
@@ -234,6 +259,7 @@ struct annotate_record {
 	/* Names in it that are no column (JSON), so that a report can list
 	 * the columns once. */
 	size_t unknown_columns;
+	const struct annotate_origin *origins;
 };
 
 /* Called for each record; a non-zero return stops the reading and is
@@ -288,8 +314,15 @@ struct annotate_import_options {
 	bool allow_duplicates;
 	/* CSV: the delimiter, ',', ';' or '\t'; 0 to take the header's. */
 	char delimiter;
-	/* Each problem of a bad row, as "NAME:LINE: column: message". */
+	/* The film an ELAN document is of (required for EAF, which does not
+	 * name it; refused for CSV and JSON, whose rows do). */
+	const char *film;
+	/* Each problem of a bad row, as "NAME:LINE: column: message" (an ELAN
+	 * document's: "NAME:LINE: tier T, annotation A: column: message"). */
 	void (*reject)(const char *message, void *data);
+	/* Told, in one line, what was read but not imported (the tiers of an
+	 * ELAN document that name no olhar field); may be NULL. */
+	void (*notice)(const char *message, void *data);
 	/* Called every few thousand rows with the count so far; may be NULL. */
 	void (*progress)(uint64_t rows, void *data);
 	void *data;
@@ -325,6 +358,18 @@ int annotate_import(struct db *db, const char *path,
 int annotate_export(struct db *db, const struct db_observation_filter *filter,
 		    enum annotate_format format, FILE *stream,
 		    struct olhar_error *err);
+
+/*
+ * Writes the live observations of film (NULL: the one film that has any)
+ * as an ELAN document (EAF 3.0; docs/annotate.md, "ELAN documents"): a
+ * tier per character, field and annotator, a controlled vocabulary per
+ * key, one for the roles and one for the affective states, the film's
+ * media file in the header. output is where the document goes (a path, or
+ * "-"), for the media file's relative URL. Fails (OLHAR_INVALID) without
+ * writing anything when a value holds a character XML 1.0 cannot carry.
+ */
+int annotate_export_eaf(struct db *db, const char *film, const char *output,
+			FILE *stream, struct olhar_error *err);
 
 /* Writes the observations filter selects as an aligned table: id, film,
  * start, end, character, annotator, emotion and the non-neutral values. */

@@ -315,14 +315,34 @@ int annotate_format_parse(const char *option, const char *text,
 			  enum annotate_format *format,
 			  struct olhar_error *err)
 {
-	static const char *const names[] = { "csv", "json" };
+	static const char *const names[] = { "csv", "json", "eaf" };
+	static const enum annotate_format formats[] = {
+		ANNOTATE_FORMAT_CSV, ANNOTATE_FORMAT_JSON, ANNOTATE_FORMAT_EAF,
+	};
 	int index = 0;
 	struct olhar_error local;
 	if (text[0] == '\0' ||
-	    vocabulary_match("format", text, names, 2, &index, &local))
+	    vocabulary_match("format", text, names, 3, &index, &local))
 		return error_set(err, OLHAR_USAGE, "%s: %s", option,
 				 text[0] ? local.message
-					 : "empty format (allowed: csv, json)");
-	*format = index == 0 ? ANNOTATE_FORMAT_CSV : ANNOTATE_FORMAT_JSON;
+					 : "empty format (allowed: csv, json, eaf)");
+	*format = formats[index];
 	return OLHAR_OK;
+}
+
+/* True when path ends in suffix, in any case. */
+static bool path_ends_with(const char *path, const char *suffix)
+{
+	size_t length = strlen(path), suffix_length = strlen(suffix);
+	return length >= suffix_length &&
+	       strcasecmp(path + length - suffix_length, suffix) == 0;
+}
+
+enum annotate_format annotate_format_of_path(const char *path)
+{
+	if (path_ends_with(path, ".json"))
+		return ANNOTATE_FORMAT_JSON;
+	if (path_ends_with(path, ".eaf"))
+		return ANNOTATE_FORMAT_EAF;
+	return ANNOTATE_FORMAT_CSV;
 }

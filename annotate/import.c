@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "annotate/annotate.h"
+#include "annotate/internal.h"
 
 /* How often, in rows, progress is reported. */
 #define PROGRESS_EVERY 10000
@@ -80,6 +80,7 @@ struct import_state {
 	struct annotate_lookup *lookup;
 	struct olhar_error *err;
 	uint64_t line;        /* the current record's line */
+	const struct annotate_origin *origins; /* and where its values are */
 	int problems;         /* the current record's problems so far */
 	bool unknown_columns; /* some record named no column */
 	int64_t first_id;     /* ids below it were there before the import */
@@ -87,27 +88,55 @@ struct import_state {
 	struct strbuf message;
 };
 
-/* Passes one problem of the current record on as "NAME:LINE: text". */
-static void reject(struct import_state *state, const char *column,
-		   const char *text)
+/* A column that names no column: a problem of the whole record. */
+#define NO_COLUMN (-1)
+
+/*
+ * Passes one problem of the current record on as "NAME:LINE: column:
+ * text", or, when the record's values have origins, as "NAME:LINE: tier
+ * T, annotation A: column: text" with the line of the value's annotation
+ * (a problem of the whole record: of its emotion annotation).
+ */
+static void reject(struct import_state *state, int column, const char *text)
 {
 	state->problems++;
 	if (state->options->reject == NULL)
 		return;
+	const struct annotate_origin *origin = NULL;
+	if (state->origins)
+		origin = &state->origins[column == NO_COLUMN ? ANNOTATE_COLUMN_EMOTION
+							     : column];
+	if (origin && origin->tier == NULL)
+		origin = NULL;
 	strbuf_reset(&state->message);
 	strbuf_printf(&state->message, "%s:%llu: ", state->name,
-		      (unsigned long long)state->line);
-	if (column)
-		strbuf_printf(&state->message, "%s: ", column);
+		      (unsigned long long)(origin ? origin->line : state->line));
+	if (origin) {
+		char tier[QUOTED_SIZE], annotation[QUOTED_SIZE];
+		strbuf_printf(&state->message, "tier %s, annotation %s: ",
+			      text_quoted(origin->tier, tier),
+			      text_quoted(origin->annotation, annotation));
+	}
+	if (column != NO_COLUMN)
+		strbuf_printf(&state->message, "%s: ", annotate_column_name(column));
 	strbuf_append(&state->message, text);
 	state->options->reject(state->message.data, state->options->data);
+}
+
+/* Passes on a problem the reader found, which is complete. */
+static void reject_found(struct import_state *state, const char *text)
+{
+	const struct annotate_origin *origins = state->origins;
+	state->origins = NULL;
+	reject(state, NO_COLUMN, text);
+	state->origins = origins;
 }
 
 /* annotate_problem_fn for the checks of annotate_fields_*. */
 static void column_problem(enum annotate_column column, const char *message,
 			   void *data)
 {
-	reject(data, annotate_column_name(column), message);
+	reject(data, (int)column, message);
 }
 
 /* Reports a row identical to the live observation same_as: one already in
@@ -132,7 +161,7 @@ static int duplicate(struct import_state *state, int64_t same_as)
 			      "keys and notes: was this file imported before?); "
 			      "--allow-duplicates imports it anyway",
 			      (long long)same_as);
-	reject(state, NULL, text.data);
+	reject(state, NO_COLUMN, text.data);
 	strbuf_free(&text);
 	return OLHAR_INVALID;
 }
@@ -152,7 +181,7 @@ static int import_fields(struct import_state *state,
 	for (size_t i = 0; i < sizeof required / sizeof required[0]; i++) {
 		const char *value = fields.values[required[i]];
 		if (value == NULL || value[strspn(value, " \t")] == '\0') {
-			reject(state, annotate_column_name(required[i]),
+			reject(state, (int)required[i],
 			       "missing value; this column is required");
 			fields.values[required[i]] = NULL;
 		}
@@ -176,7 +205,7 @@ static int import_fields(struct import_state *state,
 		if (status == OLHAR_INVALID && same_as)
 			status = duplicate(state, same_as);
 		else if (status == OLHAR_INVALID)
-			reject(state, NULL, refused.message);
+			reject(state, NO_COLUMN, refused.message);
 		else if (status != OLHAR_OK)
 			*state->err = refused;
 		if (status == OLHAR_OK && !state->options->allow_duplicates) {
@@ -194,11 +223,12 @@ static int import_record(const struct annotate_record *record, void *data)
 {
 	struct import_state *state = data;
 	state->line = record->line;
+	state->origins = record->origins;
 	state->problems = 0;
 	if (record->unknown_columns)
 		state->unknown_columns = true;
 	for (size_t i = 0; i < record->problem_count; i++)
-		reject(state, NULL, record->problems[i]);
+		reject_found(state, record->problems[i]);
 	/* A header's problems are reported; the reader then stops. */
 	if (record->header)
 		return OLHAR_OK;
@@ -221,6 +251,10 @@ static int import_stream(struct import_state *state, FILE *stream)
 	if (state->options->format == ANNOTATE_FORMAT_JSON)
 		return annotate_json_read(stream, state->name, import_record,
 					  state, state->err);
+	if (state->options->format == ANNOTATE_FORMAT_EAF)
+		return eaf_read(stream, state->name, state->options->film,
+				import_record, state, state->options->notice,
+				state->options->data, state->err);
 	return annotate_csv_read_separated(stream, state->name,
 					   state->options->delimiter,
 					   import_record, state, state->err);
@@ -230,12 +264,14 @@ static int import_stream(struct import_state *state, FILE *stream)
  * named no column, it lists the columns once. */
 static int invalid_rows(struct import_state *state)
 {
+	const char *rows = state->options->format == ANNOTATE_FORMAT_EAF
+				   ? "observations" : "rows";
 	struct strbuf text = {0};
-	strbuf_printf(&text, "%s: %llu of %llu rows are invalid; nothing was "
+	strbuf_printf(&text, "%s: %llu of %llu %s are invalid; nothing was "
 		      "imported (fix them, or import the others with "
 		      "--skip-invalid)",
 		      state->name, (unsigned long long)state->result->rejected,
-		      (unsigned long long)state->result->rows);
+		      (unsigned long long)state->result->rows, rows);
 	if (state->unknown_columns) {
 		strbuf_append(&text, "; the columns are those of 'olhar annotate "
 			      "export': ");
@@ -246,12 +282,40 @@ static int invalid_rows(struct import_state *state)
 	return status;
 }
 
+/* Checks the film an ELAN document is imported into: given, and known
+ * (unless the import may create it). */
+static int film_check(struct db *db, const struct annotate_import_options *options,
+		      struct olhar_error *err)
+{
+	bool eaf = options->format == ANNOTATE_FORMAT_EAF;
+	if (eaf && options->film == NULL)
+		return error_set(err, OLHAR_USAGE,
+				 "--film: an ELAN document does not say which "
+				 "film it is of; name it with --film F");
+	if (!eaf && options->film)
+		return error_set(err, OLHAR_USAGE,
+				 "--film is for ELAN documents; the rows of a "
+				 "CSV or JSON file name their film");
+	if (!eaf || options->create_film)
+		return OLHAR_OK;
+	struct db_film film;
+	struct olhar_error local;
+	int status = db_film_find(db, options->film, &film, &local);
+	if (status == OLHAR_OK)
+		db_film_free(&film);
+	else
+		error_set(err, status, "--film: %s", local.message);
+	return status;
+}
+
 int annotate_import(struct db *db, const char *path,
 		    const struct annotate_import_options *options,
 		    struct annotate_import_result *result,
 		    struct olhar_error *err)
 {
 	memset(result, 0, sizeof *result);
+	if (film_check(db, options, err))
+		return err->status;
 	bool from_stdin = strcmp(path, "-") == 0;
 	FILE *stream = from_stdin ? stdin : fopen(path, "rb");
 	if (stream == NULL)

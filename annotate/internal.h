@@ -32,4 +32,76 @@ void problem_list_free(struct problem_list *list);
 bool field_text_check(struct problem_list *list, enum annotate_column column,
 		      const char *text, size_t length);
 
+/* ---- ELAN documents (eaf_layout.c, eaf_read.c, eaf_write.c) ---- */
+
+/*
+ * The fields an ELAN document has a tier for, in the order a character's
+ * tiers are written: emotion, role, intensity, the 19 keys, notes. Field
+ * i's tier is named after its column (eaf_field_column).
+ */
+#define EAF_FIELD_COUNT (DB_KEY_COUNT + 4)
+enum annotate_column eaf_field_column(int field);
+
+/* The separator of a tier id's parts, and of a lane's number. */
+#define EAF_PART_SEPARATOR '@'
+#define EAF_LANE_SEPARATOR '#'
+
+/*
+ * Appends the id of a tier to id: FIELD, then "@CHARACTER" when there is a
+ * character or an annotator, then "@ANNOTATOR" when there is an
+ * annotator, then "#LANE" for a lane after the first (lane counts from 1).
+ */
+void eaf_tier_id(struct strbuf *id, enum annotate_column column,
+		 const char *character, const char *annotator, int lane);
+
+/*
+ * The columns the field part of a tier id (its first length bytes) names,
+ * in any case, a key also with underscores or without its side (then both
+ * sides): returns how many (0 when it names none).
+ */
+int eaf_field_columns(const char *field, size_t length,
+		      enum annotate_column columns[2]);
+
+/* The field the field part of a tier id is probably a misspelling of, or
+ * NULL. */
+const char *eaf_field_suggest(const char *field);
+
+/* Splits a tier id: *field_length bytes of field part, then the rest (what
+ * the tier shares with the other tiers of its character and annotator:
+ * "CHARACTER@ANNOTATOR#LANE"), which *rest points to ("" when none). */
+void eaf_tier_split(const char *tier_id, size_t *field_length,
+		    const char **rest);
+
+/* Reads the character and annotator from the rest of a tier id (a lane
+ * number left out): new strings in *character and *annotator. */
+void eaf_rest_names(const char *rest, char **character, char **annotator);
+
+/* The id of an observation's annotation on the tier of column:
+ * "FIELD-UUID". */
+void eaf_annotation_id(struct strbuf *id, enum annotate_column column,
+		       const char *uuid);
+
+/* The uuid in an emotion annotation's id ("emotion-UUID", as the export
+ * writes it) into uuid[37], or false when the id holds none. */
+bool eaf_annotation_uuid(const char *id, char uuid[37]);
+
+/* The id of a controlled vocabulary's entry: "cve-CV-VALUE". */
+void eaf_entry_id(struct strbuf *id, const char *vocabulary, const char *value);
+
+/*
+ * Reads an ELAN document from stream (name for messages) with expat and
+ * hands each observation it holds to visit, as a record whose fields are
+ * of film and whose origins are its annotations; a problem of the
+ * document's data (an annotation without an emotion annotation, a
+ * reference that resolves to nothing) is a record of its own with that
+ * problem. A document that is not well-formed XML, not an ELAN document,
+ * hostile (a DOCTYPE, entities, nesting or tokens beyond the limits) or
+ * too large fails (OLHAR_INVALID, "NAME:LINE: ..."). notice (may be NULL)
+ * is told of the tiers left out.
+ */
+int eaf_read(FILE *stream, const char *name, const char *film,
+	     annotate_record_fn *visit, void *data,
+	     void (*notice)(const char *message, void *data), void *notice_data,
+	     struct olhar_error *err);
+
 #endif

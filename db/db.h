@@ -63,6 +63,13 @@ struct db_key_info {
 /* The key's description; key < DB_KEY_COUNT. */
 const struct db_key_info *db_key_info(enum db_key key);
 
+/* Finds a key by dotted name (exact, lower case); false if none. */
+bool db_key_from_name(const char *name, enum db_key *key);
+
+/* Finds a value of key by name (case-insensitive; "" is the neutral value,
+ * index 0); false if none. */
+bool db_key_value_from_name(enum db_key key, const char *name, int *value);
+
 /* Roles of a character in the dialogue; the first is neutral. */
 extern const char *const db_roles[];
 #define DB_ROLE_COUNT 4

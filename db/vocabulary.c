@@ -5,6 +5,7 @@
  * in step.
  */
 #include <string.h>
+#include <strings.h>
 
 #include "db/db.h"
 
@@ -58,4 +59,30 @@ const char *const db_film_styles[DB_FILM_STYLE_COUNT] = {
 const struct db_key_info *db_key_info(enum db_key key)
 {
 	return &keys[key];
+}
+
+bool db_key_from_name(const char *name, enum db_key *key)
+{
+	for (int i = 0; i < DB_KEY_COUNT; i++) {
+		if (strcmp(keys[i].name, name) == 0) {
+			*key = (enum db_key)i;
+			return true;
+		}
+	}
+	return false;
+}
+
+bool db_key_value_from_name(enum db_key key, const char *name, int *value)
+{
+	if (name[0] == '\0') {
+		*value = 0;
+		return true;
+	}
+	for (int i = 0; i < keys[key].value_count; i++) {
+		if (strcasecmp(keys[key].values[i], name) == 0) {
+			*value = i;
+			return true;
+		}
+	}
+	return false;
 }
