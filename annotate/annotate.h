@@ -207,6 +207,17 @@ bool annotate_observation_same(const struct db_observation *a,
 int annotate_fields_require(const struct annotate_fields *fields,
 			    annotate_problem_fn *problem, void *data);
 
+/*
+ * Checks the media file of a film as option (--media) gives it and makes
+ * what the film keeps (a new string in *media): a URL ("scheme://...") as
+ * written, a path made absolute against the current folder with "." and
+ * ".." resolved by name (the file need not exist here: the video may be on
+ * another machine). OLHAR_INVALID for empty text, text that is not UTF-8
+ * or that holds a control character.
+ */
+int annotate_media_parse(const char *option, const char *text, char **media,
+			 struct olhar_error *err);
+
 /* ---- reading files ---- */
 
 enum annotate_format {

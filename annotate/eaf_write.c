@@ -376,8 +376,8 @@ static const char *annotation_value(struct eaf_export *export,
 	} else if (column == ANNOTATE_COLUMN_ROLE) {
 		strbuf_append(&export->text, db_roles[observation->role]);
 	} else if (column == ANNOTATE_COLUMN_INTENSITY) {
-		char number[ANNOTATE_TIMECODE_SIZE];
-		annotate_number_format(observation->intensity, number);
+		char number[NUMBER_TEXT_SIZE];
+		number_format_shortest(observation->intensity, number);
 		strbuf_append(&export->text, number);
 		*in_vocabulary = false;
 	} else if (column == ANNOTATE_COLUMN_NOTES) {

@@ -1,6 +1,7 @@
 /*
  * olhar annotate import | export | form: observations in bulk from and to
- * CSV and JSON files, and the interactive form for logging while watching.
+ * CSV and JSON files and ELAN documents, and the interactive form for
+ * logging while watching.
  */
 #include <stdio.h>
 #include <string.h>
@@ -9,14 +10,6 @@
 #include "annotate/annotate.h"
 #include "cli/cli.h"
 #include "db/db.h"
-
-/* The format a file name implies: json for *.json, else csv. */
-static enum annotate_format format_of_path(const char *path)
-{
-	if (text_ends_with(path, ".json"))
-		return ANNOTATE_FORMAT_JSON;
-	return ANNOTATE_FORMAT_CSV;
-}
 
 /* What the import's callbacks print with. */
 struct import_output {
@@ -36,6 +29,13 @@ static void print_reject(const char *message, void *data)
 {
 	progress_clear(data);
 	cli_problem(message);
+}
+
+/* Prints what an import read but left out, as "olhar: MESSAGE". */
+static void print_notice(const char *message, void *data)
+{
+	progress_clear(data);
+	cli_notice(message);
 }
 
 /* Shows how many rows have been read (only on a terminal). */
@@ -69,14 +69,16 @@ static int parse_delimiter(const char *text, char *delimiter,
 enum import_option {
 	IMPORT_FORMAT = 1,
 	IMPORT_DELIMITER,
+	IMPORT_FILM,
 	IMPORT_SKIP_INVALID,
 	IMPORT_CREATE_FILM,
 	IMPORT_ALLOW_DUPLICATES,
 };
 
 static const struct cmd_option import_options[] = {
-	{ "format", 0, "csv|json", IMPORT_FORMAT, 0 },
+	{ "format", 0, "csv|json|eaf", IMPORT_FORMAT, 0 },
 	{ "delimiter", 0, "D", IMPORT_DELIMITER, 0 },
+	{ "film", 0, "F", IMPORT_FILM, 0 },
 	{ "skip-invalid", 0, NULL, IMPORT_SKIP_INVALID, 0 },
 	{ "create-film", 0, NULL, IMPORT_CREATE_FILM, 0 },
 	{ "allow-duplicates", 0, NULL, IMPORT_ALLOW_DUPLICATES, 0 },
@@ -99,10 +101,11 @@ static int import_arguments(const struct cli_context *context,
 		cli_option_value(context, IMPORT_ALLOW_DUPLICATES) != NULL;
 	if (delimiter && parse_delimiter(delimiter, &options->delimiter, err))
 		return err->status;
+	options->film = cli_option_value(context, IMPORT_FILM);
 	if (format)
 		return annotate_format_parse("--format", format, &options->format,
 					     err);
-	options->format = format_of_path(context->operands[0]);
+	options->format = annotate_format_of_path(context->operands[0]);
 	return OLHAR_OK;
 }
 
@@ -117,6 +120,7 @@ static int annotate_import_exec(struct cli_context *context,
 		return err->status;
 	const char *path = context->operands[0];
 	options.reject = print_reject;
+	options.notice = print_notice;
 	options.progress = isatty(STDERR_FILENO) ? print_progress : NULL;
 	options.data = &output;
 	struct db *db;
@@ -130,9 +134,11 @@ static int annotate_import_exec(struct cli_context *context,
 		printf("imported %llu observation%s from %s",
 		       (unsigned long long)result.imported,
 		       result.imported == 1 ? "" : "s", path);
+		const char *what = options.format == ANNOTATE_FORMAT_EAF
+					   ? "observation" : "row";
 		if (result.rejected)
-			printf("; skipped %llu invalid row%s",
-			       (unsigned long long)result.rejected,
+			printf("; skipped %llu invalid %s%s",
+			       (unsigned long long)result.rejected, what,
 			       result.rejected == 1 ? "" : "s");
 		printf("\n");
 	}
@@ -146,7 +152,8 @@ const struct cmd_entry cmd_annotate_import_entry = {
 	.minimum_operands = 1,
 	.maximum_operands = 1,
 	.options = import_options,
-	.summary = "add the observations of a CSV or JSON file, all or nothing",
+	.summary = "add the observations of a CSV, JSON or ELAN file, all or "
+		   "nothing",
 	.help =
 		"FILE ('-' for standard input) is CSV (RFC 4180, UTF-8; a BOM and CRLF\n"
 		"are fine; fields separated by ',', ';' or tabs, as the header shows)\n"
@@ -158,11 +165,18 @@ const struct cmd_entry cmd_annotate_import_entry = {
 		"optional; id and the columns an export derives (start_frame, start_s,\n"
 		"scene_id, film_year ...) are ignored. A decimal comma is read as a\n"
 		"point (0,7; 01:02:03,5).\n\n"
-		"Every bad row is reported as FILE:LINE: column: message, and then\n"
+		"FILE may also be an ELAN document (*.eaf) whose tiers are named\n"
+		"FIELD@CHARACTER@ANNOTATOR (emotion@Manny@ana, eyes.direction@Manny@ana;\n"
+		"docs/annotate.md, \"ELAN documents\"); --film names its film. Tiers\n"
+		"that name no field are left out, with a notice.\n\n"
+		"Every bad row is reported as FILE:LINE: column: message (an ELAN\n"
+		"document's as FILE:LINE: tier T, annotation A: message), and then\n"
 		"nothing is imported. The import is one transaction.\n\n"
-		"  --format F        csv or json (default: json for *.json, else csv)\n"
+		"  --format F        csv, json or eaf (default: json for *.json, eaf for\n"
+		"                    *.eaf, else csv)\n"
 		"  --delimiter D     the CSV's separator: ',', ';' or tab (default: the\n"
 		"                    one its header uses)\n"
+		"  --film F          the film an ELAN document is of (required for eaf)\n"
 		"  --skip-invalid    import the good rows and report the bad ones\n"
 		"  --create-film     add films the database does not have (24 fps);\n"
 		"                    otherwise an unknown film is a bad row\n"
@@ -178,24 +192,27 @@ const struct cmd_entry cmd_annotate_import_entry = {
 };
 
 /* The options of annotate export. */
-enum export_option { EXPORT_FORMAT = 1, EXPORT_OUTPUT };
+enum export_option { EXPORT_FORMAT = 1, EXPORT_OUTPUT, EXPORT_FILM };
 
 static const struct cmd_option export_options[] = {
-	{ "format", 0, "csv|json", EXPORT_FORMAT, 0 },
+	{ "format", 0, "csv|json|eaf", EXPORT_FORMAT, 0 },
+	{ "film", 0, "F", EXPORT_FILM, 0 },
 	{ "output", 'o', "FILE", EXPORT_OUTPUT, 0 },
 	{ 0 },
 };
 
-/* olhar annotate export: every live observation, in id order, to a
- * file written atomically or to stdout. */
+/* olhar annotate export: every live observation (of one film, with
+ * --film), in id order, or an ELAN document of one film, to a file
+ * written atomically or to stdout. */
 static int annotate_export_exec(struct cli_context *context,
 				struct olhar_error *err)
 {
 	const char *output = cli_option_value(context, EXPORT_OUTPUT);
 	const char *format_name = cli_option_value(context, EXPORT_FORMAT);
+	const char *film = cli_option_value(context, EXPORT_FILM);
 	if (output == NULL)
 		output = "-";
-	enum annotate_format format = format_of_path(output);
+	enum annotate_format format = annotate_format_of_path(output);
 	if (format_name &&
 	    annotate_format_parse("--format", format_name, &format, err))
 		return err->status;
@@ -207,7 +224,13 @@ static int annotate_export_exec(struct cli_context *context,
 	if (status == OLHAR_OK) {
 		struct db_observation_filter filter = { 0 };
 		filter.in_id_order = true;
-		status = annotate_export(db, &filter, format, file.stream, err);
+		filter.film = film;
+		if (format == ANNOTATE_FORMAT_EAF)
+			status = annotate_export_eaf(db, film, output, file.stream,
+						     err);
+		else
+			status = annotate_export(db, &filter, format, file.stream,
+						 err);
 		if (status == OLHAR_OK)
 			status = atomic_file_commit(&file, err);
 		else
@@ -222,7 +245,7 @@ const struct cmd_entry cmd_annotate_export_entry = {
 	.name = "export",
 	.maximum_operands = 0,
 	.options = export_options,
-	.summary = "write every observation to a CSV or JSON file",
+	.summary = "write every observation to a CSV, JSON or ELAN file",
 	.help =
 		"Writes every observation that is not deleted, in id order, with every\n"
 		"column: id, uuid, film, character, start, end, start_frame, end_frame\n"
@@ -230,8 +253,17 @@ const struct cmd_entry cmd_annotate_export_entry = {
 		"the 19 keys and notes. 'olhar annotate import' of the file into another\n"
 		"database gives the same observations, uuids included (ids are numbered\n"
 		"afresh there).\n\n"
-		"  --format F      csv or json (default: json when FILE ends in .json,\n"
-		"                  else csv)\n"
+		"--format eaf writes an ELAN document (EAF 3.0) of one film: a tier per\n"
+		"character, field and annotator (FIELD@CHARACTER@ANNOTATOR) with its\n"
+		"PARTICIPANT and ANNOTATOR, a controlled vocabulary per key, one for\n"
+		"the roles and one for the affective states, and the film's media file\n"
+		"(film add --media). ELAN opens it as it is; 'olhar annotate import\n"
+		"FILE.eaf --film F' reads it back, uuids included (docs/annotate.md,\n"
+		"\"ELAN documents\").\n\n"
+		"  --format F      csv, json or eaf (default: json when FILE ends in\n"
+		"                  .json, eaf for .eaf, else csv)\n"
+		"  --film F        only the observations of film F (for eaf: the film\n"
+		"                  of the document; needed when several have any)\n"
 		"  -o, --output FILE  where to write (default '-', standard output); the\n"
 		"                  file is replaced only once it is complete\n",
 	.exec = annotate_export_exec,

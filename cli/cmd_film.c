@@ -1,7 +1,8 @@
 /*
  * olhar film add | list | edit | rm | history: the films observations are
  * taken from. Titles match in any case and without accents, and are
- * unique so; edits and removals are kept in the film's history.
+ * unique so; edits and removals are kept in the film's history. A film
+ * may name the video file it is in (--media).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,7 @@ struct film_options {
 	const char *studio;
 	const char *style;
 	double fps;
+	char *media; /* --media made absolute (a new string); NULL: not given */
 };
 
 /* Reads --year: a whole number, or "" for unknown (edit only). */
@@ -38,13 +40,14 @@ static int parse_year(const char *text, bool empty_allowed, int *year,
 
 /* The options of film add and film edit (which also takes --title). */
 enum film_option { OPTION_TITLE = 1, OPTION_YEAR, OPTION_STUDIO, OPTION_STYLE,
-		   OPTION_FPS };
+		   OPTION_FPS, OPTION_MEDIA };
 
 static const struct cmd_option film_add_options[] = {
 	{ "year", 0, "Y", OPTION_YEAR, 0 },
 	{ "studio", 0, "S", OPTION_STUDIO, 0 },
 	{ "style", 0, "S", OPTION_STYLE, 0 },
 	{ "fps", 0, "F", OPTION_FPS, 0 },
+	{ "media", 0, "PATH", OPTION_MEDIA, 0 },
 	{ 0 },
 };
 
@@ -58,11 +61,15 @@ static const struct cmd_option film_edit_options[] = {
 };
 
 /* Reads the options of film add (editing false) or film edit (true, where
- * --year '' makes the year unknown). */
+ * --year '' makes the year unknown); film->media is the caller's to free,
+ * on failure too. */
 static int film_options_read(const struct cli_context *context, bool editing,
 			     struct film_options *film, struct olhar_error *err)
 {
 	film->title = cli_option_value(context, OPTION_TITLE);
+	const char *media = cli_option_value(context, OPTION_MEDIA);
+	if (media && annotate_media_parse("--media", media, &film->media, err))
+		return err->status;
 	const char *year = cli_option_value(context, OPTION_YEAR);
 	if (year) {
 		if (parse_year(year, editing, &film->year, err))
@@ -104,11 +111,12 @@ static char *title_trimmed(const char *written, const char *what,
 static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 {
 	struct film_options options = { 0 };
-	if (film_options_read(context, false, &options, err))
+	char *title = NULL;
+	if (film_options_read(context, false, &options, err) ||
+	    (title = title_trimmed(context->operands[0], "TITLE", err)) == NULL) {
+		free(options.media);
 		return err->status;
-	char *title = title_trimmed(context->operands[0], "TITLE", err);
-	if (title == NULL)
-		return err->status;
+	}
 	char *studio = options.studio
 			       ? text_trimmed(options.studio, strlen(options.studio))
 			       : NULL;
@@ -118,6 +126,7 @@ static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 	film.studio = studio && studio[0] ? studio : NULL;
 	film.style = (char *)options.style;
 	film.fps = options.fps;
+	film.media = options.media;
 	struct db *db = NULL;
 	int status = cli_open_database(context, false, false, &db, err);
 	int64_t id = 0;
@@ -129,6 +138,7 @@ static int film_add_exec(struct cli_context *context, struct olhar_error *err)
 		db_close(db);
 	free(title);
 	free(studio);
+	free(options.media);
 	return status;
 }
 
@@ -149,7 +159,10 @@ const struct cmd_entry cmd_film_add_entry = {
 		"  --style S     its film language: cartoon-human, realistic-human,\n"
 		"                cartoon-nonhuman or other (the default)\n"
 		"  --fps F       its frame rate, for HH:MM:SS:FF timecodes and exported\n"
-		"                frame numbers (default 24; 23,976 is 23.976)\n\n"
+		"                frame numbers (default 24; 23,976 is 23.976)\n"
+		"  --media PATH  its video file (kept as an absolute path; a URL as\n"
+		"                written), which ELAN documents of it name (see 'olhar\n"
+		"                annotate export --format eaf')\n\n"
 		"Example:\n"
 		"  olhar film add 'The Incredibles' --year 2004 --studio Pixar \\\n"
 		"      --style cartoon-human\n",
@@ -161,12 +174,24 @@ static const struct annotate_record_column film_columns[] = {
 	{ "id", "ID", true },	     { "title", "TITLE", false },
 	{ "year", "YEAR", true },    { "studio", "STUDIO", false },
 	{ "style", "STYLE", false }, { "fps", "FPS", true },
+	{ "media", "MEDIA", false },
 };
 #define FILM_COLUMN_COUNT (sizeof film_columns / sizeof film_columns[0])
 
-/* db_film_each visitor: adds one film to the list. */
+/* What film list's visitor needs. */
+struct film_list {
+	struct db *db;
+	struct annotate_records *records;
+	struct olhar_error *err;
+};
+
+/* db_film_each visitor: adds one film, with its media file, to the list. */
 static int film_list_one(const struct db_film *film, void *data)
 {
+	struct film_list *list = data;
+	char *media = NULL;
+	if (db_film_media(list->db, film->id, &media, list->err))
+		return list->err->status;
 	char id[32], year[16], fps[NUMBER_TEXT_SIZE];
 	snprintf(id, sizeof id, "%lld", (long long)film->id);
 	snprintf(year, sizeof year, "%d", film->year);
@@ -174,9 +199,10 @@ static int film_list_one(const struct db_film *film, void *data)
 	const char *cells[FILM_COLUMN_COUNT] = {
 		id, film->title, film->year ? year : NULL,
 		film->studio && film->studio[0] ? film->studio : NULL, film->style,
-		fps,
+		fps, media,
 	};
-	annotate_records_add(data, cells);
+	annotate_records_add(list->records, cells);
+	free(media);
 	return OLHAR_OK;
 }
 
@@ -198,12 +224,13 @@ static int film_list_exec(struct cli_context *context, struct olhar_error *err)
 	struct db *db;
 	if (cli_open_database(context, false, true, &db, err))
 		return err->status;
-	struct annotate_records *list = annotate_records_new(FILM_COLUMN_COUNT,
-							     film_columns);
-	int status = db_film_each(db, film_list_one, list, err);
+	struct film_list list = {
+		db, annotate_records_new(FILM_COLUMN_COUNT, film_columns), err,
+	};
+	int status = db_film_each(db, film_list_one, &list, err);
 	if (status == OLHAR_OK)
-		annotate_records_write(list, format, stdout);
-	annotate_records_free(list);
+		annotate_records_write(list.records, format, stdout);
+	annotate_records_free(list.records);
 	db_close(db);
 	return status;
 }
@@ -216,9 +243,10 @@ const struct cmd_entry cmd_film_list_entry = {
 	.summary = "list the films, by title",
 	.help =
 		"Prints the films in use (not removed): id, title, year, studio, film\n"
-		"style and frame rate.\n\n"
-		"  --format F    table (the default), csv or json; an unknown year or\n"
-		"                studio is '-' in the table, empty in CSV, null in JSON\n",
+		"style, frame rate and media file.\n\n"
+		"  --format F    table (the default), csv or json; an unknown year,\n"
+		"                studio or media file is '-' in the table, empty in CSV,\n"
+		"                null in JSON\n",
 	.exec = film_list_exec,
 };
 
