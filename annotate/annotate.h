@@ -271,6 +271,10 @@ struct annotate_record {
 	 * the columns once. */
 	size_t unknown_columns;
 	const struct annotate_origin *origins;
+	/* The record is a problem of an ELAN document's annotation that is
+	 * part of no observation read: its problems are reported and counted
+	 * apart from the observations. */
+	bool annotation_only;
 };
 
 /* Called for each record; a non-zero return stops the reading and is
@@ -343,6 +347,10 @@ struct annotate_import_result {
 	uint64_t rows;       /* records read */
 	uint64_t imported;   /* observations added */
 	uint64_t rejected;   /* bad rows */
+	/* An ELAN document's annotations that belong to no observation
+	 * that could be read (a reference that resolves to nothing, a value
+	 * outside every emotion annotation). */
+	uint64_t annotations_rejected;
 };
 
 /*

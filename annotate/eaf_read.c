@@ -1210,6 +1210,7 @@ static int records_visit(struct eaf_reader *reader, annotate_record_fn *visit,
 		record.item = ++item;
 		record.problem_count = 1;
 		record.problems = &gathering.problems[i].message;
+		record.annotation_only = true;
 		status = visit(&record, data);
 	}
 	size_t next = 0;

@@ -232,6 +232,10 @@ static int import_record(const struct annotate_record *record, void *data)
 	/* A header's problems are reported; the reader then stops. */
 	if (record->header)
 		return OLHAR_OK;
+	if (record->annotation_only) {
+		state->result->annotations_rejected++;
+		return OLHAR_OK;
+	}
 	state->result->rows++;
 	if (record->problem_count == 0 &&
 	    import_fields(state, &record->fields) != OLHAR_OK)
@@ -260,18 +264,33 @@ static int import_stream(struct import_state *state, FILE *stream)
 					   import_record, state, state->err);
 }
 
-/* The error of an import whose bad rows leave it undone; when some row
- * named no column, it lists the columns once. */
+/* The error of an import refused for its bad rows: "NAME: N of M rows
+ * are invalid; ..." (an ELAN document's: its invalid observations and the
+ * annotations that belong to none); when some row named no column, it
+ * lists the columns once. */
 static int invalid_rows(struct import_state *state)
 {
-	const char *rows = state->options->format == ANNOTATE_FORMAT_EAF
-				   ? "observations" : "rows";
+	const struct annotate_import_result *result = state->result;
+	bool eaf = state->options->format == ANNOTATE_FORMAT_EAF;
 	struct strbuf text = {0};
-	strbuf_printf(&text, "%s: %llu of %llu %s are invalid; nothing was "
-		      "imported (fix them, or import the others with "
-		      "--skip-invalid)",
-		      state->name, (unsigned long long)state->result->rejected,
-		      (unsigned long long)state->result->rows, rows);
+	strbuf_printf(&text, "%s: ", state->name);
+	if (eaf)
+		strbuf_printf(&text, "%llu of %llu observation%s %s invalid",
+			      (unsigned long long)result->rejected,
+			      (unsigned long long)result->rows,
+			      result->rows == 1 ? "" : "s",
+			      result->rejected == 1 ? "is" : "are");
+	else
+		strbuf_printf(&text, "%llu of %llu rows are invalid",
+			      (unsigned long long)result->rejected,
+			      (unsigned long long)result->rows);
+	if (result->annotations_rejected)
+		strbuf_printf(&text, ", and %llu annotation%s cannot be read",
+			      (unsigned long long)result->annotations_rejected,
+			      result->annotations_rejected == 1 ? "" : "s");
+	strbuf_printf(&text, "; nothing was imported (fix them, or import the "
+		      "%s with --skip-invalid)",
+		      eaf ? "valid observations" : "others");
 	if (state->unknown_columns) {
 		strbuf_append(&text, "; the columns are those of 'olhar annotate "
 			      "export': ");
@@ -331,7 +350,8 @@ int annotate_import(struct db *db, const char *path,
 	int status = db_begin(db, err);
 	if (status == OLHAR_OK) {
 		status = import_stream(&state, stream);
-		if (status == OLHAR_OK && result->rejected && !options->skip_invalid)
+		bool refused = result->rejected || result->annotations_rejected;
+		if (status == OLHAR_OK && refused && !options->skip_invalid)
 			status = invalid_rows(&state);
 		if (status == OLHAR_OK)
 			status = db_commit(db, err);

@@ -140,6 +140,10 @@ static int annotate_import_exec(struct cli_context *context,
 			printf("; skipped %llu invalid %s%s",
 			       (unsigned long long)result.rejected, what,
 			       result.rejected == 1 ? "" : "s");
+		if (result.annotations_rejected)
+			printf("; left out %llu annotation%s that cannot be read",
+			       (unsigned long long)result.annotations_rejected,
+			       result.annotations_rejected == 1 ? "" : "s");
 		printf("\n");
 	}
 	return status;

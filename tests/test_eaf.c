@@ -1,0 +1,564 @@
+/*
+ * ELAN documents end to end: `annotate export --format eaf` writes sound
+ * EAF 3.0 (tests/eaf_check.h) in the documented layout, every film of the
+ * demo's database re-imports identically, a hand-made document in the
+ * documented naming imports, a bad one is refused whole with
+ * FILE:LINE: tier T, annotation A: messages, and hostile XML is refused
+ * quickly.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/base.h"
+#include "tests/eaf_check.h"
+#include "tests/harness.h"
+
+/* The most CPU time a refusal of hostile XML may take (it takes a few
+ * milliseconds; the margin is for loaded and sanitized builds). */
+#define REFUSAL_SECONDS 1.0
+
+/* Runs olhar with the NULL-terminated arguments; must succeed. Returns
+ * stdout (caller frees); stderr in *err when err is not NULL. */
+static char *olhar_ok(char **err, ...)
+{
+	const char *argv[64];
+	size_t count = 0;
+	va_list args;
+	va_start(args, err);
+	const char *arg;
+	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
+		argv[count++] = arg;
+	va_end(args);
+	argv[count] = NULL;
+	struct run_result result;
+	if (run_olhar_argv(&result, NULL, argv) != 0)
+		fail_msg("olhar %s %s %s failed (%d): %s", argv[0], argv[2], argv[3],
+			 result.status, result.err);
+	if (err)
+		*err = result.err;
+	else
+		free(result.err);
+	return result.out;
+}
+
+/* Makes a database at dir/name with the films of the demo (examples/
+ * demo.sh), and imports its observations when observations is true. */
+static char *database(const char *dir, const char *name, bool observations)
+{
+	char *db = path_join(dir, name);
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	const char *films[] = { "The Incredibles", "Final Fantasy: The Spirits Within",
+				"Ice Age", "Ice Age: The Meltdown" };
+	for (int i = 0; i < 4; i++)
+		free(olhar_ok(NULL, "--db", db, "film", "add", films[i], NULL));
+	if (observations) {
+		char *csv = source_path("examples/observations.csv");
+		free(olhar_ok(NULL, "--db", db, "annotate", "import", csv, NULL));
+		free(csv);
+	}
+	return db;
+}
+
+/* The CSV export of db without its id and scene_id columns (each
+ * database numbers its scenes in the order it made them), lines sorted
+ * (caller frees). scene_id is the fourth column from the end; the film's
+ * year, studio and style after it hold no comma here. */
+static char *rows_of(const char *db)
+{
+	char *out = NULL;
+	assert_int_equal(shell(&out, "'%s' --db '%s' annotate export | cut -d, -f2- "
+				     "| sed -E 's/,[0-9]+(,[^,]*,[^,]*,[^,]*)$/\\1/' "
+				     "| LC_ALL=C sort",
+			       olhar_binary(), db),
+			 0);
+	return out;
+}
+
+/* Counts the occurrences of needle in text. */
+static size_t occurrences(const char *text, const char *needle)
+{
+	size_t count = 0;
+	for (const char *at = text; (at = strstr(at, needle)) != NULL; at++)
+		count++;
+	return count;
+}
+
+/* Asserts that the document at path passes the structural check. */
+static void assert_sound(const char *path)
+{
+	char *text = file_read(path);
+	assert_non_null(text);
+	char *fault = eaf_check(text);
+	if (fault)
+		fail_msg("%s: %s", path, fault);
+	free(text);
+}
+
+/* Every film of the demo's database: a sound document that imports into
+ * another database as exactly the same observations, uuids included. */
+static void test_demo_export_reimports_identically(void **state)
+{
+	const char *dir = *state;
+	char *demo = database(dir, "demo.db", true);
+	char *copy = database(dir, "copy.db", false);
+	const char *films[] = { "The Incredibles", "Final Fantasy: The Spirits Within",
+				"Ice Age", "Ice Age: The Meltdown" };
+	for (int i = 0; i < 4; i++) {
+		char name[32];
+		snprintf(name, sizeof name, "film%d.eaf", i);
+		char *path = path_join(dir, name);
+		free(olhar_ok(NULL, "--db", demo, "annotate", "export", "--film",
+			      films[i], "-o", path, NULL));
+		assert_sound(path);
+		char *out = olhar_ok(NULL, "--db", copy, "annotate", "import", path,
+				     "--film", films[i], NULL);
+		assert_non_null(strstr(out, "imported "));
+		free(out);
+		free(path);
+	}
+	char *before = rows_of(demo), *after = rows_of(copy);
+	assert_true(occurrences(before, "\n") > 8);
+	assert_string_equal(after, before);
+	free(before);
+	free(after);
+	free(demo);
+	free(copy);
+}
+
+/* The layout: a tier per character x field x annotator with PARTICIPANT
+ * and ANNOTATOR, an overlapping observation on a lane of its own, the
+ * vocabularies, the media file, text kept exactly. */
+static void test_export_layout(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "layout.db");
+	char *media_dir = path_join(dir, "media");
+	char *out_dir = path_join(dir, "out");
+	assert_int_equal(shell(NULL, "mkdir -p '%s' '%s'", media_dir, out_dir), 0);
+	char *media = path_join(media_dir, "ice age.mp4");
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Ice Age", "--media", media,
+		      NULL));
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+		      "--character", "Manny", "--annotator", "ana", "--start", "1:00",
+		      "--end", "1:05", "--emotion", "joy", "eyes.direction=up",
+		      "--notes", "a & b <c>\nsecond line", NULL));
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+		      "--character", "Manny", "--annotator", "ana", "--start", "1:03",
+		      "--end", "1:08", "--emotion", "anger", "--intensity", "0.5",
+		      NULL));
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+		      "--character", "Manny", "--annotator", "rui", "--start", "1:00",
+		      "--end", "1:05", "--emotion", "joy", NULL));
+	char *path = path_join(out_dir, "ice.eaf");
+	free(olhar_ok(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	assert_sound(path);
+	char *text = file_read(path);
+	/* Two annotators, and ana's overlapping observation on lane 2: three
+	 * sets of 23 tiers. */
+	assert_int_equal(occurrences(text, "<TIER "), 3 * 23);
+	assert_non_null(strstr(text, "<TIER ANNOTATOR=\"ana\" LINGUISTIC_TYPE_REF="
+				     "\"emotion\" PARTICIPANT=\"Manny\" TIER_ID="
+				     "\"emotion@Manny@ana\">"));
+	assert_non_null(strstr(text, "TIER_ID=\"emotion@Manny@ana#2\">"));
+	assert_non_null(strstr(text, "TIER_ID=\"eyes.direction@Manny@rui\">"));
+	assert_non_null(strstr(text, "TIER_ID=\"brows.inner.l@Manny@ana\">"));
+	/* rui gave no intensity or notes: those tiers are empty. */
+	assert_non_null(strstr(text, "TIER_ID=\"notes@Manny@rui\"/>"));
+	/* A vocabulary per key, one for the roles, one for the states. */
+	assert_int_equal(occurrences(text, "<CONTROLLED_VOCABULARY "), 19 + 2);
+	assert_non_null(strstr(text, "<CV_ENTRY_ML CVE_ID=\"cve-eyes.direction-up\">"));
+	assert_non_null(strstr(text, "CVE_REF=\"cve-eyes.direction-up\""));
+	/* The notes, escaped. */
+	assert_non_null(strstr(text, "<ANNOTATION_VALUE>a &amp; b &lt;c&gt;\nsecond "
+				     "line</ANNOTATION_VALUE>"));
+	/* The media file, absolute and relative to the document. */
+	struct strbuf url = {0};
+	strbuf_printf(&url, "MEDIA_URL=\"file://%s/ice%%20age.mp4\" MIME_TYPE="
+			    "\"video/mp4\" RELATIVE_MEDIA_URL=\"../media/ice%%20age.mp4\"",
+		      media_dir);
+	assert_non_null(strstr(text, url.data));
+	/* The schema's element order at the top. */
+	const char *order[] = { "<HEADER", "<TIME_ORDER", "<TIER", "<LINGUISTIC_TYPE",
+				"<LANGUAGE", "<CONSTRAINT", "<CONTROLLED_VOCABULARY" };
+	for (int i = 1; i < 7; i++)
+		assert_true(strstr(text, order[i - 1]) < strstr(text, order[i]));
+	/* It re-imports as the same three observations. */
+	char *copy = path_join(dir, "copy.db");
+	free(olhar_ok(NULL, "--db", copy, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", copy, "film", "add", "Ice Age", NULL));
+	char *out = olhar_ok(NULL, "--db", copy, "annotate", "import", path, "--film",
+			     "ice age", NULL);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "imported 3 observations from %s\n", path);
+	assert_string_equal(out, wanted.data);
+	char *before = rows_of(db), *after = rows_of(copy);
+	assert_string_equal(after, before);
+	free(before);
+	free(after);
+	free(out);
+	strbuf_free(&wanted);
+	strbuf_free(&url);
+	free(text);
+	free(path);
+	free(copy);
+	free(media);
+	free(media_dir);
+	free(out_dir);
+	free(db);
+}
+
+/* Replaces the first from in text with to (a new string). */
+static char *replaced(const char *text, const char *from, const char *to)
+{
+	const char *at = strstr(text, from);
+	assert_non_null(at);
+	struct strbuf out = {0};
+	strbuf_append_bytes(&out, text, (size_t)(at - text));
+	strbuf_append(&out, to);
+	strbuf_append(&out, at + strlen(from));
+	return strbuf_take(&out);
+}
+
+/* Asserts that the check finds a fault in text mentioning needle. */
+static void assert_fault(const char *text, const char *needle)
+{
+	char *fault = eaf_check(text);
+	if (fault == NULL || strstr(fault, needle) == NULL)
+		fail_msg("wanted a fault with '%s', got %s", needle,
+			 fault ? fault : "none");
+	free(fault);
+}
+
+/* The structural check itself finds each kind of fault. */
+static void test_check_finds_faults(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "check.db");
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Up", NULL));
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Up",
+		      "--character", "Carl", "--start", "0:01", "--end", "0:02",
+		      "--emotion", "joy", NULL));
+	char *good = olhar_ok(NULL, "--db", db, "annotate", "export", "--format",
+			      "eaf", NULL);
+	char *fault = eaf_check(good);
+	assert_null(fault);
+	char *bad = replaced(good, "TIME_SLOT_REF1=\"ts1\"", "TIME_SLOT_REF1=\"ts99\"");
+	assert_fault(bad, "not in TIME_ORDER");
+	free(bad);
+	bad = replaced(good, "TIME_SLOT_ID=\"ts2\"", "TIME_SLOT_ID=\"ts1\"");
+	assert_fault(bad, "repeats the id");
+	free(bad);
+	bad = replaced(good, "CVE_REF=\"cve-emotion-joy\"", "CVE_REF=\"cve-emotion-joyx\"");
+	assert_fault(bad, "CVE_REF that is no entry");
+	free(bad);
+	bad = replaced(good, "<LANGUAGE ", "<HEADER/><LANGUAGE ");
+	assert_fault(bad, "comes after");
+	free(bad);
+	bad = replaced(good, "LINGUISTIC_TYPE_REF=\"role\"", "LINGUISTIC_TYPE_REF=\"rol\"");
+	assert_fault(bad, "names no LINGUISTIC_TYPE");
+	free(bad);
+	bad = replaced(good, "<CONTROLLED_VOCABULARY CV_ID=\"role\"",
+		       "<CONTROLLED_VOCABULARY CV_ID=\"emotion\"");
+	assert_fault(bad, "repeats the id");
+	free(bad);
+	free(good);
+	free(db);
+}
+
+/* A document made by hand in ELAN, in the documented naming: tiers of any
+ * case, a key without its side, a value given by its vocabulary entry, a
+ * notes tier of references, time slots shared, a tier olhar leaves out. */
+static const char hand_made[] =
+	"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+	"<ANNOTATION_DOCUMENT AUTHOR=\"\" DATE=\"2025-01-01T00:00:00+00:00\" "
+	"FORMAT=\"3.0\" VERSION=\"3.0\">\n"
+	"<HEADER MEDIA_FILE=\"\" TIME_UNITS=\"milliseconds\"/>\n"
+	"<TIME_ORDER>\n"
+	"<TIME_SLOT TIME_SLOT_ID=\"ts1\" TIME_VALUE=\"61000\"/>\n"
+	"<TIME_SLOT TIME_SLOT_ID=\"ts2\" TIME_VALUE=\"64500\"/>\n"
+	"<TIME_SLOT TIME_SLOT_ID=\"ts3\" TIME_VALUE=\"70000\"/>\n"
+	"<TIME_SLOT TIME_SLOT_ID=\"ts4\" TIME_VALUE=\"72000\"/>\n"
+	"</TIME_ORDER>\n"
+	"<TIER LINGUISTIC_TYPE_REF=\"default-lt\" PARTICIPANT=\"Manny\" "
+	"TIER_ID=\"Emotion@Manny@ana\">\n"
+	"<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a1\" "
+	"TIME_SLOT_REF1=\"ts1\" TIME_SLOT_REF2=\"ts2\">"
+	"<ANNOTATION_VALUE>Joy</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION>\n"
+	"<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a2\" "
+	"TIME_SLOT_REF1=\"ts3\" TIME_SLOT_REF2=\"ts4\">"
+	"<ANNOTATION_VALUE>anger</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION>\n"
+	"</TIER>\n"
+	"<TIER LINGUISTIC_TYPE_REF=\"default-lt\" TIER_ID=\"brows_inner@Manny@ana\">\n"
+	"<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a3\" "
+	"TIME_SLOT_REF1=\"ts1\" TIME_SLOT_REF2=\"ts2\">"
+	"<ANNOTATION_VALUE>up</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION>\n"
+	"</TIER>\n"
+	"<TIER LINGUISTIC_TYPE_REF=\"gaze\" TIER_ID=\"eyes.direction@Manny@ana\">\n"
+	"<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a4\" CVE_REF=\"g-left\" "
+	"TIME_SLOT_REF1=\"ts3\" TIME_SLOT_REF2=\"ts4\">"
+	"<ANNOTATION_VALUE></ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION>\n"
+	"</TIER>\n"
+	"<TIER LINGUISTIC_TYPE_REF=\"refs\" PARENT_REF=\"Emotion@Manny@ana\" "
+	"TIER_ID=\"notes@Manny@ana\">\n"
+	"<ANNOTATION><REF_ANNOTATION ANNOTATION_ID=\"a5\" ANNOTATION_REF=\"a2\">"
+	"<ANNOTATION_VALUE>looks away &amp; frowns</ANNOTATION_VALUE>"
+	"</REF_ANNOTATION></ANNOTATION>\n"
+	"</TIER>\n"
+	"<TIER LINGUISTIC_TYPE_REF=\"default-lt\" TIER_ID=\"Transcription\">\n"
+	"<ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID=\"a6\" "
+	"TIME_SLOT_REF1=\"ts1\" TIME_SLOT_REF2=\"ts4\">"
+	"<ANNOTATION_VALUE>Where are you going?</ANNOTATION_VALUE>"
+	"</ALIGNABLE_ANNOTATION></ANNOTATION>\n"
+	"</TIER>\n"
+	"<LINGUISTIC_TYPE GRAPHIC_REFERENCES=\"false\" LINGUISTIC_TYPE_ID="
+	"\"default-lt\" TIME_ALIGNABLE=\"true\"/>\n"
+	"<LINGUISTIC_TYPE CONTROLLED_VOCABULARY_REF=\"gaze\" LINGUISTIC_TYPE_ID="
+	"\"gaze\" TIME_ALIGNABLE=\"true\"/>\n"
+	"<LINGUISTIC_TYPE CONSTRAINTS=\"Symbolic_Association\" LINGUISTIC_TYPE_ID="
+	"\"refs\" TIME_ALIGNABLE=\"false\"/>\n"
+	"<LANGUAGE LANG_DEF=\"http://cdb.iso.org/lg/CDB-00130975-001\" "
+	"LANG_ID=\"und\" LANG_LABEL=\"undetermined (und)\"/>\n"
+	"<CONSTRAINT DESCRIPTION=\"1-1 association with a parent annotation\" "
+	"STEREOTYPE=\"Symbolic_Association\"/>\n"
+	"<CONTROLLED_VOCABULARY CV_ID=\"gaze\">\n"
+	"<CV_ENTRY_ML CVE_ID=\"g-left\"><CVE_VALUE LANG_REF=\"und\">left</CVE_VALUE>"
+	"</CV_ENTRY_ML>\n"
+	"<CV_ENTRY_ML CVE_ID=\"g-up\"><CVE_VALUE LANG_REF=\"und\">up</CVE_VALUE>"
+	"</CV_ENTRY_ML>\n"
+	"</CONTROLLED_VOCABULARY>\n"
+	"</ANNOTATION_DOCUMENT>\n";
+
+static void test_hand_made_document_imports(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "hand.db");
+	char *path = path_join(dir, "hand.eaf");
+	file_write(path, hand_made);
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Ice Age", NULL));
+	char *err = NULL;
+	char *out = olhar_ok(&err, "--db", db, "annotate", "import", path, "--film",
+			     "Ice Age", NULL);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "imported 2 observations from %s\n", path);
+	assert_string_equal(out, wanted.data);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "olhar: %s: left out 1 tier that names no olhar "
+		      "field: 'Transcription'\n", path);
+	assert_string_equal(err, wanted.data);
+	free(out);
+	free(err);
+	out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT c.name, a.name, "
+				     "s.start_ms, s.end_ms, e.name, o.brows_inner_l, "
+				     "o.brows_inner_r, o.eyes_direction, o.notes FROM "
+				     "observation o JOIN scene s ON s.id = o.scene_id "
+				     "JOIN character c ON c.id = s.character_id JOIN "
+				     "annotator a ON a.id = o.annotator_id JOIN emotion e "
+				     "ON e.id = o.emotion_id ORDER BY s.start_ms\"",
+			       db),
+			 0);
+	assert_string_equal(out, "Manny|ana|61000|64500|joy|up|up|default|\n"
+				 "Manny|ana|70000|72000|anger|center|center|left|"
+				 "looks away & frowns\n");
+	free(out);
+	strbuf_free(&wanted);
+	free(path);
+	free(db);
+}
+
+/* A bad document: every problem as FILE:LINE: tier T, annotation A:
+ * message, and nothing imported. */
+static void test_bad_document_is_refused_whole(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "bad.db");
+	char *path = path_join(dir, "bad.eaf");
+	char *step = replaced(hand_made, "<ANNOTATION_VALUE>up</ANNOTATION_VALUE>",
+			      "<ANNOTATION_VALUE>sideways</ANNOTATION_VALUE>");
+	char *text = replaced(step, "TIME_SLOT_REF2=\"ts4\">"
+				    "<ANNOTATION_VALUE>anger",
+			      "TIME_SLOT_REF2=\"ts9\">"
+			      "<ANNOTATION_VALUE>anger");
+	file_write(path, text);
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Ice Age", NULL));
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import", path,
+				   "--film", "Ice Age", NULL),
+			 1);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted,
+		      "olhar: %s: left out 1 tier that names no olhar field: "
+		      "'Transcription'\n"
+		      "%s:12: tier 'Emotion@Manny@ana', annotation 'a2': its "
+		      "TIME_SLOT_REF2 'ts9' names no TIME_SLOT\n"
+		      "%s:18: tier 'eyes.direction@Manny@ana', annotation 'a4': no "
+		      "annotation of tier 'Emotion@Manny@ana' spans 00:01:11.000, the "
+		      "middle of this one; a value belongs to the observation whose "
+		      "emotion annotation holds it\n"
+		      "%s:21: tier 'notes@Manny@ana', annotation 'a5': its "
+		      "TIME_SLOT_REF2 'ts9' names no TIME_SLOT\n"
+		      "%s:15: tier 'brows_inner@Manny@ana', annotation 'a3': "
+		      "brows.inner.l: unknown value 'sideways' (allowed: center, up, "
+		      "down)\n"
+		      "%s:15: tier 'brows_inner@Manny@ana', annotation 'a3': "
+		      "brows.inner.r: unknown value 'sideways' (allowed: center, up, "
+		      "down)\n"
+		      "olhar: %s: 1 of 1 observation is invalid, and 3 annotations "
+		      "cannot be read; nothing was imported (fix them, or import "
+		      "the valid observations with --skip-invalid)\n",
+		      path, path, path, path, path, path, path);
+	assert_string_equal(result.err, wanted.data);
+	assert_string_equal(result.out, "");
+	run_result_free(&result);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' 'SELECT count(*) FROM observation'",
+			       db),
+			 0);
+	assert_string_equal(out, "0\n");
+	free(out);
+	/* --film is needed, and names a known film. */
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
+				   path, NULL),
+			 2);
+	assert_string_equal(result.err, "olhar: --film: an ELAN document does not say "
+					"which film it is of; name it with --film F\n");
+	run_result_free(&result);
+	strbuf_free(&wanted);
+	free(text);
+	free(step);
+	free(path);
+	free(db);
+}
+
+/* Writes a file of head, count copies of unit, and tail. */
+static void write_repeated(const char *path, const char *head, const char *unit,
+			   size_t count, const char *tail)
+{
+	FILE *file = fopen(path, "wb");
+	assert_non_null(file);
+	fputs(head, file);
+	for (size_t i = 0; i < count; i++)
+		fputs(unit, file);
+	fputs(tail, file);
+	assert_int_equal(fclose(file), 0);
+}
+
+/* Imports path; asserts exit 1 in under REFUSAL_SECONDS of CPU time with
+ * a message holding needle, and nothing imported. */
+static void assert_hostile_refused(const char *db, const char *path,
+				   const char *needle)
+{
+	const char *argv[] = { "--db", db, "annotate", "import", path, "--film",
+			       "Up", NULL };
+	struct run_result result;
+	struct run_cost cost;
+	run_olhar_cost(&result, &cost, argv);
+	if (result.status != 1 || cost.seconds >= REFUSAL_SECONDS ||
+	    strstr(result.err, needle) == NULL)
+		fail_msg("%s: status %d after %.2f s: %.400s (wanted '%s')", path,
+			 result.status, cost.seconds, result.err, needle);
+	run_result_free(&result);
+}
+
+static void test_hostile_xml_is_refused_quickly(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "hostile.db");
+	char *path = path_join(dir, "hostile.eaf");
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Up", NULL));
+	/* Billion laughs: ten levels of ten references. */
+	struct strbuf laughs = {0};
+	strbuf_append(&laughs, "<?xml version=\"1.0\"?>\n<!DOCTYPE ANNOTATION_DOCUMENT [\n"
+			       "<!ENTITY lol0 \"lol\">\n");
+	for (int level = 1; level < 10; level++) {
+		strbuf_printf(&laughs, "<!ENTITY lol%d \"", level);
+		for (int i = 0; i < 10; i++)
+			strbuf_printf(&laughs, "&lol%d;", level - 1);
+		strbuf_append(&laughs, "\">\n");
+	}
+	strbuf_append(&laughs, "]>\n<ANNOTATION_DOCUMENT>&lol9;</ANNOTATION_DOCUMENT>\n");
+	file_write(path, laughs.data);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "olhar: %s:2: a document type declaration "
+		      "(<!DOCTYPE ...>) is refused", path);
+	assert_hostile_refused(db, path, wanted.data);
+	/* An external entity that would read a file of the machine. */
+	file_write(path, "<?xml version=\"1.0\"?>\n<!DOCTYPE d [<!ENTITY x SYSTEM "
+			 "\"file:///etc/passwd\">]>\n<ANNOTATION_DOCUMENT>&x;"
+			 "</ANNOTATION_DOCUMENT>\n");
+	assert_hostile_refused(db, path, "a document type declaration");
+	/* An external DTD, and a parameter entity. */
+	file_write(path, "<?xml version=\"1.0\"?>\n<!DOCTYPE ANNOTATION_DOCUMENT "
+			 "SYSTEM \"http://example.org/evil.dtd\">\n"
+			 "<ANNOTATION_DOCUMENT/>\n");
+	assert_hostile_refused(db, path, "a document type declaration");
+	/* An entity reference with no declaration at all. */
+	file_write(path, "<?xml version=\"1.0\"?>\n<ANNOTATION_DOCUMENT>&lol9;"
+			 "</ANNOTATION_DOCUMENT>\n");
+	assert_hostile_refused(db, path, "not well-formed XML: undefined entity");
+	/* A million levels of nesting. */
+	write_repeated(path, "<ANNOTATION_DOCUMENT>", "<a>", 1000000,
+		       "</ANNOTATION_DOCUMENT>");
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "olhar: %s:1: elements nest more than 32 levels "
+		      "deep; an ELAN document nests 5\n", path);
+	assert_hostile_refused(db, path, wanted.data);
+	/* An attribute of 64 MiB, and a comment as long. */
+	write_repeated(path, "<ANNOTATION_DOCUMENT><TIER TIER_ID=\"", "xxxxxxxx",
+		       8u << 20, "\"/></ANNOTATION_DOCUMENT>");
+	assert_hostile_refused(db, path, "a tag or comment is longer than 16 MiB "
+					 "(is a quote or a '>' missing?)");
+	write_repeated(path, "<ANNOTATION_DOCUMENT><!--", "xxxxxxxx", 8u << 20,
+		       "--></ANNOTATION_DOCUMENT>");
+	assert_hostile_refused(db, path, "a tag or comment is longer than 16 MiB");
+	/* Not ELAN at all, empty, cut short. */
+	file_write(path, "<svg/>");
+	assert_hostile_refused(db, path, "the root element is 'svg', not "
+					 "ANNOTATION_DOCUMENT: this is no ELAN document");
+	file_write(path, "");
+	assert_hostile_refused(db, path, ":1: the file is empty; an ELAN document "
+					 "was expected");
+	file_write(path, "<ANNOTATION_DOCUMENT><TIER TIER_ID=\"emotion\">");
+	assert_hostile_refused(db, path, "not well-formed XML");
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' 'SELECT count(*) FROM observation'",
+			       db),
+			 0);
+	assert_string_equal(out, "0\n");
+	free(out);
+	strbuf_free(&wanted);
+	strbuf_free(&laughs);
+	free(path);
+	free(db);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test_setup_teardown(test_demo_export_reimports_identically,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_export_layout, scratch_setup,
+						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_check_finds_faults, scratch_setup,
+						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_hand_made_document_imports,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_bad_document_is_refused_whole,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_hostile_xml_is_refused_quickly,
+						scratch_setup, scratch_teardown),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
