@@ -122,9 +122,9 @@ static void test_films(void **state)
 	struct scratch_project *fixture = *state;
 	char *out = olhar_output(fixture->db, "film", "list", NULL);
 	assert_string_equal(out,
-			    "ID  TITLE            YEAR  STUDIO    STYLE             FPS\n"
-			    "2   Ice Age          2002  Blue Sky  cartoon-nonhuman  25\n"
-			    "1   The Incredibles  2004  Pixar     cartoon-human     24\n");
+			    "ID  TITLE            YEAR  STUDIO    STYLE             FPS  MEDIA\n"
+			    "2   Ice Age          2002  Blue Sky  cartoon-nonhuman  25   -\n"
+			    "1   The Incredibles  2004  Pixar     cartoon-human     24   -\n");
 	free(out);
 	struct run_result result;
 	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Ice Age", NULL);
@@ -144,7 +144,7 @@ static void test_films(void **state)
 	run_olhar_on(&result, fixture->db, NULL, "film", "add", NULL);
 	expect_failure(&result, 2, "olhar: missing argument (usage: olhar film add "
 				   "TITLE [--year Y] [--studio S] [--style S] "
-				   "[--fps F])\n");
+				   "[--fps F] [--media PATH])\n");
 	run_olhar_on(&result, fixture->db, NULL, "film", "add", "  ", NULL);
 	expect_failure(&result, 1, "olhar: TITLE: a film needs a title in UTF-8 "
 				   "text\n");
@@ -153,6 +153,37 @@ static void test_films(void **state)
 	free(out);
 	expect_sql(fixture, "SELECT title, style, fps FROM film WHERE id = 3",
 		   "Up|other|24.0\n");
+	/* --media: a path made absolute by name, a URL as written, and what
+	 * is no path refused. */
+	out = olhar_output(fixture->db, "film", "add", "Cars", "--media",
+		       "films/../media/./cars 2006.mp4", NULL);
+	free(out);
+	out = olhar_output(fixture->db, "film", "add", "Coco", "--media",
+		       "https://example.org/coco.mp4", NULL);
+	free(out);
+	char *folder = NULL;
+	assert_int_equal(shell(&folder, "pwd -P"), 0);
+	folder[strcspn(folder, "\n")] = '\0';
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "Cars|%s/media/cars 2006.mp4\n"
+			       "Coco|https://example.org/coco.mp4\n", folder);
+	expect_sql(fixture, "SELECT title, media FROM film WHERE media IS NOT NULL "
+			    "ORDER BY id", wanted.data);
+	out = olhar_output(fixture->db, "film", "list", NULL);
+	assert_non_null(strstr(out, "  https://example.org/coco.mp4\n"));
+	free(out);
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Soul", "--media", " ", NULL);
+	expect_failure(&result, 1, "olhar: --media: '' is not a file path or URL "
+				   "(allowed: UTF-8 text without control characters, "
+				   "such as /films/ice-age.mp4)\n");
+	run_olhar_on(&result, fixture->db, NULL, "film", "add", "Soul", "--media", "a\tb.mp4",
+	      NULL);
+	expect_failure(&result, 1, "olhar: --media: 'a\\tb.mp4' is not a file path "
+				   "or URL (allowed: UTF-8 text without control "
+				   "characters, such as /films/ice-age.mp4)\n");
+	expect_sql(fixture, "SELECT count(*) FROM film WHERE title = 'Soul'", "0\n");
+	strbuf_free(&wanted);
+	free(folder);
 }
 
 /* Titles are unique in any case and without accents: a duplicate is
@@ -861,7 +892,7 @@ static void test_import_reports_every_bad_row(void **state)
 	run_olhar_on(&result, fixture->db, NULL, "annotate", "import", file, "--format", "jsno",
 	      NULL);
 	expect_failure(&result, 2, "olhar: --format: unknown format 'jsno'; did you "
-				   "mean 'json'? (allowed: csv, json)\n");
+				   "mean 'json'? (allowed: csv, json, eaf)\n");
 	free(file);
 }
 
@@ -1024,7 +1055,8 @@ static void test_export_errors(void **state)
 	free(file);
 	run_olhar_on(&result, fixture->db, NULL, "annotate", "export", "extra", NULL);
 	expect_failure(&result, 2, "olhar: unexpected argument 'extra' (usage: "
-				   "olhar annotate export [--format csv|json] "
+				   "olhar annotate export [--format csv|json|eaf] "
+				   "[--film F] "
 				   "[-o FILE])\n");
 	char *out = olhar_output(fixture->db, "annotate", "export", "--format", "json", NULL);
 	assert_string_equal(out, "[]\n");

@@ -371,6 +371,48 @@ static void test_hand_made_document_imports(void **state)
 				 "Manny|ana|70000|72000|anger|center|center|left|"
 				 "looks away & frowns\n");
 	free(out);
+	/* An EAF 2.x vocabulary (CV_ENTRY) gives the value just as well; a
+	 * misspelt tier is named with the field it is likely to be. */
+	char *step = replaced(hand_made, "<CV_ENTRY_ML CVE_ID=\"g-left\"><CVE_VALUE "
+				       "LANG_REF=\"und\">left</CVE_VALUE></CV_ENTRY_ML>",
+			      "<CV_ENTRY CVE_ID=\"g-left\">left</CV_ENTRY>");
+	char *older = replaced(step, "TIER_ID=\"Transcription\"",
+			       "TIER_ID=\"eyes.diretion@Manny@ana\"");
+	file_write(path, older);
+	char *other = path_join(dir, "other.db");
+	free(olhar_ok(NULL, "--db", other, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", other, "film", "add", "Ice Age", NULL));
+	out = olhar_ok(&err, "--db", other, "annotate", "import", path, "--film",
+		       "Ice Age", NULL);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "olhar: %s: left out 1 tier that names no olhar "
+		      "field: 'eyes.diretion@Manny@ana' (did you mean "
+		      "'eyes.direction'?)\n", path);
+	assert_string_equal(err, wanted.data);
+	free(out);
+	free(err);
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT eyes_direction FROM "
+				     "observation ORDER BY id\"", other),
+			 0);
+	assert_string_equal(out, "default\nleft\n");
+	free(out);
+	/* Times in another unit are refused. */
+	char *frames = replaced(hand_made, "TIME_UNITS=\"milliseconds\"",
+				"TIME_UNITS=\"NTSC-frames\"");
+	file_write(path, frames);
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", other, "annotate", "import",
+				   path, "--film", "Ice Age", NULL),
+			 1);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "olhar: %s:3: TIME_UNITS is 'NTSC-frames'; olhar reads "
+		      "documents timed in milliseconds (ELAN's own unit)\n", path);
+	assert_string_equal(result.err, wanted.data);
+	run_result_free(&result);
+	free(frames);
+	free(other);
+	free(older);
+	free(step);
 	strbuf_free(&wanted);
 	free(path);
 	free(db);

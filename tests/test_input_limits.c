@@ -499,9 +499,9 @@ static void test_control_characters_are_escaped_where_printed(void **state)
 				   "list", NULL),
 			 0);
 	assert_string_equal(result.out,
-			    "ID  TITLE           YEAR  STUDIO  STYLE  FPS\n"
-			    "2   Bad\\x1b[2JFilm  -     -       other  24\n"
-			    "1   Up              -     -       other  24\n");
+			    "ID  TITLE           YEAR  STUDIO  STYLE  FPS  MEDIA\n"
+			    "2   Bad\\x1b[2JFilm  -     -       other  24   -\n"
+			    "1   Up              -     -       other  24   -\n");
 	run_result_free(&result);
 	/* show and history: the notes on one line, escaped. */
 	assert_int_equal(run_olhar(&result, NULL, "--db", fixture->db, "annotate",
