@@ -472,6 +472,85 @@ void annotate_records_write_one(const struct annotate_records *records,
 				enum annotate_list_format format, FILE *stream);
 void annotate_records_free(struct annotate_records *records);
 
+/* ---- suggestions from an OpenFace analysis of the video ---- */
+
+/*
+ * What an OpenFace 2.x FeatureExtraction CSV file suggests for a stretch
+ * of the video (docs/annotate.md, "Suggestions from OpenFace"). Each rule
+ * names a key, or a key without its side, which sets both (OpenFace's
+ * action units are not lateralised): brows.inner, brows.medial,
+ * brows.outer, lids.upper, lids.lower, blink.rate, eyes.direction,
+ * eyes.magnitude, eyes.frequency, head.pitch, head.yaw, head.roll.
+ */
+enum annotate_openface_rule {
+	OPENFACE_BROWS_INNER,
+	OPENFACE_BROWS_MEDIAL,
+	OPENFACE_BROWS_OUTER,
+	OPENFACE_LIDS_UPPER,
+	OPENFACE_LIDS_LOWER,
+	OPENFACE_BLINK_RATE,
+	OPENFACE_EYES_DIRECTION,
+	OPENFACE_EYES_MAGNITUDE,
+	OPENFACE_EYES_FREQUENCY,
+	OPENFACE_HEAD_PITCH,
+	OPENFACE_HEAD_YAW,
+	OPENFACE_HEAD_ROLL,
+	OPENFACE_RULE_COUNT
+};
+
+/* The key word a rule prints ("brows.inner", "blink.rate"). */
+const char *annotate_openface_rule_name(enum annotate_openface_rule rule);
+
+/* The keys a rule sets (one, or both sides); returns how many. */
+int annotate_openface_rule_keys(enum annotate_openface_rule rule,
+				enum db_key keys[2]);
+
+/* What one rule concluded. evidence says why (when decided) or why it
+ * could not tell (when not); owned by the suggestion. */
+struct annotate_openface_key {
+	bool decided;
+	int value;              /* index into the key's values */
+	char *evidence;
+};
+
+struct annotate_openface_suggestion {
+	struct annotate_openface_key rules[OPENFACE_RULE_COUNT];
+	uint64_t frames;          /* frames in the stretch */
+	uint64_t tracked;         /* of them, used */
+	uint64_t not_tracked;     /* success = 0 */
+	uint64_t low_confidence;  /* success = 1 but confidence too low */
+	double tracked_seconds;   /* the time the used frames cover */
+};
+
+/*
+ * Reads the frames of path between start_ms (included) and end_ms
+ * (excluded; included when equal to start_ms) and fills *suggestion. The
+ * frames are placed by their timestamp column, or, when fps > 0, by their
+ * frame number (frame 1 at 0 s). Columns are found by name, in any order
+ * and with the spaces OpenFace writes after its commas. Fails
+ * (OLHAR_INVALID, "PATH:LINE: ...") for a file that is no OpenFace CSV, a
+ * value that is no number, or a stretch without a tracked frame; OLHAR_IO
+ * when it cannot be read. Free with annotate_openface_suggestion_free.
+ */
+int annotate_openface_suggest(const char *path, int64_t start_ms,
+			      int64_t end_ms, double fps,
+			      struct annotate_openface_suggestion *suggestion,
+			      struct olhar_error *err);
+void annotate_openface_suggestion_free(
+	struct annotate_openface_suggestion *suggestion);
+
+/* Appends "N of M frames used; K left out: ..." for the suggestion's
+ * frames to text (a line without its end). */
+void annotate_openface_frames_summary(
+	const struct annotate_openface_suggestion *suggestion,
+	struct strbuf *text);
+
+/* Appends the suggestion to text as `annotate suggest` prints it: a line
+ * "KEY=VALUE  evidence" per rule told, "# KEY: not told: why" per other
+ * rule, and "# N of M frames used ..., S s". */
+void annotate_openface_lines(const struct annotate_openface_suggestion *suggestion,
+			     struct strbuf *text);
+
 /* ---- the interactive form ---- */
 
 struct annotate_form_options {

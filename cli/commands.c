@@ -30,6 +30,7 @@ extern const struct cmd_entry cmd_annotate_list_entry;
 extern const struct cmd_entry cmd_annotate_import_entry;
 extern const struct cmd_entry cmd_annotate_export_entry;
 extern const struct cmd_entry cmd_annotate_form_entry;
+extern const struct cmd_entry cmd_annotate_suggest_entry;
 extern const struct cmd_entry cmd_gdl_check_entry;
 extern const struct cmd_entry cmd_gdl_fmt_entry;
 extern const struct cmd_entry cmd_gdl_show_entry;
@@ -73,6 +74,7 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_annotate_import_entry,
 	&cmd_annotate_export_entry,
 	&cmd_annotate_form_entry,
+	&cmd_annotate_suggest_entry,
 	&cmd_gdl_check_entry,
 	&cmd_gdl_fmt_entry,
 	&cmd_gdl_show_entry,

@@ -1,0 +1,104 @@
+/*
+ * olhar annotate suggest: the keys an OpenFace analysis of the video
+ * suggests for a stretch of it, with the evidence for each.
+ */
+#include <stdio.h>
+
+#include "annotate/annotate.h"
+#include "cli/cli.h"
+
+/* The options of annotate suggest. */
+enum suggest_option { SUGGEST_OPENFACE = 1, SUGGEST_START, SUGGEST_END, SUGGEST_FPS };
+
+static const struct cmd_option suggest_options[] = {
+	{ "openface", 0, "FILE.csv", SUGGEST_OPENFACE, CMD_OPTION_REQUIRED },
+	{ "start", 0, "T", SUGGEST_START, CMD_OPTION_REQUIRED },
+	{ "end", 0, "T", SUGGEST_END, CMD_OPTION_REQUIRED },
+	{ "fps", 0, "N", SUGGEST_FPS, 0 },
+	{ 0 },
+};
+
+/* Reads --start, --end and --fps: the stretch in milliseconds, and the
+ * frame rate (0: frames are placed by their timestamps). */
+static int stretch_read(const struct cli_context *context, int64_t *start_ms,
+			int64_t *end_ms, double *fps, struct olhar_error *err)
+{
+	const char *fps_text = cli_option_value(context, SUGGEST_FPS);
+	*fps = 0;
+	if (fps_text) {
+		if (cli_parse_double("--fps", fps_text, fps, err))
+			return err->status;
+		if (!(*fps > 0 && *fps <= 1000))
+			return error_set(err, OLHAR_USAGE, "--fps: %s is out of range; "
+					 "allowed: more than 0 and at most 1000",
+					 fps_text);
+	}
+	const char *names[2] = { "--start", "--end" };
+	const int codes[2] = { SUGGEST_START, SUGGEST_END };
+	int64_t *times[2] = { start_ms, end_ms };
+	for (int i = 0; i < 2; i++) {
+		struct olhar_error local;
+		if (annotate_timecode_parse(cli_option_value(context, codes[i]),
+					    *fps > 0 ? *fps : 24, times[i], &local))
+			return error_set(err, OLHAR_USAGE, "%s: %s", names[i],
+					 local.message);
+	}
+	if (*end_ms < *start_ms)
+		return error_set(err, OLHAR_USAGE, "--end: the stretch ends before "
+				 "it starts (--end %s, --start %s)",
+				 cli_option_value(context, SUGGEST_END),
+				 cli_option_value(context, SUGGEST_START));
+	return OLHAR_OK;
+}
+
+/* olhar annotate suggest: reads the stretch, prints the suggestion. */
+static int annotate_suggest_exec(struct cli_context *context,
+				 struct olhar_error *err)
+{
+	int64_t start_ms, end_ms;
+	double fps;
+	if (stretch_read(context, &start_ms, &end_ms, &fps, err))
+		return err->status;
+	struct annotate_openface_suggestion suggestion;
+	int status = annotate_openface_suggest(cli_option_value(context,
+								 SUGGEST_OPENFACE),
+					       start_ms, end_ms, fps, &suggestion,
+					       err);
+	if (status != OLHAR_OK)
+		return status;
+	struct strbuf text = {0};
+	annotate_openface_lines(&suggestion, &text);
+	fputs(text.data, stdout);
+	strbuf_free(&text);
+	annotate_openface_suggestion_free(&suggestion);
+	return OLHAR_OK;
+}
+
+const struct cmd_entry cmd_annotate_suggest_entry = {
+	.group = "annotate",
+	.name = "suggest",
+	.maximum_operands = 0,
+	.options = suggest_options,
+	.summary = "suggest the keys of a stretch of video from an OpenFace analysis",
+	.help =
+		"Reads the frames of an OpenFace 2.x FeatureExtraction CSV file from\n"
+		"--start (included) to --end (excluded) and prints the keys they\n"
+		"suggest as KEY=VALUE lines, each with its evidence:\n\n"
+		"  brows.inner=up  AU01_r mean 1.80, at least 1 in 48 of 50 frames; ...\n\n"
+		"brows from AU01, AU02 and AU04; lids from AU05, AU07 and AU45; the blink\n"
+		"rate from AU45 onsets a minute; the eyes' direction from the mean\n"
+		"gaze_angle_x and gaze_angle_y, their magnitude and frequency from the\n"
+		"gaze shifts; the head from pose_Rx, pose_Ry and pose_Rz. Left and right\n"
+		"are the character's own (OpenFace's are the camera's). Frames OpenFace\n"
+		"did not track (success 0) or tracked with a confidence below 0.8 are\n"
+		"left out and counted. A key the frames cannot tell is a '#' line\n"
+		"saying why. The thresholds and their sources are in docs/annotate.md,\n"
+		"\"Suggestions from OpenFace\".\n\n"
+		"  --openface FILE.csv  what FeatureExtraction wrote for the video\n"
+		"  --start T, --end T   the stretch, as timecodes (1:05, 00:01:05.500)\n"
+		"  --fps N       place frames by their number at N frames a second\n"
+		"                (frame 1 at 0 s) instead of by their timestamp column\n\n"
+		"Example:\n"
+		"  olhar annotate suggest --openface ice-age.csv --start 1:05 --end 1:09\n",
+	.exec = annotate_suggest_exec,
+};
