@@ -551,12 +551,28 @@ void annotate_openface_frames_summary(
 void annotate_openface_lines(const struct annotate_openface_suggestion *suggestion,
 			     struct strbuf *text);
 
+/* The value the suggestion tells for key into *value (an index into the
+ * key's values); false when no rule told it. */
+bool annotate_openface_value(const struct annotate_openface_suggestion *suggestion,
+			     enum db_key key, int *value);
+
+/*
+ * Sets every key of fields not given (NULL) to the value the suggestion
+ * tells for it (the values are the vocabulary's own strings) and appends
+ * the keys it set to filled as "KEY=VALUE KEY=VALUE"; returns how many.
+ */
+int annotate_openface_fill(const struct annotate_openface_suggestion *suggestion,
+			   struct annotate_fields *fields, struct strbuf *filled);
+
 /* ---- the interactive form ---- */
 
 struct annotate_form_options {
 	const char *film;       /* the first scene's film, or NULL to ask */
 	const char *annotator;  /* who logs, or NULL to ask once */
 	bool sides;             /* ask the left and right of a key apart */
+	/* An OpenFace FeatureExtraction CSV file of the film, or NULL: what
+	 * it suggests for each scene becomes the keys' defaults. */
+	const char *openface;
 };
 
 /*

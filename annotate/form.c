@@ -41,6 +41,10 @@ struct form {
 	bool set[ANNOTATE_COLUMN_COUNT]; /* given by KEY=VALUE, not asked */
 	bool previous;               /* the values are the last observation's */
 	int saved;
+	/* --openface: the file, and what it suggests for the scene. */
+	const char *openface;
+	struct annotate_openface_suggestion suggestion;
+	bool suggested;
 };
 
 /* Asks question and reads the answer into form->line, without its line
@@ -329,9 +333,10 @@ static int pick_value(struct form *form, const char *answer, const char *kind,
 }
 
 /* The question for a choice: the values with their shortcuts, "-" for
- * the neutral one, and what Enter keeps (left/right when they differ). */
+ * the neutral one, and what Enter keeps (left/right when they differ),
+ * which OpenFace suggested when suggested. */
 static char *choice_question(const char *name, const char *const *values,
-			     int count, int left, int right)
+			     int count, int left, int right, bool suggested)
 {
 	char shortcuts[16][4];
 	value_shortcuts(values, count, shortcuts);
@@ -343,23 +348,23 @@ static char *choice_question(const char *name, const char *const *values,
 	strbuf_printf(&question, "; - %s] (Enter: %s", values[0], values[left]);
 	if (right >= 0 && right != left)
 		strbuf_printf(&question, "/%s", values[right]);
-	strbuf_append(&question, "): ");
+	strbuf_append(&question, suggested ? ", from OpenFace): " : "): ");
 	return strbuf_take(&question);
 }
 
 /* Asks a choice among values for left (and, when right is not NULL, right
- * too, which "a/b" sets apart) until the answer is good. columns are the
- * columns the question sets, for KEY=VALUE answers. False when the input
- * has ended. */
+ * too, which "a/b" sets apart) until the answer is good; suggested marks
+ * a default that OpenFace suggested. columns are the columns the question
+ * sets, for KEY=VALUE answers. False when the input has ended. */
 static bool ask_choice(struct form *form, const char *name, const char *kind,
 		       const char *const *values, int count, int *left, int *right,
-		       enum annotate_column column, bool two)
+		       enum annotate_column column, bool two, bool suggested)
 {
 	for (;;) {
 		if (form->set[column] && (!two || form->set[column + 1]))
 			return true;
 		char *question = choice_question(name, values, count, *left,
-						 right ? *right : -1);
+						 right ? *right : -1, suggested);
 		bool asked = ask(form, question);
 		free(question);
 		if (!asked || form->failed)
@@ -385,6 +390,15 @@ static bool ask_choice(struct form *form, const char *name, const char *kind,
 	}
 }
 
+/* True when the default of key is what OpenFace suggested: a new
+ * observation of a scene the file told the key for. */
+static bool key_suggested(const struct form *form, enum db_key key)
+{
+	int value;
+	return form->suggested && !form->previous &&
+	       annotate_openface_value(&form->suggestion, key, &value);
+}
+
 /* Asks for one key: both sides at once when it has two (unless
  * --sides). */
 static bool ask_key(struct form *form, enum db_key key, bool both_sides)
@@ -394,18 +408,22 @@ static bool ask_key(struct form *form, enum db_key key, bool both_sides)
 	enum annotate_column column = (enum annotate_column)(ANNOTATE_COLUMN_KEYS + key);
 	if (!both_sides)
 		return ask_choice(form, info->name, "value", info->values,
-				  info->value_count, &values[key], NULL, column, false);
+				  info->value_count, &values[key], NULL, column, false,
+				  key_suggested(form, key));
 	char name[32];
 	snprintf(name, sizeof name, "%.*s", (int)(strlen(info->name) - 2), info->name);
 	return ask_choice(form, name, "value", info->values, info->value_count,
-			  &values[key], &values[key + 1], column, true);
+			  &values[key], &values[key + 1], column, true,
+			  key_suggested(form, key) ||
+				  key_suggested(form, (enum db_key)(key + 1)));
 }
 
 /* Asks for the role of the character in the scene. */
 static bool ask_role(struct form *form)
 {
 	return ask_choice(form, "role", "role", db_roles, DB_ROLE_COUNT,
-			  &form->current.role, NULL, ANNOTATE_COLUMN_ROLE, false);
+			  &form->current.role, NULL, ANNOTATE_COLUMN_ROLE, false,
+			  false);
 }
 
 /*
@@ -574,8 +592,13 @@ static bool ask_observation(struct form *form)
 			"brackets) --\n",
 	      form->out);
 	form->current.uuid[0] = '\0';
-	if (!form->previous)
+	if (!form->previous) {
 		reset_observation(form);
+		/* --openface: the keys start from what it suggests. */
+		for (int key = 0; form->suggested && key < DB_KEY_COUNT; key++)
+			annotate_openface_value(&form->suggestion, (enum db_key)key,
+						&form->current.values[key]);
+	}
 	forget_given(form, false);
 	struct strbuf question = {0};
 	if (form->current.emotion[0])
@@ -694,6 +717,31 @@ static enum form_next ask_next(struct form *form)
 	return NEXT_QUIT;
 }
 
+/* --openface: reads what the file suggests for the scene just asked and
+ * shows it; a file that cannot tell leaves the neutral defaults, with the
+ * reason. */
+static void suggest_for_scene(struct form *form)
+{
+	annotate_openface_suggestion_free(&form->suggestion);
+	form->suggested = false;
+	if (form->openface == NULL)
+		return;
+	struct olhar_error local;
+	if (annotate_openface_suggest(form->openface, form->current.start_ms,
+				      form->current.end_ms, 0, &form->suggestion,
+				      &local) != OLHAR_OK) {
+		fprintf(form->out, "OpenFace: %s; the keys default to neutral\n",
+			local.message);
+		return;
+	}
+	form->suggested = true;
+	struct strbuf summary = {0};
+	annotate_openface_frames_summary(&form->suggestion, &summary);
+	fprintf(form->out, "OpenFace suggests the defaults below (%s)\n",
+		summary.data);
+	strbuf_free(&summary);
+}
+
 /* Runs scenes and observations until the user quits or the input ends. */
 static void form_loop(struct form *form)
 {
@@ -702,6 +750,8 @@ static void form_loop(struct form *form)
 		form->previous = next == NEXT_OBSERVATION;
 		if (next == NEXT_SCENE && !ask_scene(form))
 			return;
+		if (next == NEXT_SCENE)
+			suggest_for_scene(form);
 		if (!ask_observation(form) || !confirm_and_save(form))
 			return;
 		next = ask_next(form);
@@ -739,6 +789,7 @@ int annotate_form_run(struct db *db, FILE *in, FILE *out,
 	form.err = err;
 	form.sides = options->sides;
 	form.lookup = annotate_lookup_new(db, false);
+	form.openface = options->openface;
 	annotate_observation_init(&form.current);
 	int status = apply_options(&form, options);
 	if (status == OLHAR_OK) {
@@ -764,6 +815,7 @@ int annotate_form_run(struct db *db, FILE *in, FILE *out,
 	fflush(out);
 	*saved = form.saved;
 	db_observation_free(&form.current);
+	annotate_openface_suggestion_free(&form.suggestion);
 	annotate_lookup_free(form.lookup);
 	strbuf_free(&form.problem);
 	free(form.line);

@@ -682,3 +682,39 @@ void annotate_openface_lines(const struct annotate_openface_suggestion *suggesti
 	annotate_openface_frames_summary(suggestion, text);
 	strbuf_printf(text, ", %.1f s\n", suggestion->tracked_seconds);
 }
+
+bool annotate_openface_value(const struct annotate_openface_suggestion *suggestion,
+			     enum db_key key, int *value)
+{
+	for (int r = 0; r < OPENFACE_RULE_COUNT; r++) {
+		enum db_key keys[2];
+		int count = annotate_openface_rule_keys((enum annotate_openface_rule)r,
+							 keys);
+		for (int k = 0; k < count; k++)
+			if (keys[k] == key && suggestion->rules[r].decided) {
+				*value = suggestion->rules[r].value;
+				return true;
+			}
+	}
+	return false;
+}
+
+int annotate_openface_fill(const struct annotate_openface_suggestion *suggestion,
+			   struct annotate_fields *fields, struct strbuf *filled)
+{
+	int count = 0;
+	for (int key = 0; key < DB_KEY_COUNT; key++) {
+		enum annotate_column column =
+			(enum annotate_column)(ANNOTATE_COLUMN_KEYS + key);
+		int value;
+		if (fields->values[column] != NULL ||
+		    !annotate_openface_value(suggestion, (enum db_key)key, &value))
+			continue;
+		const struct db_key_info *info = db_key_info((enum db_key)key);
+		fields->values[column] = info->values[value];
+		strbuf_printf(filled, "%s%s=%s", count ? " " : "", info->name,
+			      info->values[value]);
+		count++;
+	}
+	return count;
+}

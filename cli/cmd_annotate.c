@@ -89,6 +89,7 @@ static int apply_fields(struct db *db, bool create_film,
 enum add_option {
 	ADD_FILM = 1, ADD_START, ADD_END, ADD_EMOTION, ADD_CHARACTER,
 	ADD_ANNOTATOR, ADD_ROLE, ADD_INTENSITY, ADD_NOTES, ADD_CREATE_FILM,
+	ADD_FROM_OPENFACE,
 };
 
 static const struct cmd_option add_options[] = {
@@ -102,6 +103,7 @@ static const struct cmd_option add_options[] = {
 	{ "intensity", 0, "X", ADD_INTENSITY, 0 },
 	{ "notes", 0, "TEXT", ADD_NOTES, 0 },
 	{ "create-film", 0, NULL, ADD_CREATE_FILM, 0 },
+	{ "from-openface", 0, "FILE.csv", ADD_FROM_OPENFACE, 0 },
 	{ 0 },
 };
 
@@ -127,10 +129,57 @@ static int add_arguments(const struct cli_context *context,
 		const struct cli_option_given *given = &context->options[i];
 		if (given->code == ADD_CREATE_FILM)
 			*create_film = true;
+		else if (given->code == ADD_FROM_OPENFACE)
+			continue;
 		else
 			fields->values[add_option_column(given->code)] = given->value;
 	}
 	return apply_assignments(context, 0, fields, err);
+}
+
+/*
+ * --from-openface: fills the keys fields does not give from what path
+ * suggests for the observation's stretch (its timecodes read at the
+ * film's fps, 24 for a film still to be created) and says so in the notes
+ * (a new string in *notes, which fields then points to).
+ */
+static int openface_fill(struct db *db, const char *path,
+			 struct annotate_fields *fields, char **notes,
+			 struct olhar_error *err)
+{
+	double fps = 24;
+	struct db_film film;
+	struct olhar_error local;
+	if (db_film_find(db, fields->values[ANNOTATE_COLUMN_FILM], &film,
+			 &local) == OLHAR_OK) {
+		fps = film.fps;
+		db_film_free(&film);
+	}
+	const char *names[2] = { "--start", "--end" };
+	const enum annotate_column columns[2] = { ANNOTATE_COLUMN_START,
+						  ANNOTATE_COLUMN_END };
+	int64_t times[2];
+	for (int i = 0; i < 2; i++)
+		if (annotate_timecode_parse(fields->values[columns[i]], fps, &times[i],
+					    &local))
+			return error_set(err, OLHAR_INVALID, "%s: %s", names[i],
+					 local.message);
+	struct annotate_openface_suggestion suggestion;
+	if (annotate_openface_suggest(path, times[0], times[1], 0, &suggestion, err))
+		return err->status;
+	struct strbuf filled = {0};
+	int count = annotate_openface_fill(&suggestion, fields, &filled);
+	struct strbuf text = {0};
+	const char *given = fields->values[ANNOTATE_COLUMN_NOTES];
+	if (given && given[0])
+		strbuf_printf(&text, "%s\n", given);
+	strbuf_printf(&text, "from OpenFace (%s): %s", path,
+		      count ? filled.data : "no key");
+	*notes = strbuf_take(&text);
+	fields->values[ANNOTATE_COLUMN_NOTES] = *notes;
+	strbuf_free(&filled);
+	annotate_openface_suggestion_free(&suggestion);
+	return OLHAR_OK;
 }
 
 /* olhar annotate add: checks the fields, inserts, prints the id. */
@@ -144,6 +193,12 @@ static int annotate_add_exec(struct cli_context *context,
 	struct db *db;
 	if (cli_open_database(context, false, false, &db, err))
 		return err->status;
+	const char *openface = cli_option_value(context, ADD_FROM_OPENFACE);
+	char *notes = NULL;
+	if (openface && openface_fill(db, openface, &fields, &notes, err)) {
+		db_close(db);
+		return err->status;
+	}
 	struct db_observation observation;
 	annotate_observation_init(&observation);
 	int status = apply_fields(db, create_film, &fields, &observation, err);
@@ -153,6 +208,7 @@ static int annotate_add_exec(struct cli_context *context,
 		printf("%lld\n", (long long)observation.id);
 	db_observation_free(&observation);
 	db_close(db);
+	free(notes);
 	return status;
 }
 
@@ -196,7 +252,12 @@ const struct cmd_entry cmd_annotate_add_entry = {
 		"                    (see 'olhar emotion list'; Vergonha is shame)\n"
 		"  --character C     who is observed\n"
 		"  --annotator A     who observes\n"
-		"  --role R, --intensity X, --notes TEXT: as the keys below\n\n"
+		"  --role R, --intensity X, --notes TEXT: as the keys below\n"
+		"  --from-openface FILE.csv\n"
+		"                    fill every key not given here from what this\n"
+		"                    OpenFace analysis of the film suggests for the\n"
+		"                    scene (see 'olhar annotate suggest'); the notes\n"
+		"                    say which keys came from it\n\n"
 	KEYS_HELP
 		"\nExample:\n"
 		"  olhar annotate add --film 'Ice Age' --start 00:13:05 --end 00:13:06 \\\n"

@@ -274,12 +274,13 @@ const struct cmd_entry cmd_annotate_export_entry = {
 };
 
 /* The options of annotate form. */
-enum form_option { FORM_FILM = 1, FORM_ANNOTATOR, FORM_SIDES };
+enum form_option { FORM_FILM = 1, FORM_ANNOTATOR, FORM_SIDES, FORM_OPENFACE };
 
 static const struct cmd_option form_options[] = {
 	{ "film", 0, "F", FORM_FILM, 0 },
 	{ "annotator", 0, "A", FORM_ANNOTATOR, 0 },
 	{ "sides", 0, NULL, FORM_SIDES, 0 },
+	{ "openface", 0, "FILE.csv", FORM_OPENFACE, 0 },
 	{ 0 },
 };
 
@@ -291,6 +292,7 @@ static int annotate_form_exec(struct cli_context *context,
 		cli_option_value(context, FORM_FILM),
 		cli_option_value(context, FORM_ANNOTATOR),
 		cli_option_value(context, FORM_SIDES) != NULL,
+		cli_option_value(context, FORM_OPENFACE),
 	};
 	struct db *db;
 	if (cli_open_database(context, false, false, &db, err))
@@ -324,6 +326,10 @@ const struct cmd_entry cmd_annotate_form_entry = {
 		"saved.\n\n"
 		"  --film F        the film of the first scene\n"
 		"  --annotator A   who observes (else the form asks once)\n"
-		"  --sides         ask the left and the right side of a key apart\n",
+		"  --sides         ask the left and the right side of a key apart\n"
+		"  --openface FILE.csv  an OpenFace FeatureExtraction file of the film:\n"
+		"                  for each scene, what it suggests (see 'olhar annotate\n"
+		"                  suggest') is the keys' default, marked 'from\n"
+		"                  OpenFace'\n",
 	.exec = annotate_form_exec,
 };

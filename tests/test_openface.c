@@ -548,6 +548,87 @@ static void test_refusals(void **state)
 	free(path);
 }
 
+/* annotate add --from-openface fills the keys not given and says so in
+ * the notes; annotate form --openface offers the suggestions as the
+ * defaults. */
+static void test_add_and_form_take_the_suggestion(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "film.db");
+	char *path = path_join(dir, "film.csv");
+	openface_write(path, 60, raised_brows);
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "db", "init", NULL), 0);
+	run_result_free(&result);
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "film", "add", "Up",
+				   "--fps", "30", NULL),
+			 0);
+	run_result_free(&result);
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "add",
+				   "--film", "Up", "--start", "0:00", "--end", "0:02",
+				   "--emotion", "joy", "--notes", "Carl smiles",
+				   "brows.inner.l=down", "--from-openface", path, NULL),
+			 0);
+	assert_string_equal(result.out, "1\n");
+	run_result_free(&result);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT brows_inner_l, "
+				     "brows_inner_r, brows_outer_l, eyes_frequency, "
+				     "head_yaw, eyes_moisture, notes FROM observation\"",
+			       db),
+			 0);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted,
+		      "down|up|up|fixation|default|default|Carl smiles\n"
+		      "from OpenFace (%s): brows.inner.r=up brows.medial.l=up "
+		      "brows.medial.r=up brows.outer.l=up brows.outer.r=up "
+		      "lids.upper.l=default lids.upper.r=default lids.lower.l=default "
+		      "lids.lower.r=default eyes.magnitude=none eyes.direction=default "
+		      "eyes.frequency=fixation head.pitch=default head.yaw=default "
+		      "head.roll=default\n",
+		      path);
+	assert_string_equal(out, wanted.data);
+	free(out);
+	/* A stretch the file has no frame of: nothing is saved. */
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "add",
+				   "--film", "Up", "--start", "5:00", "--end", "5:02",
+				   "--emotion", "joy", "--from-openface", path, NULL),
+			 1);
+	assert_non_null(strstr(result.err, "no frame from 00:05:00.000 to "
+					   "00:05:02.000 can be used"));
+	run_result_free(&result);
+	/* The form: Enter takes what OpenFace suggests (the 19 keys are 14
+	 * questions, each key with two sides asked once). */
+	struct strbuf input = {0};
+	strbuf_append(&input, "\n0:00\n0:02\n\n\njoy\n\n");
+	for (int question = 0; question < 14; question++)
+		strbuf_append(&input, "\n");
+	strbuf_append(&input, "\ny\n");
+	assert_int_equal(run_olhar(&result, input.data, "--db", db, "annotate", "form",
+				   "--film", "Up", "--annotator", "ana", "--openface",
+				   path, NULL),
+			 0);
+	assert_non_null(strstr(result.out, "OpenFace suggests the defaults below (60 "
+					   "of 60 frames used)\n"));
+	assert_non_null(strstr(result.out, "brows.outer [u up, d down; - center] "
+					   "(Enter: up, from OpenFace): "));
+	assert_non_null(strstr(result.out, "eyes.moisture [d dry, w wet, t tears; - "
+					   "default] (Enter: default): "));
+	assert_non_null(strstr(result.out, "1 observation saved\n"));
+	run_result_free(&result);
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT brows_inner_l, "
+				     "brows_outer_r, eyes_frequency FROM observation "
+				     "WHERE id = 2\"",
+			       db),
+			 0);
+	assert_string_equal(out, "up|up|fixation\n");
+	free(out);
+	strbuf_free(&input);
+	strbuf_free(&wanted);
+	free(path);
+	free(db);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -569,6 +650,8 @@ int main(void)
 						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_refusals, scratch_setup,
 						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_add_and_form_take_the_suggestion,
+						scratch_setup, scratch_teardown),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
