@@ -215,6 +215,74 @@ static void test_export_layout(void **state)
 	free(db);
 }
 
+/* Text XML keeps only with references (a carriage return, quotes and
+ * ampersands in attributes) comes back exactly; a control character XML cannot carry
+ * fails the export naming the observation, and writes nothing; the date
+ * is $SOURCE_DATE_EPOCH's when it is set. */
+static void test_export_keeps_text_or_refuses_it(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "text.db");
+	char *copy = path_join(dir, "text-copy.db");
+	char *path = path_join(dir, "text.eaf");
+	const char *databases[] = { db, copy };
+	for (int i = 0; i < 2; i++) {
+		free(olhar_ok(NULL, "--db", databases[i], "db", "init", NULL));
+		free(olhar_ok(NULL, "--db", databases[i], "film", "add", "Up", NULL));
+	}
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Up",
+		      "--character", "Carl \"the old\" & <co>", "--start", "0:01", "--end",
+		      "0:02", "--emotion", "joy", "--notes", "one\r\ntwo\rthree  ",
+		      NULL));
+	assert_int_equal(setenv("SOURCE_DATE_EPOCH", "1700000000", 1), 0);
+	free(olhar_ok(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	assert_int_equal(unsetenv("SOURCE_DATE_EPOCH"), 0);
+	assert_sound(path);
+	char *text = file_read(path);
+	assert_non_null(strstr(text, "DATE=\"2023-11-14T22:13:20+00:00\""));
+	assert_non_null(strstr(text, "PARTICIPANT=\"Carl &quot;the old&quot; &amp; "
+				     "&lt;co&gt;\""));
+	assert_non_null(strstr(text, "one&#13;\ntwo&#13;three  </ANNOTATION_VALUE>"));
+	free(text);
+	free(olhar_ok(NULL, "--db", copy, "annotate", "import", path, "--film", "Up",
+		      NULL));
+	char *before = rows_of(db), *after = rows_of(copy);
+	assert_string_equal(after, before);
+	free(before);
+	free(after);
+	/* A control character: refused whole, the old file kept. */
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Up", "--start",
+		      "0:03", "--end", "0:04", "--emotion", "joy", "--notes",
+		      "bad\x01", NULL));
+	char *kept = file_read(path);
+	struct run_result result;
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "export",
+				   "-o", path, NULL),
+			 1);
+	char *id = NULL;
+	assert_int_equal(shell(&id, "sqlite3 '%s' \"SELECT uuid FROM observation "
+				    "WHERE id = 2\"", db),
+			 0);
+	id[strcspn(id, "\n")] = '\0';
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "olhar: observation 2 (uuid %s): its notes 'bad\\x01' "
+		      "holds a character that XML 1.0, and so an ELAN document, cannot "
+		      "carry (a control character, or text that is not UTF-8); nothing "
+		      "was written (change it with 'olhar annotate edit 2', or export "
+		      "CSV or JSON, which keep every byte)\n", id);
+	assert_string_equal(result.err, wanted.data);
+	run_result_free(&result);
+	char *now = file_read(path);
+	assert_string_equal(now, kept);
+	free(now);
+	free(kept);
+	free(id);
+	strbuf_free(&wanted);
+	free(path);
+	free(copy);
+	free(db);
+}
+
 /* Replaces the first from in text with to (a new string). */
 static char *replaced(const char *text, const char *from, const char *to)
 {
@@ -469,6 +537,33 @@ static void test_bad_document_is_refused_whole(void **state)
 			 0);
 	assert_string_equal(out, "0\n");
 	free(out);
+	/* Two emotion annotations of one tier that overlap, and a second
+	 * emotion tier for one character and annotator. */
+	char *overlap = replaced(hand_made, "TIME_SLOT_REF1=\"ts3\" TIME_SLOT_REF2="
+				 "\"ts4\">" "<ANNOTATION_VALUE>anger",
+				 "TIME_SLOT_REF1=\"ts1\" TIME_SLOT_REF2=\"ts4\">"
+				 "<ANNOTATION_VALUE>anger");
+	char *twice = replaced(overlap, "TIER_ID=\"Transcription\"",
+			       "TIER_ID=\"emotion@Manny@ana\"");
+	file_write(path, twice);
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import", path,
+				   "--film", "Ice Age", NULL),
+			 1);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted,
+		      "%s:12: tier 'Emotion@Manny@ana', annotation 'a2': it overlaps "
+		      "annotation 'a1' of the same tier; ELAN keeps a tier's "
+		      "annotations apart (put an overlapping observation on a tier of "
+		      "its own, named with #2)\n", path);
+	assert_non_null(strstr(result.err, wanted.data));
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "%s:23: tier 'emotion@Manny@ana': a second emotion "
+		      "tier for the same character and annotator (the first is "
+		      "'Emotion@Manny@ana'); rename or remove one\n", path);
+	assert_non_null(strstr(result.err, wanted.data));
+	run_result_free(&result);
+	free(twice);
+	free(overlap);
 	/* --film is needed, and names a known film. */
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
 				   path, NULL),
@@ -593,6 +688,8 @@ int main(void)
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_export_layout, scratch_setup,
 						scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_export_keeps_text_or_refuses_it,
+						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_check_finds_faults, scratch_setup,
 						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_hand_made_document_imports,
