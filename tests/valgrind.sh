@@ -1,7 +1,7 @@
 #!/bin/sh
 # Runs the typical commands of an annotation project under valgrind's
 # memcheck, on a fresh database in a scratch folder: init, film add,
-# import, add/edit/rm/restore, export, compile, coverage, agreement, gdl
+# import, add/edit/rm/restore, export (CSV, JSON, ELAN), suggest, compile, coverage, agreement, gdl
 # check/import/export, generate, plot, preview, db check/backup/stats,
 # study make/import/report,
 # and a few refusals. Fails on any memory error or definite leak, and on
@@ -61,6 +61,11 @@ check 0 annotate history 17
 check 0 annotate list
 check 0 annotate export -o "$work/export.csv"
 check 0 annotate export --format json -o "$work/export.json"
+check 0 annotate export --format eaf --film "Ice Age" -o "$work/ice.eaf"
+# Read whole, then refused: its uuids are in the database already.
+check 1 annotate import "$work/ice.eaf" --film "Ice Age"
+printf 'frame, timestamp, confidence, success, AU01_r, AU45_r, gaze_angle_x, gaze_angle_y, pose_Rx\n1, 0, 0.9, 1, 1.5, 0, 0.2, 0, 0\n2, 0.04, 0.9, 1, 1.5, 2, 0.3, 0, 0\n3, 0.08, 0.2, 1, 0, 0, 0, 0, 0\n' >"$work/openface.csv"
+check 0 annotate suggest --openface "$work/openface.csv" --start 0:00 --end 0:01
 check 0 compile --out-dir "$work/gdl"
 check 0 coverage
 check 0 coverage --format html
