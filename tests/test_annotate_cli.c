@@ -107,7 +107,7 @@ static void test_every_command_has_help(void **state)
 	struct run_result result;
 	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "help", "annotate", NULL), 0);
 	assert_non_null(strstr(result.out, "  olhar annotate form [--film F] "
-					   "[--annotator A] [--sides]\n"));
+					   "[--annotator A] [--sides] [--openface FILE.csv]\n"));
 	run_result_free(&result);
 	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "imprt", NULL), 2);
 	assert_string_equal(result.err, "olhar: unknown command 'annotate imprt'; "
@@ -576,7 +576,7 @@ static void test_add_refuses_bad_input(void **state)
 				   "add [KEY=VALUE ...] --film F --start TC --end TC "
 				   "--emotion E [--character C] [--annotator A] "
 				   "[--role R] [--intensity X] [--notes TEXT] "
-				   "[--create-film])\n");
+				   "[--create-film] [--from-openface FILE.csv])\n");
 	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
 	      "--start", "1:00", "--end", "0:30", "--emotion", "shamme", "--role",
 	      "talkin", "--intensity", "2", NULL);

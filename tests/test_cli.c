@@ -230,7 +230,8 @@ static void test_usage_comes_from_the_table(void **state)
 	assert_string_equal(usage.data, "gdl export --out-dir DIR");
 	strbuf_reset(&usage);
 	cli_usage(find_entry("annotate", "export"), &usage);
-	assert_string_equal(usage.data, "annotate export [--format csv|json] [-o FILE]");
+	assert_string_equal(usage.data, "annotate export [--format csv|json|eaf] "
+					"[--film F] [-o FILE]");
 	strbuf_free(&usage);
 }
 
@@ -315,10 +316,10 @@ static void test_every_command_has_help(void **state)
 		free(out);
 		count++;
 	}
-	/* help, version; 4 db, 5 film, 2 annotator, 3 emotion, 10 annotate,
+	/* help, version; 4 db, 5 film, 2 annotator, 3 emotion, 11 annotate,
 	 * 5 gdl, 3 study; compile, coverage, agreement, generate, model check,
 	 * plot, preview. */
-	assert_int_equal(count, 41);
+	assert_int_equal(count, 42);
 	free(commands);
 }
 
