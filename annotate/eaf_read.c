@@ -699,11 +699,12 @@ struct problem {
 	char *message;
 };
 
-/* An observation: an emotion annotation and its stretch. */
+/* An observation: an emotion annotation (on line) and its stretch. */
 struct observation {
 	size_t annotation;
 	size_t group;
 	int64_t start, end;
+	uint64_t line;
 };
 
 /* A value an annotation gives an observation. */
@@ -809,7 +810,6 @@ static void tiers_group(struct eaf_reader *reader, struct gathering *gathering)
 }
 
 /* Orders observations by group, start, end, line. */
-static const struct eaf_reader *reader_to_order;
 static int observation_order(const void *a, const void *b)
 {
 	const struct observation *x = a, *y = b;
@@ -819,9 +819,7 @@ static int observation_order(const void *a, const void *b)
 		return x->start < y->start ? -1 : 1;
 	if (x->end != y->end)
 		return x->end < y->end ? -1 : 1;
-	uint64_t lx = ANNOTATION(reader_to_order, x->annotation).line;
-	uint64_t ly = ANNOTATION(reader_to_order, y->annotation).line;
-	return (lx > ly) - (lx < ly);
+	return (x->line > y->line) - (x->line < y->line);
 }
 
 /* Makes an observation of every emotion annotation with a stretch; those
@@ -848,9 +846,9 @@ static void observations_find(struct eaf_reader *reader,
 			continue;
 		}
 		gathering->observations[gathering->observation_count++] =
-			(struct observation){ a, tier->group, start, end };
+			(struct observation){ a, tier->group, start, end,
+					      annotation->line };
 	}
-	reader_to_order = reader;
 	qsort(gathering->observations, gathering->observation_count,
 	      sizeof *gathering->observations, observation_order);
 	/* Keep those that do not overlap the one before them. */

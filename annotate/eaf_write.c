@@ -500,29 +500,32 @@ static void tiers_walk(struct eaf_export *export)
 	}
 }
 
-/* Orders slot sequences by time, then by sequence. */
-static const int64_t *slot_times_to_order;
+/* A time slot as TIME_ORDER sorts them: its time, then its sequence. */
+struct slot_place {
+	int64_t time;
+	size_t sequence;
+};
+
+/* Orders slots by time, then by sequence. */
 static int slot_order(const void *a, const void *b)
 {
-	size_t x = *(const size_t *)a, y = *(const size_t *)b;
-	int64_t tx = slot_times_to_order[x], ty = slot_times_to_order[y];
-	if (tx != ty)
-		return tx < ty ? -1 : 1;
-	return (x > y) - (x < y);
+	const struct slot_place *x = a, *y = b;
+	if (x->time != y->time)
+		return x->time < y->time ? -1 : 1;
+	return (x->sequence > y->sequence) - (x->sequence < y->sequence);
 }
 
 /* Numbers the time slots in time order; writes TIME_ORDER. */
 static void time_order_write(struct eaf_export *export)
 {
 	size_t count = export->slot_count;
-	size_t *order = xmalloc((count ? count : 1) * sizeof *order);
+	struct slot_place *order = xmalloc((count ? count : 1) * sizeof *order);
 	for (size_t i = 0; i < count; i++)
-		order[i] = i;
-	slot_times_to_order = export->slot_time;
+		order[i] = (struct slot_place){ export->slot_time[i], i };
 	qsort(order, count, sizeof *order, slot_order);
 	export->slot_rank = xmalloc((count ? count : 1) * sizeof *export->slot_rank);
 	for (size_t rank = 0; rank < count; rank++)
-		export->slot_rank[order[rank]] = rank;
+		export->slot_rank[order[rank].sequence] = rank;
 	if (count == 0) {
 		fputs("\t<TIME_ORDER/>\n", export->stream);
 	} else {
@@ -531,7 +534,7 @@ static void time_order_write(struct eaf_export *export)
 			fprintf(export->stream,
 				"\t\t<TIME_SLOT TIME_SLOT_ID=\"ts%zu\" "
 				"TIME_VALUE=\"%lld\"/>\n",
-				rank + 1, (long long)export->slot_time[order[rank]]);
+				rank + 1, (long long)order[rank].time);
 		fputs("\t</TIME_ORDER>\n", export->stream);
 	}
 	free(order);
