@@ -1196,10 +1196,13 @@ static int records_visit(struct eaf_reader *reader, annotate_record_fn *visit,
 	tiers_group(reader, &gathering);
 	observations_find(reader, &gathering);
 	values_attach(reader, &gathering);
-	qsort(gathering.attachments, gathering.attachment_count,
-	      sizeof *gathering.attachments, attachment_order);
-	qsort(gathering.problems, gathering.problem_count,
-	      sizeof *gathering.problems, problem_order);
+	/* (qsort may not be given a null array, even of no elements.) */
+	if (gathering.attachment_count)
+		qsort(gathering.attachments, gathering.attachment_count,
+		      sizeof *gathering.attachments, attachment_order);
+	if (gathering.problem_count)
+		qsort(gathering.problems, gathering.problem_count,
+		      sizeof *gathering.problems, problem_order);
 	int status = OLHAR_OK;
 	uint64_t item = 0;
 	for (size_t i = 0; status == OLHAR_OK && i < gathering.problem_count; i++) {

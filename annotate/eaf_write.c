@@ -315,6 +315,8 @@ static bool fits_after(const struct eaf_observation *previous,
  * annotator that overlap go to tiers of their own ("#2", "#3"). */
 static void assign_lanes(struct eaf_export *export)
 {
+	if (export->count == 0)
+		return;
 	qsort(export->observations, export->count, sizeof *export->observations,
 	      observation_order);
 	size_t lane_capacity = 0;
