@@ -20,7 +20,9 @@ struct film_options {
 	const char *studio;
 	const char *style;
 	double fps;
-	char *media; /* --media made absolute (a new string); NULL: not given */
+	bool media_given;
+	char *media; /* --media made absolute (a new string); NULL: not given
+		      * or, in film edit, '' (not known) */
 };
 
 /* Reads --year: a whole number, or "" for unknown (edit only). */
@@ -57,18 +59,21 @@ static const struct cmd_option film_edit_options[] = {
 	{ "studio", 0, "S", OPTION_STUDIO, 0 },
 	{ "style", 0, "S", OPTION_STYLE, 0 },
 	{ "fps", 0, "F", OPTION_FPS, 0 },
+	{ "media", 0, "PATH", OPTION_MEDIA, 0 },
 	{ 0 },
 };
 
 /* Reads the options of film add (editing false) or film edit (true, where
- * --year '' makes the year unknown); film->media is the caller's to free,
- * on failure too. */
+ * --year '' and --media '' make the year and the media file unknown);
+ * film->media is the caller's to free, on failure too. */
 static int film_options_read(const struct cli_context *context, bool editing,
 			     struct film_options *film, struct olhar_error *err)
 {
 	film->title = cli_option_value(context, OPTION_TITLE);
 	const char *media = cli_option_value(context, OPTION_MEDIA);
-	if (media && annotate_media_parse("--media", media, &film->media, err))
+	film->media_given = media != NULL;
+	if (media && !(editing && media[0] == '\0') &&
+	    annotate_media_parse("--media", media, &film->media, err))
 		return err->status;
 	const char *year = cli_option_value(context, OPTION_YEAR);
 	if (year) {
@@ -299,17 +304,21 @@ static int film_operand(struct db *db, const char *operand, bool any,
 static int film_edit_exec(struct cli_context *context, struct olhar_error *err)
 {
 	struct film_options options = { 0 };
-	if (film_options_read(context, true, &options, err))
+	if (film_options_read(context, true, &options, err)) {
+		free(options.media);
 		return err->status;
+	}
 	if (!options.title && !options.year_given && !options.studio_given &&
-	    !options.style && options.fps == 0)
+	    !options.style && options.fps == 0 && !options.media_given)
 		return cli_usage_error(context, err,
 				       "nothing to change: give --title, --year, "
-				       "--studio, --style or --fps");
+				       "--studio, --style, --fps or --media");
 	char *title = options.title ? title_trimmed(options.title, "--title", err)
 				    : NULL;
-	if (options.title && title == NULL)
+	if (options.title && title == NULL) {
+		free(options.media);
 		return err->status;
+	}
 	char *studio = options.studio
 			       ? text_trimmed(options.studio, strlen(options.studio))
 			       : NULL;
@@ -328,6 +337,8 @@ static int film_edit_exec(struct cli_context *context, struct olhar_error *err)
 		change.studio = studio;
 		change.style = options.style;
 		change.fps = options.fps;
+		change.set_media = options.media_given;
+		change.media = options.media;
 		status = db_film_edit(db, film.id, &change, &changed, err);
 	}
 	char shown[QUOTED_SIZE];
@@ -343,6 +354,7 @@ static int film_edit_exec(struct cli_context *context, struct olhar_error *err)
 		db_close(db);
 	free(title);
 	free(studio);
+	free(options.media);
 	return status;
 }
 
@@ -353,18 +365,21 @@ const struct cmd_entry cmd_film_edit_entry = {
 	.minimum_operands = 1,
 	.maximum_operands = 1,
 	.options = film_edit_options,
-	.summary = "change a film's title, year, studio, style or frame rate",
+	.summary = "change a film's title, year, studio, style, frame rate or "
+		   "media file",
 	.help =
 		"FILM is the film's title (in any case, without accents) or its id.\n"
 		"The version before the change is kept (see 'olhar film history FILM').\n"
-		"A new title must not match another film's; --year '' and --studio ''\n"
-		"make them unknown. Times are stored in milliseconds, so a new --fps\n"
-		"changes the frame numbers exports give, not the times.\n\n"
+		"A new title must not match another film's; --year '', --studio '' and\n"
+		"--media '' make them unknown. Times are stored in milliseconds, so a\n"
+		"new --fps changes the frame numbers exports give, not the times.\n\n"
 		"  --title T     the new title\n"
 		"  --year Y      the year it came out (1850 to 2200), or ''\n"
 		"  --studio S    who made it, or ''\n"
 		"  --style S     cartoon-human, realistic-human, cartoon-nonhuman or other\n"
-		"  --fps F       its frame rate (more than 0, at most 1000)\n",
+		"  --fps F       its frame rate (more than 0, at most 1000)\n"
+		"  --media PATH  its video file (kept as an absolute path; a URL as\n"
+		"                written), or ''\n",
 	.exec = film_edit_exec,
 };
 
@@ -432,6 +447,7 @@ static int film_version_keep(const struct db_film *version, const char *change,
 	copy->title = xstrdup(version->title);
 	copy->studio = version->studio ? xstrdup(version->studio) : NULL;
 	copy->style = xstrdup(version->style);
+	copy->media = version->media ? xstrdup(version->media) : NULL;
 	list->changes[list->count] = xstrdup(change ? change : "update");
 	list->times[list->count] = xstrdup(at ? at : "");
 	list->count++;
@@ -454,7 +470,7 @@ static void film_field_change(const char *name, const char *before,
 /* The text of a film's fields, for comparing versions. */
 struct film_texts {
 	char year[16], fps[NUMBER_TEXT_SIZE];
-	const char *title, *studio, *style;
+	const char *title, *studio, *style, *media;
 };
 
 static void film_texts_fill(const struct db_film *film, struct film_texts *texts)
@@ -462,6 +478,7 @@ static void film_texts_fill(const struct db_film *film, struct film_texts *texts
 	texts->title = film->title;
 	texts->studio = film->studio ? film->studio : "";
 	texts->style = film->style;
+	texts->media = film->media ? film->media : "";
 	if (film->year)
 		snprintf(texts->year, sizeof texts->year, "%d", film->year);
 	else
@@ -480,6 +497,7 @@ static void film_changes(const struct db_film *before, const struct db_film *aft
 	film_field_change("studio", a.studio, b.studio);
 	film_field_change("style", a.style, b.style);
 	film_field_change("fps", a.fps, b.fps);
+	film_field_change("media", a.media, b.media);
 }
 
 /* olhar film history: every version of a film. */
@@ -490,6 +508,8 @@ static int film_history_exec(struct cli_context *context, struct olhar_error *er
 	int status = cli_open_database(context, false, true, &db, err);
 	if (status == OLHAR_OK)
 		status = film_operand(db, context->operands[0], true, &film, err);
+	if (status == OLHAR_OK)
+		status = db_film_media(db, film.id, &film.media, err);
 	struct film_versions list = { 0 };
 	if (status == OLHAR_OK)
 		status = db_film_history(db, film.id, film_version_keep, &list, err);
@@ -502,7 +522,9 @@ static int film_history_exec(struct cli_context *context, struct olhar_error *er
 		printable_write(stdout, texts.title);
 		printf("\n  year: %s\n  studio: ", texts.year[0] ? texts.year : "(unknown)");
 		printable_write(stdout, texts.studio[0] ? texts.studio : "(unknown)");
-		printf("\n  style: %s\n  fps: %s\n", texts.style, texts.fps);
+		printf("\n  style: %s\n  fps: %s\n  media: ", texts.style, texts.fps);
+		printable_write(stdout, texts.media[0] ? texts.media : "(unknown)");
+		putchar('\n');
 		for (size_t i = 0; i < list.count; i++) {
 			printf("%s %s\n", list.times[i], list.changes[i]);
 			film_changes(&list.versions[i],

@@ -196,6 +196,8 @@ struct db_film_change {
 	const char *studio;     /* NULL or "": unknown */
 	const char *style;      /* NULL: unchanged */
 	double fps;             /* 0: unchanged */
+	bool set_media;
+	const char *media;      /* NULL or "": not known */
 };
 
 /* Changes film id (in use) as change says, with the checks of add; the
@@ -209,8 +211,10 @@ int db_film_edit(struct db *db, int64_t id, const struct db_film_change *change,
  * any observation, live or deleted, is of it. */
 int db_film_remove(struct db *db, int64_t id, struct olhar_error *err);
 
-/* Calls visit for each earlier version of film id, oldest first; change
- * is "update", "delete" or "merge" and at its time. */
+/* Calls visit for each earlier version of film id, oldest first, with
+ * its media file (NULL when not known, as in a database older than
+ * schema/006_film_media.sql); change is "update", "delete" or "merge" and
+ * at its time. */
 int db_film_history(struct db *db, int64_t id,
 		    int (*visit)(const struct db_film *version,
 				 const char *change, const char *at, void *data),

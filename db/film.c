@@ -264,6 +264,41 @@ int db_film_each(struct db *db,
 	return status;
 }
 
+/* True when the film table (history false) or film_history (true) has
+ * the media column (a database read as it is may be older than
+ * schema/006_film_media.sql). */
+static bool film_has_media_column(struct db *db, bool history)
+{
+	int64_t count = 0;
+	struct olhar_error ignored;
+	return db_query_integer(db,
+				history ? "SELECT count(*) FROM pragma_table_info("
+					  "'film_history') WHERE name = 'media'"
+					: "SELECT count(*) FROM pragma_table_info("
+					  "'film') WHERE name = 'media'",
+				&count, &ignored) == OLHAR_OK &&
+	       count == 1;
+}
+
+int db_film_media(struct db *db, int64_t id, char **media,
+		  struct olhar_error *err)
+{
+	*media = NULL;
+	if (!film_has_media_column(db, false))
+		return OLHAR_OK;
+	sqlite3_stmt *statement;
+	if (db_prepare(db, "SELECT media FROM film WHERE id = ?1", &statement, err))
+		return err->status;
+	sqlite3_bind_int64(statement, 1, id);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW && sqlite3_column_type(statement, 0) != SQLITE_NULL)
+		*media = db_column_strdup(statement, 0);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "reading the film's media file", err);
+	return OLHAR_OK;
+}
+
 /* Fails unless film is in use: not removed, not merged into another. */
 static int film_in_use(const struct db_film *film, struct olhar_error *err)
 {
@@ -310,19 +345,26 @@ static int film_edit(struct db *db, int64_t id, const struct db_film_change *cha
 	if (change->fps != 0)
 		next.fps = change->fps;
 	if (status == OLHAR_OK)
+		status = db_film_media(db, id, &current.media, err);
+	next.media = current.media;
+	if (change->set_media)
+		next.media = change->media && change->media[0] ? (char *)change->media
+							       : NULL;
+	if (status == OLHAR_OK)
 		status = film_check(&next, err);
 	if (status == OLHAR_OK && change->title)
 		status = title_unused(db, next.title, id, err);
 	*changed = status == OLHAR_OK &&
 		   (strcmp(next.title, current.title) != 0 ||
 		    next.year != current.year || !same_text(next.studio, current.studio) ||
-		    strcmp(next.style, current.style) != 0 || next.fps != current.fps);
+		    strcmp(next.style, current.style) != 0 || next.fps != current.fps ||
+		    !same_text(next.media, current.media));
 	sqlite3_stmt *statement = NULL;
 	if (*changed)
 		status = db_prepare(db,
 				    "UPDATE film SET title = ?1, folded = ?2, "
-				    "year = ?3, studio = ?4, style = ?5, fps = ?6 "
-				    "WHERE id = ?7",
+				    "year = ?3, studio = ?4, style = ?5, fps = ?6, "
+				    "media = ?8 WHERE id = ?7",
 				    &statement, err);
 	if (*changed && status == OLHAR_OK) {
 		char *folded = name_fold(next.title);
@@ -334,6 +376,7 @@ static int film_edit(struct db *db, int64_t id, const struct db_film_change *cha
 		db_bind_text(statement, 5, next.style);
 		sqlite3_bind_double(statement, 6, next.fps);
 		sqlite3_bind_int64(statement, 7, id);
+		db_bind_text(statement, 8, next.media);
 		if (sqlite3_step(statement) != SQLITE_DONE)
 			status = db_fail(db, "changing the film", err);
 		free(folded);
@@ -424,9 +467,13 @@ int db_film_history(struct db *db, int64_t id,
 {
 	sqlite3_stmt *statement;
 	if (db_prepare(db,
-		       "SELECT film_id, title, year, studio, style, fps, 0, 0, "
-		       "change, changed_at FROM film_history WHERE film_id = ?1 "
-		       "ORDER BY id",
+		       film_has_media_column(db, true)
+			       ? "SELECT film_id, title, year, studio, style, fps, 0, "
+				 "0, change, changed_at, media FROM film_history "
+				 "WHERE film_id = ?1 ORDER BY id"
+			       : "SELECT film_id, title, year, studio, style, fps, 0, "
+				 "0, change, changed_at, NULL FROM film_history "
+				 "WHERE film_id = ?1 ORDER BY id",
 		       &statement, err))
 		return err->status;
 	sqlite3_bind_int64(statement, 1, id);
@@ -434,6 +481,8 @@ int db_film_history(struct db *db, int64_t id,
 	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
 		struct db_film version;
 		db_film_from_row(statement, 0, &version);
+		if (sqlite3_column_type(statement, 10) != SQLITE_NULL)
+			version.media = db_column_strdup(statement, 10);
 		status = visit(&version, (const char *)sqlite3_column_text(statement, 8),
 			       (const char *)sqlite3_column_text(statement, 9), data);
 		db_film_free(&version);
@@ -444,36 +493,4 @@ int db_film_history(struct db *db, int64_t id,
 		status = db_fail(db, "reading the film's history", err);
 	sqlite3_finalize(statement);
 	return status;
-}
-
-/* True when the film table has the media column (a database read as it
- * is may be older than schema/006_film_media.sql). */
-static bool film_has_media_column(struct db *db)
-{
-	int64_t count = 0;
-	struct olhar_error ignored;
-	return db_query_integer(db,
-				"SELECT count(*) FROM pragma_table_info('film') "
-				"WHERE name = 'media'",
-				&count, &ignored) == OLHAR_OK &&
-	       count == 1;
-}
-
-int db_film_media(struct db *db, int64_t id, char **media,
-		  struct olhar_error *err)
-{
-	*media = NULL;
-	if (!film_has_media_column(db))
-		return OLHAR_OK;
-	sqlite3_stmt *statement;
-	if (db_prepare(db, "SELECT media FROM film WHERE id = ?1", &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, id);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW && sqlite3_column_type(statement, 0) != SQLITE_NULL)
-		*media = db_column_strdup(statement, 0);
-	sqlite3_finalize(statement);
-	if (result != SQLITE_ROW && result != SQLITE_DONE)
-		return db_fail(db, "reading the film's media file", err);
-	return OLHAR_OK;
 }

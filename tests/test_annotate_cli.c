@@ -259,9 +259,10 @@ static void test_film_edit_rm_and_history(void **state)
 				   "other)\n");
 	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "2", NULL);
 	expect_failure(&result, 2, "olhar: nothing to change: give --title, --year, "
-				   "--studio, --style or --fps (usage: olhar film "
-				   "edit FILM [--title T] [--year Y] [--studio S] "
-				   "[--style S] [--fps F])\n");
+				   "--studio, --style, --fps or --media (usage: "
+				   "olhar film edit FILM [--title T] [--year Y] "
+				   "[--studio S] [--style S] [--fps F] [--media "
+				   "PATH])\n");
 	run_olhar_on(&result, fixture->db, NULL, "film", "edit", "Ice Ag", "--year", "2002",
 	      NULL);
 	expect_failure(&result, 1, "olhar: unknown film 'Ice Ag'; did you mean "
@@ -270,8 +271,9 @@ static void test_film_edit_rm_and_history(void **state)
 	char *history = olhar_output(fixture->db, "film", "history", "ice age (2002)", NULL);
 	assert_int_equal(strncmp(history, "film 2\nfirst:\n  title: Ice Age\n"
 					  "  year: 2002\n  studio: Blue Sky\n"
-					  "  style: cartoon-nonhuman\n  fps: 25\n",
-				 99), 0);
+					  "  style: cartoon-nonhuman\n  fps: 25\n"
+					  "  media: (unknown)\n",
+				 118), 0);
 	assert_non_null(strstr(history, " update\n  title: Ice Age -> Ice Age "
 					"(2002)\n  year: 2002 -> (unknown)\n  studio: "
 					"Blue Sky -> (unknown)\n  style: "
@@ -319,10 +321,10 @@ static void test_film_list_formats(void **state)
 	struct scratch_project *fixture = *state;
 	olhar_ok(fixture->db, "film", "add", "Up, \"the\" film", NULL);
 	char *out = olhar_output(fixture->db, "film", "list", "--format", "csv", NULL);
-	assert_string_equal(out, "id,title,year,studio,style,fps\n"
-				 "2,Ice Age,2002,Blue Sky,cartoon-nonhuman,25\n"
-				 "1,The Incredibles,2004,Pixar,cartoon-human,24\n"
-				 "3,\"Up, \"\"the\"\" film\",,,other,24\n");
+	assert_string_equal(out, "id,title,year,studio,style,fps,media\n"
+				 "2,Ice Age,2002,Blue Sky,cartoon-nonhuman,25,\n"
+				 "1,The Incredibles,2004,Pixar,cartoon-human,24,\n"
+				 "3,\"Up, \"\"the\"\" film\",,,other,24,\n");
 	free(out);
 	out = olhar_output(fixture->db, "film", "list", "--format", "json", NULL);
 	assert_non_null(strstr(out, "\"title\":\t\"Up, \\\"the\\\" film\",\n"

@@ -215,6 +215,81 @@ static void test_export_layout(void **state)
 	free(db);
 }
 
+/* film edit --media changes the film's media file, keeps the one before
+ * in the film's history, and the ELAN export names the new one; --media ''
+ * makes it unknown, and the export then has no MEDIA_DESCRIPTOR. */
+static void test_film_edit_media(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "media.db");
+	char *first = path_join(dir, "up.mp4"), *second = path_join(dir, "up.mov");
+	char *path = path_join(dir, "up.eaf");
+	free(olhar_ok(NULL, "--db", db, "db", "init", NULL));
+	free(olhar_ok(NULL, "--db", db, "film", "add", "Up", "--media", first, NULL));
+	free(olhar_ok(NULL, "--db", db, "annotate", "add", "--film", "Up", "--start",
+		      "0:01", "--end", "0:02", "--emotion", "joy", NULL));
+	char *err = NULL;
+	free(olhar_ok(&err, "--db", db, "film", "edit", "up", "--media", second, NULL));
+	assert_string_equal(err, "olhar: film 1 ('Up') changed (see 'olhar film "
+				 "history 1')\n");
+	free(err);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT media FROM film; SELECT "
+				     "film_id, change, title, media FROM film_history "
+				     "ORDER BY id\"",
+			       db),
+			 0);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "%s\n1|update|Up|%s\n", second, first);
+	assert_string_equal(out, wanted.data);
+	free(out);
+	out = olhar_ok(NULL, "--db", db, "film", "history", "Up", NULL);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "  fps: 24\n  media: %s\n", first);
+	assert_non_null(strstr(out, wanted.data));
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, " update\n  media: %s -> %s\nnow: in use\n", first,
+		      second);
+	assert_non_null(strstr(out, wanted.data));
+	free(out);
+	free(olhar_ok(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	assert_sound(path);
+	char *text = file_read(path);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "<MEDIA_DESCRIPTOR MEDIA_URL=\"file://%s\" "
+		      "MIME_TYPE=\"video/quicktime\"", second);
+	assert_non_null(strstr(text, wanted.data));
+	free(text);
+	/* --media '' makes it unknown; the same again changes nothing. */
+	free(olhar_ok(NULL, "--db", db, "film", "edit", "Up", "--media", "", NULL));
+	free(olhar_ok(&err, "--db", db, "film", "edit", "Up", "--media", "", NULL));
+	assert_string_equal(err, "olhar: film 1 ('Up') unchanged\n");
+	free(err);
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT media IS NULL FROM film; "
+				     "SELECT change, media FROM film_history ORDER "
+				     "BY id\"",
+			       db),
+			 0);
+	strbuf_reset(&wanted);
+	strbuf_printf(&wanted, "1\nupdate|%s\nupdate|%s\n", first, second);
+	assert_string_equal(out, wanted.data);
+	free(out);
+	out = olhar_ok(NULL, "--db", db, "film", "list", "--format", "csv", NULL);
+	assert_string_equal(out, "id,title,year,studio,style,fps,media\n"
+				 "1,Up,,,other,24,\n");
+	free(out);
+	free(olhar_ok(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	assert_sound(path);
+	text = file_read(path);
+	assert_null(strstr(text, "<MEDIA_DESCRIPTOR"));
+	free(text);
+	strbuf_free(&wanted);
+	free(path);
+	free(second);
+	free(first);
+	free(db);
+}
+
 /* Text XML keeps only with references (a carriage return, quotes and
  * ampersands in attributes) comes back exactly; a control character XML cannot carry
  * fails the export naming the observation, and writes nothing; the date
@@ -686,6 +761,8 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test_setup_teardown(test_demo_export_reimports_identically,
 						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_film_edit_media, scratch_setup,
+						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_export_layout, scratch_setup,
 						scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_export_keeps_text_or_refuses_it,
