@@ -9,6 +9,7 @@
  * inside quoted fields are counted from the fields themselves.
  */
 #include <csv.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -34,8 +35,11 @@ struct csv_reader {
 	bool *both_sides;          /* a key without its side: two columns */
 
 	struct strbuf arena;       /* the current record's fields, NUL-ended */
-	size_t *offsets;           /* where each field starts in arena */
-	size_t *lengths;
+	/* Where each field starts in arena; a field ends with the NUL before
+	 * the next one's start. Four bytes a field (the arena holds at most
+	 * ANNOTATE_RECORD_LIMIT bytes), so that a row of many short fields
+	 * takes little more memory than its text. */
+	uint32_t *offsets;
 	size_t field_count;
 	size_t field_capacity;
 
@@ -61,6 +65,11 @@ static uint64_t line_breaks(const char *text, size_t length)
 	}
 	return count;
 }
+
+/* The most fields one row may have: far more than any file of olhar's
+ * columns needs, and few enough that their offsets (4 bytes each) stay
+ * within half the row's limit even when the fields are empty. */
+#define CSV_FIELD_LIMIT (ANNOTATE_RECORD_LIMIT / 8)
 
 /* Fails the reading at line with a message about its size. */
 static void too_large(struct csv_reader *reader, uint64_t line,
@@ -97,6 +106,17 @@ static void csv_field(void *text, size_t length, void *data)
 		too_large(reader, reader->record_line, "the row");
 		return;
 	}
+	if (reader->field_count == CSV_FIELD_LIMIT) {
+		reader->status = error_set(reader->err, OLHAR_INVALID,
+					   "%s:%llu: the row has more than %u fields, "
+					   "the most one CSV row may hold (is it "
+					   "separated by another character than the "
+					   "header?)",
+					   reader->name,
+					   (unsigned long long)reader->record_line,
+					   CSV_FIELD_LIMIT);
+		return;
+	}
 	if (reader->field_count == reader->field_capacity) {
 		reader->field_capacity = reader->field_capacity
 						 ? reader->field_capacity * 2
@@ -104,12 +124,8 @@ static void csv_field(void *text, size_t length, void *data)
 		reader->offsets = xrealloc(reader->offsets,
 					   reader->field_capacity *
 						   sizeof *reader->offsets);
-		reader->lengths = xrealloc(reader->lengths,
-					   reader->field_capacity *
-						   sizeof *reader->lengths);
 	}
-	reader->offsets[reader->field_count] = reader->arena.length;
-	reader->lengths[reader->field_count] = length;
+	reader->offsets[reader->field_count] = (uint32_t)reader->arena.length;
 	strbuf_append_bytes(&reader->arena, text ? text : "", text ? length : 0);
 	strbuf_append_char(&reader->arena, '\0');
 	reader->field_count++;
@@ -120,6 +136,14 @@ static void csv_field(void *text, size_t length, void *data)
 static const char *field_text(const struct csv_reader *reader, size_t i)
 {
 	return reader->arena.data + reader->offsets[i];
+}
+
+/* The length of field i of the current record, without its NUL. */
+static size_t field_length(const struct csv_reader *reader, size_t i)
+{
+	size_t end = i + 1 < reader->field_count ? reader->offsets[i + 1]
+						 : reader->arena.length;
+	return end - reader->offsets[i] - 1;
 }
 
 /* Fails the reading with a message about the header. */
@@ -186,8 +210,8 @@ static void read_header(struct csv_reader *reader)
 	struct olhar_error local;
 	for (size_t i = 0; i < reader->field_count; i++) {
 		const char *name = field_text(reader, i);
-		if (!utf8_valid(name, reader->lengths[i]) ||
-		    memchr(name, '\0', reader->lengths[i])) {
+		if (!utf8_valid(name, field_length(reader, i)) ||
+		    memchr(name, '\0', field_length(reader, i))) {
 			header_error(reader, "the header is not valid UTF-8 text");
 			return;
 		}
@@ -303,7 +327,7 @@ static void read_record(struct csv_reader *reader)
 			enum annotate_column column = reader->columns[i];
 			const char *text = field_text(reader, i);
 			if (!field_text_check(&reader->problems, column, text,
-					      reader->lengths[i]))
+					      field_length(reader, i)))
 				continue;
 			record.fields.values[column] = text;
 			if (reader->both_sides[i])
@@ -357,7 +381,6 @@ static void reader_free(struct csv_reader *reader)
 	free(reader->columns);
 	free(reader->both_sides);
 	free(reader->offsets);
-	free(reader->lengths);
 	strbuf_free(&reader->arena);
 	problem_list_free(&reader->problems);
 }

@@ -144,6 +144,18 @@ static void test_a_100_mb_csv_header_or_field_is_refused(void **state)
 		      path);
 	assert_string_equal(err, expected.data);
 	free(err);
+	/* A row of empty fields: their count is bounded too, so that the
+	 * bookkeeping of 20 million fields is never held. */
+	write_long_file(path, "film,start,end,emotion\n", ',', 20u * 1000u * 1000u,
+			"\n");
+	err = refused_import(fixture, path);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "olhar: %s:2: the row has more than 2097152 "
+		      "fields, the most one CSV row may hold (is it separated by "
+		      "another character than the header?)\n",
+		      path);
+	assert_string_equal(err, expected.data);
+	free(err);
 	strbuf_free(&expected);
 	free(path);
 }
