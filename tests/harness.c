@@ -337,8 +337,9 @@ int scratch_project_teardown(void **state)
 }
 
 /* Runs olhar on db with the argument list; fails the test unless it
- * exits 0. Returns its standard output (the caller frees). */
-static char *olhar_must_succeed(const char *db, va_list args)
+ * exits 0. Returns its standard output, and its standard error in *err
+ * when err is not NULL (the caller frees both). */
+static char *olhar_must_succeed(const char *db, char **err, va_list args)
 {
 	va_list copy;
 	va_copy(copy, args);
@@ -354,7 +355,10 @@ static char *olhar_must_succeed(const char *db, va_list args)
 			 command.data, result.status, result.err);
 	}
 	va_end(copy);
-	free(result.err);
+	if (err)
+		*err = result.err;
+	else
+		free(result.err);
 	return result.out;
 }
 
@@ -362,7 +366,7 @@ void olhar_ok(const char *db, ...)
 {
 	va_list args;
 	va_start(args, db);
-	free(olhar_must_succeed(db, args));
+	free(olhar_must_succeed(db, NULL, args));
 	va_end(args);
 }
 
@@ -370,7 +374,16 @@ char *olhar_output(const char *db, ...)
 {
 	va_list args;
 	va_start(args, db);
-	char *out = olhar_must_succeed(db, args);
+	char *out = olhar_must_succeed(db, NULL, args);
+	va_end(args);
+	return out;
+}
+
+char *olhar_output_and_errors(const char *db, char **err, ...)
+{
+	va_list args;
+	va_start(args, err);
+	char *out = olhar_must_succeed(db, err, args);
 	va_end(args);
 	return out;
 }

@@ -86,6 +86,8 @@ void table_6_2_add(const char *db, bool observations);
  */
 void olhar_ok(const char *db, ...);
 char *olhar_output(const char *db, ...);
+/* As olhar_output, and its standard error in *err (the caller frees). */
+char *olhar_output_and_errors(const char *db, char **err, ...);
 
 /* dir/name as a new string. */
 char *path_join(const char *dir, const char *name);

@@ -24,43 +24,19 @@
  * milliseconds; the margin is for loaded and sanitized builds). */
 #define REFUSAL_SECONDS 1.0
 
-/* Runs olhar with the NULL-terminated arguments; must succeed. Returns
- * stdout (caller frees); stderr in *err when err is not NULL. */
-static char *olhar_succeeds(char **err, ...)
-{
-	const char *argv[64];
-	size_t count = 0;
-	va_list args;
-	va_start(args, err);
-	const char *arg;
-	while ((arg = va_arg(args, const char *)) != NULL && count < 63)
-		argv[count++] = arg;
-	va_end(args);
-	argv[count] = NULL;
-	struct run_result result;
-	if (run_olhar_argv(&result, NULL, argv) != 0)
-		fail_msg("olhar %s %s %s failed (%d): %s", argv[0], argv[2], argv[3],
-			 result.status, result.err);
-	if (err)
-		*err = result.err;
-	else
-		free(result.err);
-	return result.out;
-}
-
 /* Makes a database at dir/name with the films of the demo (examples/
  * demo.sh), and imports its observations when observations is true. */
 static char *database(const char *dir, const char *name, bool observations)
 {
 	char *db = path_join(dir, name);
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
+	olhar_ok(db, "db", "init", NULL);
 	const char *films[] = { "The Incredibles", "Final Fantasy: The Spirits Within",
 				"Ice Age", "Ice Age: The Meltdown" };
 	for (int i = 0; i < 4; i++)
-		free(olhar_succeeds(NULL, "--db", db, "film", "add", films[i], NULL));
+		olhar_ok(db, "film", "add", films[i], NULL);
 	if (observations) {
 		char *csv = source_path("examples/observations.csv");
-		free(olhar_succeeds(NULL, "--db", db, "annotate", "import", csv, NULL));
+		olhar_ok(db, "annotate", "import", csv, NULL);
 		free(csv);
 	}
 	return db;
@@ -114,10 +90,10 @@ static void test_demo_export_reimports_identically(void **state)
 		char name[32];
 		snprintf(name, sizeof name, "film%d.eaf", i);
 		char *path = path_join(dir, name);
-		free(olhar_succeeds(NULL, "--db", demo, "annotate", "export", "--film",
-			      films[i], "-o", path, NULL));
+		olhar_ok(demo, "annotate", "export", "--film",
+			      films[i], "-o", path, NULL);
 		assert_sound(path);
-		char *out = olhar_succeeds(NULL, "--db", copy, "annotate", "import", path,
+		char *out = olhar_output(copy, "annotate", "import", path,
 				     "--film", films[i], NULL);
 		assert_non_null(strstr(out, "imported "));
 		free(out);
@@ -143,22 +119,22 @@ static void test_export_layout(void **state)
 	char *out_dir = path_join(dir, "out");
 	assert_int_equal(shell(NULL, "mkdir -p '%s' '%s'", media_dir, out_dir), 0);
 	char *media = path_join(media_dir, "ice age.mp4");
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Ice Age", "--media", media,
-		      NULL));
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Ice Age", "--media", media,
+		      NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Ice Age",
 		      "--character", "Manny", "--annotator", "ana", "--start", "1:00",
 		      "--end", "1:05", "--emotion", "joy", "eyes.direction=up",
-		      "--notes", "a & b <c>\nsecond line", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+		      "--notes", "a & b <c>\nsecond line", NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Ice Age",
 		      "--character", "Manny", "--annotator", "ana", "--start", "1:03",
 		      "--end", "1:08", "--emotion", "anger", "--intensity", "0.5",
-		      NULL));
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Ice Age",
+		      NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Ice Age",
 		      "--character", "Manny", "--annotator", "rui", "--start", "1:00",
-		      "--end", "1:05", "--emotion", "joy", NULL));
+		      "--end", "1:05", "--emotion", "joy", NULL);
 	char *path = path_join(out_dir, "ice.eaf");
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	olhar_ok(db, "annotate", "export", "-o", path, NULL);
 	assert_sound(path);
 	char *text = file_read(path);
 	/* Two annotators, and ana's overlapping observation on lane 2: three
@@ -192,9 +168,9 @@ static void test_export_layout(void **state)
 		assert_true(strstr(text, order[i - 1]) < strstr(text, order[i]));
 	/* It re-imports as the same three observations. */
 	char *copy = path_join(dir, "copy.db");
-	free(olhar_succeeds(NULL, "--db", copy, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", copy, "film", "add", "Ice Age", NULL));
-	char *out = olhar_succeeds(NULL, "--db", copy, "annotate", "import", path, "--film",
+	olhar_ok(copy, "db", "init", NULL);
+	olhar_ok(copy, "film", "add", "Ice Age", NULL);
+	char *out = olhar_output(copy, "annotate", "import", path, "--film",
 			     "ice age", NULL);
 	struct strbuf wanted = {0};
 	strbuf_printf(&wanted, "imported 3 observations from %s\n", path);
@@ -224,12 +200,12 @@ static void test_film_edit_media(void **state)
 	char *db = path_join(dir, "media.db");
 	char *first = path_join(dir, "up.mp4"), *second = path_join(dir, "up.mov");
 	char *path = path_join(dir, "up.eaf");
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Up", "--media", first, NULL));
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Up", "--start",
-		      "0:01", "--end", "0:02", "--emotion", "joy", NULL));
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Up", "--media", first, NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start",
+		      "0:01", "--end", "0:02", "--emotion", "joy", NULL);
 	char *err = NULL;
-	free(olhar_succeeds(&err, "--db", db, "film", "edit", "up", "--media", second, NULL));
+	free(olhar_output_and_errors(db, &err, "film", "edit", "up", "--media", second, NULL));
 	assert_string_equal(err, "olhar: film 1 ('Up') changed (see 'olhar film "
 				 "history 1')\n");
 	free(err);
@@ -243,7 +219,7 @@ static void test_film_edit_media(void **state)
 	strbuf_printf(&wanted, "%s\n1|update|Up|%s\n", second, first);
 	assert_string_equal(out, wanted.data);
 	free(out);
-	out = olhar_succeeds(NULL, "--db", db, "film", "history", "Up", NULL);
+	out = olhar_output(db, "film", "history", "Up", NULL);
 	strbuf_reset(&wanted);
 	strbuf_printf(&wanted, "  fps: 24\n  media: %s\n", first);
 	assert_non_null(strstr(out, wanted.data));
@@ -252,7 +228,7 @@ static void test_film_edit_media(void **state)
 		      second);
 	assert_non_null(strstr(out, wanted.data));
 	free(out);
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	olhar_ok(db, "annotate", "export", "-o", path, NULL);
 	assert_sound(path);
 	char *text = file_read(path);
 	strbuf_reset(&wanted);
@@ -261,8 +237,8 @@ static void test_film_edit_media(void **state)
 	assert_non_null(strstr(text, wanted.data));
 	free(text);
 	/* --media '' makes it unknown; the same again changes nothing. */
-	free(olhar_succeeds(NULL, "--db", db, "film", "edit", "Up", "--media", "", NULL));
-	free(olhar_succeeds(&err, "--db", db, "film", "edit", "Up", "--media", "", NULL));
+	olhar_ok(db, "film", "edit", "Up", "--media", "", NULL);
+	free(olhar_output_and_errors(db, &err, "film", "edit", "Up", "--media", "", NULL));
 	assert_string_equal(err, "olhar: film 1 ('Up') unchanged\n");
 	free(err);
 	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT media IS NULL FROM film; "
@@ -274,11 +250,11 @@ static void test_film_edit_media(void **state)
 	strbuf_printf(&wanted, "1\nupdate|%s\nupdate|%s\n", first, second);
 	assert_string_equal(out, wanted.data);
 	free(out);
-	out = olhar_succeeds(NULL, "--db", db, "film", "list", "--format", "csv", NULL);
+	out = olhar_output(db, "film", "list", "--format", "csv", NULL);
 	assert_string_equal(out, "id,title,year,studio,style,fps,media\n"
 				 "1,Up,,,other,24,\n");
 	free(out);
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	olhar_ok(db, "annotate", "export", "-o", path, NULL);
 	assert_sound(path);
 	text = file_read(path);
 	assert_null(strstr(text, "<MEDIA_DESCRIPTOR"));
@@ -302,15 +278,15 @@ static void test_export_keeps_text_or_refuses_it(void **state)
 	char *path = path_join(dir, "text.eaf");
 	const char *databases[] = { db, copy };
 	for (int i = 0; i < 2; i++) {
-		free(olhar_succeeds(NULL, "--db", databases[i], "db", "init", NULL));
-		free(olhar_succeeds(NULL, "--db", databases[i], "film", "add", "Up", NULL));
+		olhar_ok(databases[i], "db", "init", NULL);
+		olhar_ok(databases[i], "film", "add", "Up", NULL);
 	}
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Up",
+	olhar_ok(db, "annotate", "add", "--film", "Up",
 		      "--character", "Carl \"the old\" & <co>", "--start", "0:01", "--end",
 		      "0:02", "--emotion", "joy", "--notes", "one\r\ntwo\rthree  ",
-		      NULL));
+		      NULL);
 	assert_int_equal(setenv("SOURCE_DATE_EPOCH", "1700000000", 1), 0);
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "export", "-o", path, NULL));
+	olhar_ok(db, "annotate", "export", "-o", path, NULL);
 	assert_int_equal(unsetenv("SOURCE_DATE_EPOCH"), 0);
 	assert_sound(path);
 	char *text = file_read(path);
@@ -319,16 +295,16 @@ static void test_export_keeps_text_or_refuses_it(void **state)
 				     "&lt;co&gt;\""));
 	assert_non_null(strstr(text, "one&#13;\ntwo&#13;three  </ANNOTATION_VALUE>"));
 	free(text);
-	free(olhar_succeeds(NULL, "--db", copy, "annotate", "import", path, "--film", "Up",
-		      NULL));
+	olhar_ok(copy, "annotate", "import", path, "--film", "Up",
+		      NULL);
 	char *before = rows_of(db), *after = rows_of(copy);
 	assert_string_equal(after, before);
 	free(before);
 	free(after);
 	/* A control character: refused whole, the old file kept. */
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Up", "--start",
+	olhar_ok(db, "annotate", "add", "--film", "Up", "--start",
 		      "0:03", "--end", "0:04", "--emotion", "joy", "--notes",
-		      "bad\x01", NULL));
+		      "bad\x01", NULL);
 	char *kept = file_read(path);
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "export",
@@ -385,12 +361,12 @@ static void test_check_finds_faults(void **state)
 {
 	const char *dir = *state;
 	char *db = path_join(dir, "check.db");
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Up", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "annotate", "add", "--film", "Up",
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Up", NULL);
+	olhar_ok(db, "annotate", "add", "--film", "Up",
 		      "--character", "Carl", "--start", "0:01", "--end", "0:02",
-		      "--emotion", "joy", NULL));
-	char *good = olhar_succeeds(NULL, "--db", db, "annotate", "export", "--format",
+		      "--emotion", "joy", NULL);
+	char *good = olhar_output(db, "annotate", "export", "--format",
 			      "eaf", NULL);
 	char *fault = eaf_check(good);
 	assert_null(fault);
@@ -486,10 +462,10 @@ static void test_hand_made_document_imports(void **state)
 	char *db = path_join(dir, "hand.db");
 	char *path = path_join(dir, "hand.eaf");
 	file_write(path, hand_made);
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Ice Age", NULL));
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Ice Age", NULL);
 	char *err = NULL;
-	char *out = olhar_succeeds(&err, "--db", db, "annotate", "import", path, "--film",
+	char *out = olhar_output_and_errors(db, &err, "annotate", "import", path, "--film",
 			     "Ice Age", NULL);
 	struct strbuf wanted = {0};
 	strbuf_printf(&wanted, "imported 2 observations from %s\n", path);
@@ -523,9 +499,9 @@ static void test_hand_made_document_imports(void **state)
 			       "TIER_ID=\"eyes.diretion@Manny@ana\"");
 	file_write(path, older);
 	char *other = path_join(dir, "other.db");
-	free(olhar_succeeds(NULL, "--db", other, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", other, "film", "add", "Ice Age", NULL));
-	out = olhar_succeeds(&err, "--db", other, "annotate", "import", path, "--film",
+	olhar_ok(other, "db", "init", NULL);
+	olhar_ok(other, "film", "add", "Ice Age", NULL);
+	out = olhar_output_and_errors(other, &err, "annotate", "import", path, "--film",
 		       "Ice Age", NULL);
 	strbuf_reset(&wanted);
 	strbuf_printf(&wanted, "olhar: %s: left out 1 tier that names no olhar "
@@ -575,8 +551,8 @@ static void test_bad_document_is_refused_whole(void **state)
 			      "TIME_SLOT_REF2=\"ts9\">"
 			      "<ANNOTATION_VALUE>anger");
 	file_write(path, text);
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Ice Age", NULL));
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Ice Age", NULL);
 	struct run_result result;
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import", path,
 				   "--film", "Ice Age", NULL),
@@ -688,8 +664,8 @@ static void test_hostile_xml_is_refused_quickly(void **state)
 	const char *dir = *state;
 	char *db = path_join(dir, "hostile.db");
 	char *path = path_join(dir, "hostile.eaf");
-	free(olhar_succeeds(NULL, "--db", db, "db", "init", NULL));
-	free(olhar_succeeds(NULL, "--db", db, "film", "add", "Up", NULL));
+	olhar_ok(db, "db", "init", NULL);
+	olhar_ok(db, "film", "add", "Up", NULL);
 	/* Billion laughs: ten levels of ten references. */
 	struct strbuf laughs = {0};
 	strbuf_append(&laughs, "<?xml version=\"1.0\"?>\n<!DOCTYPE ANNOTATION_DOCUMENT [\n"

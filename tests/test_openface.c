@@ -129,12 +129,8 @@ static void openface_write(const char *path, int count, frame_fn *fill)
  * output (caller frees). */
 static char *suggest(const char *path, const char *end)
 {
-	struct run_result result;
-	if (run_olhar(&result, NULL, "annotate", "suggest", "--openface", path,
-		      "--start", "0:00", "--end", end, NULL) != 0)
-		fail_msg("annotate suggest failed (%d): %s", result.status, result.err);
-	free(result.err);
-	return result.out;
+	return olhar_output(NULL, "annotate", "suggest", "--openface", path,
+			    "--start", "0:00", "--end", end, NULL);
 }
 
 /* Asserts that out has the line starting with prefix, and returns
