@@ -116,15 +116,15 @@ static int annotator_rename_exec(struct cli_context *context,
 	if (status == OLHAR_OK)
 		text_quoted(result.into, to);
 	if (status == OLHAR_OK && result.merged)
-		fprintf(stderr, "olhar: merged annotator %s into %s (id %lld): %lld "
-			"observation%s moved, each kept in its history\n",
+		cli_notice_printf("merged annotator %s into %s (id %lld): %lld "
+				  "observation%s moved, each kept in its history",
 			from, to, (long long)result.id, (long long)result.moved,
 			result.moved == 1 ? "" : "s");
 	else if (status == OLHAR_OK && result.unchanged)
-		fprintf(stderr, "olhar: annotator %s unchanged\n", from);
+		cli_notice_printf("annotator %s unchanged", from);
 	else if (status == OLHAR_OK)
-		fprintf(stderr, "olhar: annotator %s renamed %s (id %lld)\n", from,
-			to, (long long)result.id);
+		cli_notice_printf("annotator %s renamed %s (id %lld)", from, to,
+				  (long long)result.id);
 	if (db)
 		db_close(db);
 	free(old);

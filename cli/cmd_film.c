@@ -343,10 +343,9 @@ static int film_edit_exec(struct cli_context *context, struct olhar_error *err)
 	}
 	char shown[QUOTED_SIZE];
 	if (status == OLHAR_OK)
-		fprintf(stderr,
-			changed ? "olhar: film %lld (%s) changed (see 'olhar film "
-				  "history %lld')\n"
-				: "olhar: film %lld (%s) unchanged\n",
+		cli_notice_printf(changed ? "film %lld (%s) changed (see 'olhar film "
+					    "history %lld')"
+					  : "film %lld (%s) unchanged",
 			(long long)film.id, text_quoted(film.title, shown),
 			(long long)film.id);
 	db_film_free(&film);
@@ -395,8 +394,8 @@ static int film_rm_exec(struct cli_context *context, struct olhar_error *err)
 		status = db_film_remove(db, film.id, err);
 	char shown[QUOTED_SIZE];
 	if (status == OLHAR_OK)
-		fprintf(stderr, "olhar: film %lld (%s) removed (its history: "
-			"'olhar film history %lld')\n",
+		cli_notice_printf("film %lld (%s) removed (its history: "
+				  "'olhar film history %lld')",
 			(long long)film.id, text_quoted(film.title, shown),
 			(long long)film.id);
 	db_film_free(&film);

@@ -314,7 +314,7 @@ static int validate_files(struct import_list *list, struct olhar_error *err)
 		gdl_problems_free(&problems);
 		strbuf_free(&canonical);
 		if (problem_count == 0 && list->count > 1)
-			fprintf(stderr, "%s\n", file_err.message);
+			cli_problem(file_err.message);
 		if (invalid++ == 0) {
 			first = file_err;
 			if (problem_count)
