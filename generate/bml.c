@@ -246,6 +246,10 @@ void bml_write_blink(struct bml_writer *writer, double time_s, bool evoked)
 void bml_write_event(struct bml_writer *writer,
 		     const struct generator_event *event)
 {
+	/* A realiser lands its own gaze shifts: the shift to the target
+	 * says it all. */
+	if (event->corrective)
+		return;
 	long id = ++writer->gazes;
 	/* The head takes part when its part of the shift changes. */
 	bool head = fabs(event->head_pitch_deg - writer->head_pitch) > BML_STEP ||

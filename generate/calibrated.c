@@ -301,15 +301,6 @@ double calibrated_peak_velocity(double delta_deg)
 	return profile_velocity(s, skew) * delta_deg / duration_s;
 }
 
-/* ---- eye and head ---- */
-
-double calibrated_head_share(double eccentricity_deg)
-{
-	if (eccentricity_deg <= HEAD_SHARE_THRESHOLD)
-		return 0.0;
-	return (eccentricity_deg - HEAD_SHARE_THRESHOLD) * HEAD_SHARE_SLOPE;
-}
-
 /* ---- lids ---- */
 
 void calibrated_lid_follow(double eye_pitch_up_deg, double *upper, double *lower)

@@ -248,7 +248,15 @@ struct generator_event {
 	enum gaze_target target;
 	enum gdl_direction direction; /* away targets only */
 	double magnitude_deg;       /* the target's offset from primary */
-	double from_x_deg, from_y_deg, to_x_deg, to_y_deg;
+	double from_x_deg, from_y_deg, to_x_deg, to_y_deg; /* where it
+	                               starts and lands */
+	double aim_x_deg, aim_y_deg; /* where it was aimed (the calibrated
+	                               model lands short of it; the thesis
+	                               model's is to) */
+	bool corrective;            /* a corrective saccade to the aim of the
+	                               one before it (calibrated model) */
+	bool lengthened;            /* longer than the law: the eye waits for
+	                               the head (calibrated model) */
 	double duration_ms;         /* by the law, on the actual rotation */
 	double fixation_s;          /* the interval that follows */
 	double head_pitch_deg, head_yaw_deg; /* the head's part of the shift:
@@ -703,6 +711,42 @@ struct living_sample {
 	long long talking_end_face, talking_start_away, listening_start_face;
 };
 
+/* Landing and the head in gaze shifts (generate/shift_check.c): from the
+ * saccades of model_check's runs, per mode, and from probes of looks of
+ * 20-60 degrees from rest and of static actions. */
+#define SHIFT_CHECK_PROBES 3        /* lookTo 20, 40, 60 degrees right */
+#define SHIFT_CHECK_WIDE_LOOKS 40   /* lookTo 60 in eight directions */
+struct shift_sample {
+	/* primaries of 10 degrees or more: their gains */
+	long long gains;
+	double gain_sum, gain_square_sum;
+	/* primaries over 15 degrees, and those a corrective saccade
+	 * follows 100-200 ms after landing */
+	long long wide, corrected;
+	/* the last primary: its landing time, size, the head's targets */
+	double last_landing, last_size;
+	bool have_last;
+	double last_head_pitch[2], last_head_yaw[2];
+	bool have_head[2];
+	/* every saccade (corrective ones too), and those under 5 degrees */
+	long long realised[2], realised_small[2];
+	/* shifts of 30-40 degrees: the head's share of each */
+	long long shares[2];
+	double share_sum[2];
+	/* the probes, from rest: the head's peak velocity over its
+	 * amplitude, and its duration (above 10 % of the peak), lookTo
+	 * 20, 40, 60 */
+	double head_speed_ratio[SHIFT_CHECK_PROBES];
+	double head_duration[SHIFT_CHECK_PROBES];
+	/* lookTo 60 in eight directions: the primary's miss as a share of
+	 * 60 (mean), the line of sight's largest miss at the law's
+	 * duration + 250 ms, the largest eye-in-head once the head settles */
+	double wide_primary_miss, wide_late_miss, wide_eye_settled;
+	/* static actions of an hour: the head's s.d., [mode][yaw, pitch,
+	 * roll], degrees */
+	double ambient_sd[2][3];
+};
+
 struct model_check_sample {
 	enum generator_model model;
 	long long directions[GDL_DIRECTION_COUNT]; /* away targets, both modes */
@@ -726,6 +770,7 @@ struct model_check_sample {
 	double drift;              /* degrees, off target after landing */
 	double eye_range;          /* the largest eye-in-head rotation */
 	struct living_sample living; /* the living eyes' */
+	struct shift_sample shifts; /* landing and the head */
 	/* looks as seen: at mutual from landing to leaving, however many
 	 * decisions it holds; fixations away; saccades across the face */
 	double look_sum[2], look_square_sum[2];

@@ -1,7 +1,7 @@
 /*
  * generate/generator.c: the runner. It keeps the actions pushed but not yet
  * played in a queue, and the state of the face as a few events in time:
- * the eye's current saccade, the head's smoothed coupling, the last blink,
+ * the eye's current saccade, the head's movement, the last blink,
  * the current syllable, the blend between two actions' faces. Pulling a
  * frame at time t first plays every event up to t, in time order, then
  * reads the face at t. Every event time is computed in seconds from the
@@ -16,6 +16,10 @@
 
 /* The head's coupling is critically damped with this time constant (s). */
 #define HEAD_TIME_CONSTANT_S 0.15
+/* A calibrated saccade lasts at most this much longer than the law says
+ * while the head catches up, checked at this many points of its path. */
+#define GAZE_LONGEST_STRETCH_S 0.3
+#define GAZE_STRETCH_SAMPLES 24
 /* How often the head re-reads a Perlin gaze (s). */
 #define PERLIN_HEAD_PERIOD_S 0.1
 /* Perlin lattice cells per second. */
@@ -125,10 +129,22 @@ struct generator {
 	struct gaze_random saccades, blinks, syllables;
 	struct eye_motion eye;
 	struct fixational fixational;   /* the calibrated eyes' */
-	struct head_axis head_pitch, head_yaw;
-	/* the calibrated head's next targets, due HEAD_LATENCY_S after the
-	 * saccade (HUGE_VAL: none) */
-	double head_due, head_due_pitch, head_due_yaw;
+	struct head_axis head_pitch, head_yaw; /* the thesis model's */
+	/* the calibrated head: its movement on each axis (degrees, FAP
+	 * senses), the line of sight's part it follows (degrees, the line
+	 * of sight's axes), its ambient motion; its next targets, due a
+	 * latency after the saccade (HUGE_VAL: none) */
+	struct head_motion head_move_pitch, head_move_yaw;
+	double head_follow_x, head_follow_y;
+	struct ambient ambient;
+	double head_due, head_due_pitch, head_due_yaw, head_due_duration;
+	/* the calibrated saccades: where the current one aims, their
+	 * landing draws, the corrective saccade due (HUGE_VAL: none) and
+	 * the event it reports */
+	double aim_x, aim_y;
+	struct gaze_random landing;
+	double corrective_due;
+	struct generator_event corrective;
 
 	/* blinks: the last one's start, the reference the next is counted
 	 * from, its jitter and when it comes */
@@ -335,21 +351,39 @@ static long long frame_of_time(const struct generator *g, double t)
 /* Degrees in one FAP angle unit (1e-5 rad). */
 #define DEGREES_PER_AU (1e-5 * 180.0 / GAZE_PI)
 
+/* A calibrated head value, FAP units, held within the neck's range of
+ * range_deg either way. */
+static double head_within_neck(double value, double range_deg)
+{
+	double limit = range_deg / DEGREES_PER_AU;
+	return value > limit ? limit : value < -limit ? -limit : value;
+}
+
 /* The head's FAP 48 and 49 values at t: the expression's part plus the
  * coupling (an intensity of the profile's range in the thesis model,
  * degrees in the calibrated one), clamped to the profile's range. */
 static void head_faps(const struct generator *g, double t,
 		      const struct face_values *base, double *pitch, double *yaw)
 {
-	double coupling_pitch = head_value(&g->head_pitch, t);
-	double coupling_yaw = head_value(&g->head_yaw, t);
 	if (g->model == GENERATOR_MODEL_CALIBRATED) {
-		coupling_pitch /= DEGREES_PER_AU;
-		coupling_yaw /= DEGREES_PER_AU;
-	} else {
-		coupling_pitch *= g->face.head_pitch;
-		coupling_yaw *= g->face.head_yaw;
+		double ambient[AMBIENT_AXES];
+		ambient_offset(&g->ambient, t, ambient);
+		double coupling_pitch = head_motion_value(&g->head_move_pitch, t) +
+					ambient[AMBIENT_PITCH];
+		double coupling_yaw = head_motion_value(&g->head_move_yaw, t) +
+				      ambient[AMBIENT_YAW];
+		*pitch = head_within_neck(clamp_fap(g, FAP_HEAD_PITCH,
+						    base->fap[FAP_HEAD_PITCH]) +
+						  coupling_pitch / DEGREES_PER_AU,
+					  HEAD_NECK_PITCH_DEG);
+		*yaw = head_within_neck(clamp_fap(g, FAP_HEAD_YAW,
+						  base->fap[FAP_HEAD_YAW]) +
+						coupling_yaw / DEGREES_PER_AU,
+					HEAD_NECK_YAW_DEG);
+		return;
 	}
+	double coupling_pitch = head_value(&g->head_pitch, t) * g->face.head_pitch;
+	double coupling_yaw = head_value(&g->head_yaw, t) * g->face.head_yaw;
 	*pitch = clamp_fap(g, FAP_HEAD_PITCH,
 			   base->fap[FAP_HEAD_PITCH] + coupling_pitch);
 	*yaw = clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW] + coupling_yaw);
@@ -403,26 +437,30 @@ static void calibrated_look(const struct generator *g, double t, double *x,
 }
 
 /*
- * The calibrated head's coupling, degrees, for a line-of-sight target
- * (x, y): its share of the shift (Freedman & Sparks), at least what the
- * eye cannot reach, plus the behaviour's own head movement (distress and
- * irony: the thesis' A·m/27.5 of the profile's range); none for
- * discomfort and concentration.
+ * The calibrated head's targets, degrees in the FAP senses, for a gaze
+ * shift from the line of sight (look_x, look_y) to (x, y): the part of
+ * the line of sight it follows moves by head_shift's rule (head.c); the
+ * behaviour adds its own head movement (distress and irony: the thesis'
+ * A·m/27.5 of the profile's range, and the signature's pitch); none for
+ * discomfort and concentration, whose head comes back to rest.
  */
-static void calibrated_head_target(const struct generator *g, double x,
-				   double y, double *pitch, double *yaw)
+static void calibrated_head_target(struct generator *g, double look_x,
+				   double look_y, double x, double y,
+				   double *pitch, double *yaw)
 {
-	double size = sqrt(x * x + y * y);
 	*pitch = g->plan.head_pitch_deg; /* the signature's (signature.c) */
 	*yaw = 0.0;
-	if (g->plan.head == HEAD_RULE_NEVER || size <= 0.0)
+	if (g->plan.head == HEAD_RULE_NEVER) {
+		g->head_follow_x = g->head_follow_y = 0.0;
 		return;
-	double head = calibrated_head_share(size);
-	if (size - head > CALIBRATED_EYE_RANGE)
-		head = size - CALIBRATED_EYE_RANGE;
-	*yaw = -head * x / size;
-	*pitch += -head * y / size;
-	if (g->plan.head == HEAD_RULE_ALWAYS) {
+	}
+	head_shift(look_x, look_y, x, y, &g->head_follow_x, &g->head_follow_y);
+	/* Following the line of sight right (x > 0) turns the head right:
+	 * yaw < 0; up (y > 0) raises it: pitch < 0. */
+	*yaw = -g->head_follow_x;
+	*pitch -= g->head_follow_y;
+	double size = sqrt(x * x + y * y);
+	if (g->plan.head == HEAD_RULE_ALWAYS && size > 0.0) {
 		double intensity = size * g->plan.head_multiplier /
 				   LEE_MAGNITUDE_CAP_TALKING;
 		*yaw -= intensity * x / size * fabs(g->face.head_yaw) *
@@ -477,24 +515,24 @@ static bool scans_face(const struct generator *g)
 	       g->plan.active != GDL_BEHAVIOUR_STATIC;
 }
 
-/* Points the head's coupling at what the gaze target (x, y) calls for:
- * in the calibrated model its share of the shift, HEAD_LATENCY_S after
- * the eyes start (latency false: at once). */
-static void couple_head(struct generator *g, double t, double x, double y,
-			bool latency)
+/* Points the head's coupling at what a gaze shift from the line of sight
+ * (look_x, look_y) to (x, y) calls for: in the calibrated model by
+ * head_shift's rule, its latency after the eyes start (latency false: at
+ * once); in the thesis model A·m/27.5 by the plan's rule (the line of
+ * sight's start plays no part). */
+static void couple_head(struct generator *g, double t, double look_x,
+			double look_y, double x, double y, bool latency)
 {
 	if (g->model == GENERATOR_MODEL_CALIBRATED) {
 		double pitch, yaw;
-		calibrated_head_target(g, x, y, &pitch, &yaw);
-		if (latency) {
-			g->head_due = t + HEAD_LATENCY_S;
-			g->head_due_pitch = pitch;
-			g->head_due_yaw = yaw;
-		} else {
-			g->head_due = HUGE_VAL;
-			head_retarget(&g->head_pitch, t, pitch);
-			head_retarget(&g->head_yaw, t, yaw);
-		}
+		calibrated_head_target(g, look_x, look_y, x, y, &pitch, &yaw);
+		double from_pitch = head_motion_value(&g->head_move_pitch, t);
+		double from_yaw = head_motion_value(&g->head_move_yaw, t);
+		double amplitude = hypot(pitch - from_pitch, yaw - from_yaw);
+		g->head_due = t + (latency ? head_movement_latency(amplitude) : 0.0);
+		g->head_due_pitch = pitch;
+		g->head_due_yaw = yaw;
+		g->head_due_duration = head_movement_duration(amplitude);
 		return;
 	}
 	double intensity = plan_head_coupling(&g->plan, x, y);
@@ -525,10 +563,78 @@ static void choice_point(const struct saccade_choice *choice, double *x,
 }
 
 /*
+ * The duration of a calibrated saccade from (from_x, from_y) to (to_x,
+ * to_y) starting at t: the law's, law_s, unless the eye would leave its
+ * range before the head (just sent towards its next targets) has turned
+ * enough; then the shortest, by milliseconds, that keeps the eye within
+ * it (head-free gaze saccades last longer: Tomlinson & Bahra 1986).
+ */
+static double calibrated_gaze_duration(const struct generator *g, double t,
+				       double from_x, double from_y,
+				       double to_x, double to_y, double law_s)
+{
+	struct head_motion pitch = g->head_move_pitch, yaw = g->head_move_yaw;
+	head_motion_start(&pitch, g->head_due, g->head_due_pitch,
+			  g->head_due_duration);
+	head_motion_start(&yaw, g->head_due, g->head_due_yaw,
+			  g->head_due_duration);
+	struct face_values blended;
+	const struct face_values *base = face_at(g, t, &blended);
+	double ambient[AMBIENT_AXES];
+	ambient_offset(&g->ambient, t, ambient);
+	double still_pitch = clamp_fap(g, FAP_HEAD_PITCH, base->fap[FAP_HEAD_PITCH]) *
+				     DEGREES_PER_AU + ambient[AMBIENT_PITCH];
+	double still_yaw = clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) *
+				   DEGREES_PER_AU + ambient[AMBIENT_YAW];
+	double limit = CALIBRATED_EYE_RANGE * CALIBRATED_EYE_RANGE;
+	for (double duration = law_s; duration < law_s + GAZE_LONGEST_STRETCH_S;
+	     duration += 0.001) {
+		double skew = calibrated_skew(duration);
+		bool within = true;
+		for (int k = 1; k <= GAZE_STRETCH_SAMPLES && within; k++) {
+			double fraction = (double)k / GAZE_STRETCH_SAMPLES;
+			double when = t + duration * fraction;
+			double along = calibrated_profile(fraction, skew);
+			const struct head_motion *p = when < g->head_due
+								? &g->head_move_pitch
+								: &pitch;
+			const struct head_motion *y = when < g->head_due
+							      ? &g->head_move_yaw
+							      : &yaw;
+			double eye_x = from_x + (to_x - from_x) * along +
+				       head_motion_value(y, when) + still_yaw;
+			double eye_y = from_y + (to_y - from_y) * along +
+				       head_motion_value(p, when) + still_pitch;
+			within = eye_x * eye_x + eye_y * eye_y <= limit + 1e-9;
+		}
+		if (within)
+			return duration;
+	}
+	return law_s + GAZE_LONGEST_STRETCH_S;
+}
+
+/* Starts a calibrated saccade at t from (from_x, from_y) to (to_x, to_y)
+ * over duration_s: the eye's motion, and the fixational movements from
+ * its arrival. */
+static void move_line_of_sight(struct generator *g, double t, double from_x,
+			       double from_y, double to_x, double to_y,
+			       double duration_s)
+{
+	fixational_restart(&g->fixational, t + duration_s);
+	g->noise_on = false;
+	g->eye = (struct eye_motion){
+		from_x, from_y, to_x, to_y, t, duration_s, true,
+		calibrated_skew(duration_s),
+	};
+}
+
+/*
  * Starts the saccade `choice` at time t: the eye moves from where it is,
  * over the duration the law gives its actual rotation, and the head takes
- * its new coupling target. Fills *event (all but fixation_s) for the
- * report.
+ * its new coupling target. In the calibrated model the saccade lands
+ * short of its aim by the drawn gain (landing.c), may last longer while
+ * the head catches up, and a corrective saccade is due when it misses by
+ * enough. Fills *event (all but fixation_s) for the report.
  */
 static void start_saccade(struct generator *g, double t,
 			  const struct saccade_choice *choice,
@@ -543,40 +649,62 @@ static void start_saccade(struct generator *g, double t,
 	from_x = quantize_degrees(from_x);
 	from_y = quantize_degrees(from_y);
 	choice_point(choice, &to_x, &to_y);
+	double aim_x = to_x, aim_y = to_y, duration_ms;
+	bool lengthened = false;
 	if (calibrated) {
 		double land_x, land_y;
 		fixational_land(&g->fixational,
 				choice->target == GAZE_TARGET_MUTUAL &&
 					scans_face(g),
 				from_x, from_y, &land_x, &land_y);
-		to_x = quantize_degrees(to_x + land_x);
-		to_y = quantize_degrees(to_y + land_y);
+		aim_x = quantize_degrees(to_x + land_x);
+		aim_y = quantize_degrees(to_y + land_y);
+		g->aim_x = aim_x;
+		g->aim_y = aim_y;
+		double gain = landing_gain(&g->landing,
+					   hypot(aim_x - from_x, aim_y - from_y));
+		to_x = quantize_degrees(from_x + (aim_x - from_x) * gain);
+		to_y = quantize_degrees(from_y + (aim_y - from_y) * gain);
+		couple_head(g, t, from_x, from_y, aim_x, aim_y, true);
+		double law_s = lee_duration_ms(hypot(to_x - from_x, to_y - from_y)) /
+			       1000.0;
+		double duration_s = calibrated_gaze_duration(g, t, from_x, from_y,
+							     to_x, to_y, law_s);
+		lengthened = duration_s > law_s;
+		duration_ms = lengthened ? duration_s * 1000.0
+					 : lee_duration_ms(hypot(to_x - from_x,
+								 to_y - from_y));
+		move_line_of_sight(g, t, from_x, from_y, to_x, to_y, duration_s);
+		g->corrective_due = HUGE_VAL;
+		if (landing_needs_correction(hypot(aim_x - to_x, aim_y - to_y)))
+			g->corrective_due = t + duration_s +
+					    landing_corrective_latency(&g->landing);
+	} else {
+		double delta = sqrt((to_x - from_x) * (to_x - from_x) +
+				    (to_y - from_y) * (to_y - from_y));
+		duration_ms = lee_duration_ms(delta);
+		g->noise_on = false;
+		g->eye = (struct eye_motion){
+			from_x, from_y, to_x, to_y, t, duration_ms / 1000.0, false,
+			0.0,
+		};
 	}
-	double delta = sqrt((to_x - from_x) * (to_x - from_x) +
-			    (to_y - from_y) * (to_y - from_y));
-	double duration_ms = lee_duration_ms(delta);
-	if (calibrated)
-		fixational_restart(&g->fixational, t + duration_ms / 1000.0);
-	g->noise_on = false;
-	g->eye = (struct eye_motion){
-		from_x, from_y, to_x, to_y, t, duration_ms / 1000.0, calibrated,
-		calibrated ? calibrated_skew(duration_ms / 1000.0) : 0.0,
-	};
 	g->gaze_target = choice->target;
-	couple_head(g, t, to_x, to_y, true);
 	double head_pitch, head_yaw;
 	if (calibrated) {
 		head_pitch = g->head_due_pitch;
 		head_yaw = g->head_due_yaw;
 	} else {
+		couple_head(g, t, from_x, from_y, to_x, to_y, true);
 		head_pitch = g->head_pitch.target * g->face.head_pitch *
 			     DEGREES_PER_AU;
 		head_yaw = g->head_yaw.target * g->face.head_yaw * DEGREES_PER_AU;
 	}
 	/* A gaze shift brings a blink that starts with it, the likelier the
 	 * larger (blinks.c). */
+	double shift = hypot(aim_x - from_x, aim_y - from_y);
 	if (calibrated && t >= g->blink_start + CALIBRATED_BLINK_LENGTH_S &&
-	    gaze_random_uniform(&g->blinks) < blinks_evoked_probability(delta))
+	    gaze_random_uniform(&g->blinks) < blinks_evoked_probability(shift))
 		evoked_blink_at(g, t);
 	*event = (struct generator_event){
 		.frame = frame_of_time(g, t),
@@ -592,10 +720,55 @@ static void start_saccade(struct generator *g, double t,
 		.from_y_deg = from_y,
 		.to_x_deg = to_x,
 		.to_y_deg = to_y,
+		.aim_x_deg = aim_x,
+		.aim_y_deg = aim_y,
 		.duration_ms = duration_ms,
+		.lengthened = lengthened,
 		.head_pitch_deg = head_pitch + 0.0, /* never -0 */
 		.head_yaw_deg = head_yaw + 0.0,
 	};
+	if (calibrated)
+		g->corrective = *event;
+}
+
+/* Plays the corrective saccade due at t: from where the line of sight
+ * is to the aim of the saccade it corrects, reported as its own event
+ * with the fixation left before the next decision. */
+static void corrective_saccade(struct generator *g, double t)
+{
+	g->corrective_due = HUGE_VAL;
+	/* A face shift since the landing has moved on: nothing to correct. */
+	double held_x, held_y;
+	fixational_held(&g->fixational, &held_x, &held_y);
+	if (held_x != 0.0 || held_y != 0.0)
+		return;
+	double from_x, from_y;
+	calibrated_look(g, t, &from_x, &from_y);
+	from_x = quantize_degrees(from_x);
+	from_y = quantize_degrees(from_y);
+	if (hypot(g->aim_x - from_x, g->aim_y - from_y) < CALIBRATED_SAME_POINT_DEG)
+		return;
+	double duration_ms = lee_duration_ms(hypot(g->aim_x - from_x,
+						   g->aim_y - from_y));
+	move_line_of_sight(g, t, from_x, from_y, g->aim_x, g->aim_y,
+			   duration_ms / 1000.0);
+	struct generator_event event = g->corrective;
+	event.frame = frame_of_time(g, t);
+	event.time_s = t;
+	event.from_x_deg = from_x;
+	event.from_y_deg = from_y;
+	event.to_x_deg = g->aim_x;
+	event.to_y_deg = g->aim_y;
+	event.duration_ms = duration_ms;
+	event.lengthened = false;
+	event.corrective = true;
+	double rest = g->next_decision < g->action_end ? g->next_decision
+						       : g->action_end;
+	event.fixation_s = rest - (t + duration_ms / 1000.0);
+	if (event.fixation_s < 0.0)
+		event.fixation_s = 0.0;
+	if (g->on_event)
+		g->on_event(&event, g->event_data);
 }
 
 /* Reports a saccade with the fixation that follows it. */
@@ -635,7 +808,7 @@ static bool already_there(const struct generator *g, double t,
 		double held_x, held_y, now_x, now_y;
 		fixational_held(&g->fixational, &held_x, &held_y);
 		calibrated_look(g, t, &now_x, &now_y);
-		return hypot(g->eye.to_x + held_x - x, g->eye.to_y + held_y - y) <
+		return hypot(g->aim_x + held_x - x, g->aim_y + held_y - y) <
 			       CALIBRATED_SAME_POINT_DEG ||
 		       hypot(now_x - x, now_y - y) < CALIBRATED_SAME_POINT_DEG;
 	}
@@ -666,7 +839,7 @@ static void lee_decision(struct generator *g, double t)
 	    g->gaze_target == GAZE_TARGET_AWAY) {
 		double x, y;
 		choice_point(&choice, &x, &y);
-		if (calibrated_crosses_face(g->eye.to_x, g->eye.to_y, x, y) &&
+		if (calibrated_crosses_face(g->aim_x, g->aim_y, x, y) &&
 		    (g->plan.face_stop >= 1.0 ||
 		     gaze_random_uniform(&g->saccades) < g->plan.face_stop)) {
 			g->pending = choice;
@@ -736,7 +909,10 @@ static void perlin_decision(struct generator *g, double t)
 {
 	double x, y;
 	noise_position(g, t, &x, &y);
-	couple_head(g, t, x, y, false);
+	double look_x = x, look_y = y;
+	if (g->model == GENERATOR_MODEL_CALIBRATED)
+		calibrated_look(g, t, &look_x, &look_y);
+	couple_head(g, t, look_x, look_y, x, y, false);
 	g->next_decision = t + PERLIN_HEAD_PERIOD_S;
 }
 
@@ -918,7 +1094,18 @@ static void start_action(struct generator *g)
 	if (g->model == GENERATOR_MODEL_CALIBRATED)
 		plan_allow_face_stops(&g->plan, g->fits.crossing);
 	g->has_pending = false;
-	if (g->plan.head == HEAD_RULE_NEVER) {
+	g->corrective_due = HUGE_VAL;
+	if (g->plan.head == HEAD_RULE_NEVER &&
+	    g->model == GENERATOR_MODEL_CALIBRATED) {
+		double from_pitch = head_motion_value(&g->head_move_pitch, t);
+		double from_yaw = head_motion_value(&g->head_move_yaw, t);
+		g->head_follow_x = g->head_follow_y = 0.0;
+		g->head_due = t;
+		g->head_due_pitch = 0.0;
+		g->head_due_yaw = 0.0;
+		g->head_due_duration =
+			head_movement_duration(hypot(from_pitch, from_yaw));
+	} else if (g->plan.head == HEAD_RULE_NEVER) {
 		g->head_due = HUGE_VAL;
 		head_retarget(&g->head_pitch, t, 0.0);
 		head_retarget(&g->head_yaw, t, 0.0);
@@ -966,7 +1153,8 @@ static void switch_action(struct generator *g)
 
 /* What happens next in time. */
 enum next_event { NEXT_NONE, NEXT_START, NEXT_SWITCH, NEXT_DECISION,
-		  NEXT_BLINK, NEXT_SYLLABLE, NEXT_HEAD, NEXT_FIXATIONAL };
+		  NEXT_BLINK, NEXT_SYLLABLE, NEXT_HEAD, NEXT_FIXATIONAL,
+		  NEXT_CORRECTIVE, NEXT_AMBIENT };
 
 /* Finds the earliest pending event and its time. */
 static enum next_event earliest_event(const struct generator *g, double *when)
@@ -1006,6 +1194,14 @@ static enum next_event earliest_event(const struct generator *g, double *when)
 		*when = fixational;
 		what = NEXT_FIXATIONAL;
 	}
+	if (g->corrective_due < *when) {
+		*when = g->corrective_due;
+		what = NEXT_CORRECTIVE;
+	}
+	if (g->ambient.next < *when) {
+		*when = g->ambient.next;
+		what = NEXT_AMBIENT;
+	}
 	return what;
 }
 
@@ -1035,12 +1231,28 @@ static void advance(struct generator *g, double t, bool inclusive)
 			next_syllable(g, when);
 			break;
 		case NEXT_HEAD:
-			head_retarget(&g->head_pitch, when, g->head_due_pitch);
-			head_retarget(&g->head_yaw, when, g->head_due_yaw);
+			if (g->model == GENERATOR_MODEL_CALIBRATED) {
+				head_motion_start(&g->head_move_pitch, when,
+						  g->head_due_pitch,
+						  g->head_due_duration);
+				head_motion_start(&g->head_move_yaw, when,
+						  g->head_due_yaw,
+						  g->head_due_duration);
+			} else {
+				head_retarget(&g->head_pitch, when,
+					      g->head_due_pitch);
+				head_retarget(&g->head_yaw, when, g->head_due_yaw);
+			}
 			g->head_due = HUGE_VAL;
 			break;
 		case NEXT_FIXATIONAL:
 			fixational_event(&g->fixational, when);
+			break;
+		case NEXT_CORRECTIVE:
+			corrective_saccade(g, when);
+			break;
+		case NEXT_AMBIENT:
+			ambient_event(&g->ambient, when, g->plan.mode);
 			break;
 		case NEXT_NONE:
 			return;
@@ -1113,6 +1325,12 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 	clamp_written_faps(g, base, value);
 	value[FAP_HEAD_PITCH] = pitch;
 	value[FAP_HEAD_YAW] = yaw;
+	double ambient[AMBIENT_AXES];
+	ambient_offset(&g->ambient, t, ambient);
+	value[FAP_HEAD_ROLL] = head_within_neck(value[FAP_HEAD_ROLL] +
+							ambient[AMBIENT_ROLL] /
+								DEGREES_PER_AU,
+						HEAD_NECK_ROLL_DEG);
 	double closed = blink_at(g, t);
 	lids_compose(&g->face, g->fap_ranges, base, y, closed, value,
 		     frame->expression_lids);
@@ -1136,7 +1354,9 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 		DEGREES_PER_AU;
 	frame->expression_head_yaw_deg =
 		clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) * DEGREES_PER_AU;
-	frame->expression_head_roll_deg = frame->head_roll_deg;
+	frame->expression_head_roll_deg =
+		clamp_fap(g, FAP_HEAD_ROLL, base->fap[FAP_HEAD_ROLL]) *
+		DEGREES_PER_AU;
 	round_faps(frame, value, x, y);
 }
 
@@ -1308,6 +1528,11 @@ int generator_create(const struct gdl_face *face, uint64_t seed,
 	g->event_data = options->event_data;
 	g->on_blink = options->on_blink;
 	g->head_due = HUGE_VAL;
+	g->corrective_due = HUGE_VAL;
+	head_motion_rest(&g->head_move_pitch, 0.0);
+	head_motion_rest(&g->head_move_yaw, 0.0);
+	gaze_random_seed(&g->landing, seed, GAZE_STREAM_LANDING);
+	ambient_init(&g->ambient, seed, g->model == GENERATOR_MODEL_CALIBRATED);
 	if (g->model == GENERATOR_MODEL_CALIBRATED)
 		calibrated_fit_intervals(&g->fits);
 	gaze_random_seed(&g->saccades, seed, GAZE_STREAM_SACCADES);

@@ -16,6 +16,9 @@
  *   blinks.c      the calibrated blinks' waveform, amplitude, gaze-evoked
  *                 curve and gathering onto saccades
  *   turns.c       the calibrated turn-taking gaze at actions' starts, ends
+ *   head.c        the calibrated head in a gaze shift: its share, its path
+ *   landing.c     the calibrated saccades' undershoot and corrections
+ *   ambient.c     the calibrated head's ambient motion
  *   generator.c   the runner: actions, events in time order, frames
  *   storyboard.c  pushing a whole storyboard through a resolver
  *   writers.c     the FAP, trace and events files; number formatting
@@ -23,6 +26,7 @@
  *   bml.c         the BML 1.0 writer
  *   model_check.c the statistics of `olhar model check`
  *   living_check.c its rows on the calibrated model's living eyes
+ *   shift_check.c its rows on landing and the head in gaze shifts
  */
 #ifndef OLHAR_GENERATE_INTERNAL_H
 #define OLHAR_GENERATE_INTERNAL_H
@@ -42,6 +46,8 @@ enum gaze_stream {
 	GAZE_STREAM_SYLLABLES = 3,
 	GAZE_STREAM_NOISE = 4,
 	GAZE_STREAM_FIXATIONAL = 5,
+	GAZE_STREAM_LANDING = 6,
+	GAZE_STREAM_AMBIENT = 7,
 };
 
 /* ---- plan.c: the behaviours ---- */
@@ -276,18 +282,6 @@ double calibrated_skew(double duration_s);
  * is a parabola (b = 0) skewed towards the start. */
 double calibrated_profile(double t, double skew);
 
-/* The head's share of a gaze shift (Freedman & Sparks 1997): none up to
- * 20 degrees, then growing linearly so that the eye reaches its 35 degree
- * asymptote at a 90 degree shift. */
-#define HEAD_SHARE_THRESHOLD 20.0
-#define HEAD_SHARE_SLOPE ((90.0 - CALIBRATED_EYE_RANGE) / (90.0 - 20.0))
-/* The head starts this long after the eyes (20-40 ms). */
-#define HEAD_LATENCY_S 0.03
-
-/* The head's rotation, degrees, for a gaze target this far from the
- * primary position. */
-double calibrated_head_share(double eccentricity_deg);
-
 /* Lid-eye coupling: intensities of the profile's lid values per degree
  * of the eye's vertical rotation (the thesis' Eq. 4.8 and 4.7 rates). */
 #define LID_UPPER_PER_DEGREE (0.7 / LEE_MAGNITUDE_CAP_TALKING)
@@ -313,6 +307,119 @@ double calibrated_blink_mean(enum gdl_mode mode, enum gdl_blink preset);
  * shorter than a blink. */
 double calibrated_blink_interval(struct gaze_random *random, double mean_s);
 
+
+/* ---- head.c ---- */
+
+/* The head in a gaze shift (docs/generate.md, "Eye and head"): it turns
+ * by what would leave the eye more than HEAD_EYE_ONLY_RANGE off centre
+ * along the shift (Freedman & Sparks 1997: none below 20 degrees with
+ * the eye centred, more with the eye already turned the shift's way,
+ * less with it turned the other way), plus HEAD_PROPENSITY of the rest
+ * (olhar's own; Fuller 1992's head movement propensity). It starts
+ * HEAD_LATENCY_S after the eyes (20-40 ms) for small movements, with
+ * them from HEAD_LEAD_AMPLITUDE on (Herst, Epelboim & Steinman 2001: in
+ * natural large shifts the head starts first or with the eyes), and
+ * takes HEAD_DURATION_BASE_S + HEAD_DURATION_PER_DEGREE_S per degree. */
+#define HEAD_EYE_ONLY_RANGE 20.0
+#define HEAD_PROPENSITY 0.25
+#define HEAD_LATENCY_S 0.03
+#define HEAD_LEAD_AMPLITUDE 20.0
+#define HEAD_DURATION_BASE_S 0.12
+#define HEAD_DURATION_PER_DEGREE_S 0.004
+/* The calibrated head turns at most this far from straight ahead,
+ * degrees, expression and gaze together: within the neck's active range
+ * (about 80 degrees of rotation, 50-60 of flexion and extension, 45 of
+ * lateral bending, Youdas et al. 1992); olhar's own round figures. */
+#define HEAD_NECK_YAW_DEG 60.0
+#define HEAD_NECK_PITCH_DEG 50.0
+#define HEAD_NECK_ROLL_DEG 30.0
+
+/* Moves the head's part of the line of sight (*head_x, *head_y, degrees,
+ * in the line of sight's axes) for a gaze shift from (look_x, look_y) to
+ * (aim_x, aim_y) by the rule above, never leaving the eye further than
+ * CALIBRATED_EYE_RANGE from the aim. */
+void head_shift(double look_x, double look_y, double aim_x, double aim_y,
+		double *head_x, double *head_y);
+
+/* How long a head movement of amplitude_deg takes, seconds. */
+double head_movement_duration(double amplitude_deg);
+
+/* How long after the eyes a head movement of amplitude_deg starts. */
+double head_movement_latency(double amplitude_deg);
+
+/* One axis of the calibrated head: a quintic from the state it had when
+ * it started to rest at target over duration (0: at rest on target). */
+struct head_motion {
+	double coefficient[6];
+	double start, duration, target;
+};
+
+/* Puts the axis at rest on value. */
+void head_motion_rest(struct head_motion *motion, double value);
+
+/* The axis' value at t. */
+double head_motion_value(const struct head_motion *motion, double t);
+
+/* Starts a movement at t to target over duration, from the axis'
+ * position, velocity and acceleration at t (so no jump in any of them). */
+void head_motion_start(struct head_motion *motion, double t, double target,
+		       double duration);
+
+/* ---- landing.c ---- */
+
+/* Saccades fall short (Becker 1989; Abrams, Meyer & Kornblum 1989): the
+ * gain (landing / aim) is 1 - LANDING_UNDERSHOOT from
+ * LANDING_FULL_UNDERSHOOT_DEG on, less below, with s.d. LANDING_GAIN_SD
+ * (scaled alike) drawn within LANDING_GAIN_LIMIT s.d.; none under
+ * LANDING_SMALLEST_DEG. A miss of LANDING_CORRECTIVE_SMALLEST_DEG or more
+ * brings a corrective saccade 100-200 ms after landing, to the aim. The
+ * figures are olhar's, within the published ranges (docs/generate.md). */
+#define LANDING_UNDERSHOOT 0.07
+#define LANDING_FULL_UNDERSHOOT_DEG 10.0
+#define LANDING_GAIN_SD 0.05
+#define LANDING_GAIN_LIMIT 2.5
+#define LANDING_SMALLEST_DEG 1.0
+#define LANDING_CORRECTIVE_SMALLEST_DEG 0.5
+#define LANDING_CORRECTIVE_EARLIEST_S 0.100
+#define LANDING_CORRECTIVE_LATEST_S 0.200
+
+/* Draws the gain of a saccade aimed amplitude_deg away. */
+double landing_gain(struct gaze_random *random, double amplitude_deg);
+
+/* True when a landing error_deg off the aim brings a corrective saccade. */
+bool landing_needs_correction(double error_deg);
+
+/* Draws how long after landing the corrective saccade starts. */
+double landing_corrective_latency(struct gaze_random *random);
+
+/* ---- ambient.c ---- */
+
+/* The head's axes the ambient motion moves: yaw, pitch, roll. */
+#define AMBIENT_AXES 3
+#define AMBIENT_YAW 0
+#define AMBIENT_PITCH 1
+#define AMBIENT_ROLL 2
+/* A new posture every 1-2.5 s (olhar's own). */
+#define AMBIENT_SHORTEST_S 1.0
+#define AMBIENT_LONGEST_S 2.5
+
+struct ambient {
+	bool on;                    /* the calibrated model */
+	struct gaze_random random;
+	double from[AMBIENT_AXES], to[AMBIENT_AXES]; /* degrees */
+	double start, length, next; /* next: HUGE_VAL when off */
+};
+
+/* Sets up the motion (on: the calibrated model) from seed's own stream. */
+void ambient_init(struct ambient *ambient, uint64_t seed, bool on);
+
+/* Draws the next posture at t, with the spread of mode. */
+void ambient_event(struct ambient *ambient, double t, enum gdl_mode mode);
+
+/* The head's ambient offset at t, degrees in the FAP senses (yaw > 0
+ * turns left, pitch > 0 down, roll); 0 when off. */
+void ambient_offset(const struct ambient *ambient, double t,
+		    double offset[AMBIENT_AXES]);
 
 /* ---- vergence.c ---- */
 
@@ -342,6 +449,20 @@ int living_check_draw(uint64_t seed, struct living_sample *sample,
 /* Adds the living eyes' rows to report. */
 void living_check_evaluate(const struct living_sample *sample,
 			   struct model_check_report *report);
+
+/* ---- shift_check.c ---- */
+
+/* Gathers one saccade of model_check's run in mode into sample. */
+void shift_check_collect(struct shift_sample *sample, int mode,
+			 const struct generator_event *event);
+
+/* Plays the head and wide-look probes and the ambient runs from seed. */
+int shift_check_draw(uint64_t seed, struct shift_sample *sample,
+		     struct olhar_error *err);
+
+/* Adds the landing and head rows to report. */
+void shift_check_evaluate(const struct shift_sample *sample,
+			  struct model_check_report *report);
 
 /* ---- fixational.c ---- */
 

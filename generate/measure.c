@@ -22,10 +22,13 @@ struct counter {
 	long long blinks;
 };
 
-/* Counts a saccade and its size. */
+/* Counts a gaze shift and its size (a corrective saccade is part of the
+ * shift it corrects, as an observer of the film sees it). */
 static void count_saccade(const struct generator_event *event, void *data)
 {
 	struct counter *counter = data;
+	if (event->corrective)
+		return;
 	double dx = event->to_x_deg - event->from_x_deg;
 	double dy = event->to_y_deg - event->from_y_deg;
 	counter->saccades++;

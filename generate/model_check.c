@@ -26,7 +26,7 @@
 #define BLINK_RATE_TOLERANCE 0.10
 #define BLINK_CV_LOWEST 0.4
 #define BLINK_CV_TOLERANCE 0.1
-#define LANDING_TOLERANCE 0.5
+#define LANDING_TOLERANCE 1.0
 /* The line of sight held after landing wanders by the fixational
  * movements (microsaccades under 1.2 degrees, a confined drift). */
 #define DRIFT_TOLERANCE 1.5
@@ -94,8 +94,18 @@ static void collect(const struct generator_event *event, void *data)
 	struct model_check_sample *sample = collector->sample;
 	if (collector->seen >= collector->wanted)
 		return;
-	collector->seen++;
 	int mode = collector->mode;
+	shift_check_collect(&sample->shifts, mode, event);
+	double dx = event->to_x_deg - event->from_x_deg;
+	double dy = event->to_y_deg - event->from_y_deg;
+	double law = lee_duration_ms(sqrt(dx * dx + dy * dy));
+	double error = fabs(event->duration_ms - law);
+	if (!event->lengthened && error > sample->duration_error_ms)
+		sample->duration_error_ms = error;
+	/* A corrective saccade is part of the look it corrects. */
+	if (event->corrective)
+		return;
+	collector->seen++;
 	sample->targets[mode][event->target]++;
 	sample->interval_sum[mode][event->target] += event->fixation_s;
 	sample->interval_square_sum[mode][event->target] +=
@@ -107,12 +117,6 @@ static void collect(const struct generator_event *event, void *data)
 		sample->magnitudes[mode][sample->magnitude_count[mode]++] =
 			event->magnitude_deg;
 	}
-	double dx = event->to_x_deg - event->from_x_deg;
-	double dy = event->to_y_deg - event->from_y_deg;
-	double law = lee_duration_ms(sqrt(dx * dx + dy * dy));
-	double error = fabs(event->duration_ms - law);
-	if (error > sample->duration_error_ms)
-		sample->duration_error_ms = error;
 	collect_seen(sample, mode, event);
 }
 
@@ -250,13 +254,14 @@ static int push_kinematic_probe(struct generator *generator,
 
 /* Reads the probe's frames at 1000 fps: the peak velocity of the line of
  * sight in each velocity look, and the landing and drift of the two
- * 35-degree looks (the first frame after Lee's duration, then every
+ * 35-degree looks (the first frame 250 ms after Lee's duration, then every
  * frame to the look's end). */
 static void read_kinematic_probe(struct generator *generator,
 				 struct model_check_sample *sample)
 {
 	const double slot = 2.0; /* seconds: a look and a rest */
-	double arrival = lee_duration_ms(35.0) / 1000.0;
+	/* The law's duration, then the corrective saccade's time. */
+	double arrival = lee_duration_ms(35.0) / 1000.0 + 0.25;
 	double first_35 = MODEL_CHECK_VELOCITY_PROBES * slot;
 	double starts[2] = { first_35, first_35 + 4.0 };
 	double targets[2][2] = { { 35.0, 0.0 }, { 0.0, 35.0 } };
@@ -361,7 +366,8 @@ int model_check_draw(long long samples, uint64_t seed,
 	}
 	if (model == GENERATOR_MODEL_CALIBRATED &&
 	    (draw_probes(seed, sample, err) ||
-	     living_check_draw(seed, &sample->living, err))) {
+	     living_check_draw(seed, &sample->living, err) ||
+	     shift_check_draw(seed, &sample->shifts, err))) {
 		model_check_sample_free(sample);
 		return err->status;
 	}
@@ -728,8 +734,8 @@ static void evaluate_kinematics(const struct model_check_sample *sample,
 			fabs(sample->peak_velocity[i] - model_check_probe_mean[i]) <=
 				model_check_probe_deviation[i]);
 	}
-	add_row(report, "landing error lookTo 35 deg", sample->landing_error,
-		"<= 0.5", "line of sight", sample->landing_error <= LANDING_TOLERANCE);
+	add_row(report, "off lookTo 35 at D + 250 ms deg", sample->landing_error,
+		"<= 1", "line of sight", sample->landing_error <= LANDING_TOLERANCE);
 	add_row(report, "drift after landing deg", sample->drift, "<= 1.5",
 		"line of sight", sample->drift <= DRIFT_TOLERANCE);
 	add_row(report, "eye in head largest deg", sample->eye_range, "<= 35",
@@ -762,6 +768,7 @@ void model_check_evaluate(struct model_check_sample *sample,
 		evaluate_blinks(sample, report);
 		evaluate_kinematics(sample, report);
 		living_check_evaluate(&sample->living, report);
+		shift_check_evaluate(&sample->shifts, report);
 		return;
 	}
 	evaluate_mutual(sample, report);

@@ -304,7 +304,8 @@ void trace_write_frame(FILE *stream, const struct generator_frame *frame)
 void events_write_header(FILE *stream)
 {
 	fputs("frame,time_s,action,behaviour,target,direction,magnitude_deg,"
-	      "from_x_deg,from_y_deg,to_x_deg,to_y_deg,duration_ms,fixation_s\n",
+	      "from_x_deg,from_y_deg,to_x_deg,to_y_deg,duration_ms,fixation_s,"
+	      "kind\n",
 	      stream);
 }
 
@@ -322,7 +323,7 @@ void events_write_row(FILE *stream, const struct generator_event *event)
 	write_decimal(stream, event->to_y_deg, 6);
 	write_decimal(stream, event->duration_ms, 3);
 	write_decimal(stream, event->fixation_s, 6);
-	fputc('\n', stream);
+	fputs(event->corrective ? ",corrective\n" : ",saccade\n", stream);
 }
 
 int generator_stream_check(FILE *stream, const char *path,

@@ -42,6 +42,9 @@ struct record {
 static void record_event(const struct generator_event *event, void *data)
 {
 	struct record *record = data;
+	/* A corrective saccade is part of the look it corrects. */
+	if (event->corrective)
+		return;
 	if (record->saccades[0] + record->saccades[1] == 0)
 		record->first_event_time = event->time_s;
 	if (event->target == GAZE_TARGET_MUTUAL && record->landed == 0.0)
@@ -289,14 +292,30 @@ static void look(struct generator *generator, enum gdl_direction direction,
 		fail_msg("generator_push: %s", err.message);
 }
 
-/* Plays lookTo magnitude to the right at 1000 fps; returns the landing
- * error at Lee's duration, the largest error after it, the head's final
- * yaw and the largest eye rotation. */
+/* What a lookTo's events say of its first saccade: where the head heads. */
+static void keep_head_target(const struct generator_event *event, void *data)
+{
+	double *head_yaw = data;
+	if (!event->corrective && isnan(*head_yaw))
+		*head_yaw = event->head_yaw_deg;
+}
+
+/* Plays lookTo magnitude to the right at 1000 fps from rest; returns how
+ * far the line of sight is off the target at Lee's duration + settle_s,
+ * the largest error after it, the head's target yaw and the largest eye
+ * rotation. */
 static void look_right(double magnitude, double settle_s, double *landing,
 		       double *drift, double *head_yaw, double *eye_largest)
 {
-	struct record record;
-	struct generator *generator = calibrated(1000, 3, &record);
+	struct generator_options options = {
+		.fps = 1000, .model = GENERATOR_MODEL_CALIBRATED,
+		.on_event = keep_head_target, .event_data = head_yaw,
+	};
+	struct generator *generator;
+	struct olhar_error err;
+	*head_yaw = NAN;
+	if (generator_create(NULL, 3, &options, &generator, &err))
+		fail_msg("generator_create: %s", err.message);
 	look(generator, GDL_DIRECTION_RIGHT, magnitude, 75);
 	double arrival = lee_duration_ms(magnitude) / 1000.0 + settle_s;
 	struct generator_frame frame;
@@ -312,7 +331,6 @@ static void look_right(double magnitude, double settle_s, double *landing,
 		if (*landing < 0.0)
 			*landing = off;
 		*drift = fmax(*drift, off);
-		*head_yaw = frame.head_yaw_deg;
 	}
 	generator_free(generator);
 }
@@ -321,21 +339,23 @@ static void test_look_to_lands_and_holds(void **state)
 {
 	(void)state;
 	double landing, drift, head_yaw, eye;
-	look_right(35.0, 0.0, &landing, &drift, &head_yaw, &eye);
-	/* The line of sight holds but for the fixational movements. */
-	if (landing > 0.5 || drift > 1.5)
-		fail_msg("lookTo 35: landed %.4f off, drifted %.4f", landing, drift);
-	/* The head took its share (35 - 20) * 55/70 = 11.8 degrees (to the
-	 * right: yaw < 0), and the eye counter-rotated to 23.2. */
-	assert_true(fabs(head_yaw + 11.7857) < 0.05);
+	/* Within 1 degree by Lee's duration + 250 ms (the saccade lands
+	 * short, a corrective one follows), then the line of sight holds but
+	 * for the fixational movements. */
+	look_right(35.0, 0.25, &landing, &drift, &head_yaw, &eye);
+	if (landing > 1.0 || drift > 1.5)
+		fail_msg("lookTo 35: %.4f off, drifted %.4f", landing, drift);
+	/* The head heads for (35 - 20) + 0.25 * 20 = 20 degrees to the right
+	 * (yaw < 0), and the eye stays within its range. */
+	assert_true(fabs(head_yaw + 20.0) < 1e-3);
 	assert_true(eye <= CALIBRATED_EYE_RANGE + 1e-6);
-	/* 60 degrees: the eye stops at its range and the head carries the
-	 * line of sight the rest of the way, then holds it. */
-	look_right(60.0, 0.8, &landing, &drift, &head_yaw, &eye);
-	if (landing > 0.5 || drift > 1.5)
-		fail_msg("lookTo 60: landed %.4f off, drifted %.4f", landing, drift);
+	/* 60 degrees: one movement, the eye within its range while the head
+	 * turns 40 + 0.25 * 20 = 45 degrees. */
+	look_right(60.0, 0.25, &landing, &drift, &head_yaw, &eye);
+	if (landing > 1.0 || drift > 1.5)
+		fail_msg("lookTo 60: %.4f off, drifted %.4f", landing, drift);
 	assert_true(eye <= CALIBRATED_EYE_RANGE + 1e-6);
-	assert_true(head_yaw < -25.0);
+	assert_true(fabs(head_yaw + 45.0) < 1e-3);
 }
 
 static void test_look_limits_per_model(void **state)
@@ -429,8 +449,11 @@ static void test_lids_follow_the_eye(void **state)
 	/* The upper lid follows the cornea, 12 mm * sin(pitch) in 11.7 mm
 	 * iris diameters: 0.8 of it up, all of it down; the lower lid follows
 	 * a little. The eye is 20 degrees off but for its fixational
-	 * movements, which the lids follow too. */
-	assert_true(fabs(up.gaze_y_deg - 20.0) < 1.5 && fabs(down.gaze_y_deg + 20.0) < 1.5);
+	 * movements, which the lids follow too; the eye in the head is the
+	 * line of sight less the head's part. */
+	assert_true(fabs(up.look_y_deg - 20.0) < 1.5 && fabs(down.look_y_deg + 20.0) < 1.5);
+	assert_true(fabs(up.gaze_y_deg - (up.look_y_deg + up.head_pitch_deg)) < 1e-6);
+	assert_true(up.gaze_y_deg > 10.0 && down.gaze_y_deg < -10.0);
 	double cornea_up = cornea_of(up.gaze_y_deg), cornea_down = -cornea_of(down.gaze_y_deg);
 	assert_int_equal(fap_of(&up, 19), (int)lround(-0.8 * cornea_up));
 	assert_int_equal(fap_of(&down, 19), (int)lround(cornea_down));
@@ -683,7 +706,7 @@ static void test_model_check_passes_and_catches_errors(void **state)
 	assert_breaks(&sample, slow_blinks, "blinks a minute talking");
 	assert_breaks(&sample, no_evoked_blinks, "shifts > 33 deg with a blink");
 	assert_breaks(&sample, fast_saccades, "peak velocity horizontal 15 deg/s");
-	assert_breaks(&sample, missed_landing, "landing error lookTo 35 deg");
+	assert_breaks(&sample, missed_landing, "off lookTo 35 at D + 250 ms deg");
 	assert_breaks(&sample, drifting, "drift after landing deg");
 	assert_breaks(&sample, eye_too_far, "eye in head largest deg");
 	model_check_sample_free(&sample);

@@ -417,11 +417,14 @@ static void check_bvh(const char *text, const struct trace *trace, int fps)
 /* An events row's columns. */
 struct event_row {
 	double time, magnitude, duration, fixation;
+	double settled;             /* when it, or its corrective saccade,
+	                               has landed */
 	char target[16], direction[16];
 };
 
-/* Reads the events file's rows (no quoted fields) into *rows (caller
- * frees); returns their number. */
+/* Reads the events file's saccades (no quoted fields) into *rows (caller
+ * frees), each with the time its corrective saccade lands, when one
+ * follows; returns their number. */
 static long events_read(const char *text, struct event_row **rows)
 {
 	struct engine_lines lines;
@@ -429,18 +432,27 @@ static long events_read(const char *text, struct event_row **rows)
 	if (!engine_lines_of(text, strlen(text), &lines, problem, sizeof problem))
 		fail_msg("events: %s", problem);
 	*rows = calloc((size_t)lines.count + 1, sizeof **rows);
+	long count = 0;
 	for (long i = 1; i < lines.count; i++) {
 		char *fields[16];
-		assert_int_equal(engine_split(lines.lines[i], ',', fields, 15), 13);
-		struct event_row *row = &(*rows)[i - 1];
-		row->time = strtod(fields[1], NULL);
+		assert_int_equal(engine_split(lines.lines[i], ',', fields, 15), 14);
+		double time = strtod(fields[1], NULL);
+		double duration = strtod(fields[11], NULL) / 1000.0;
+		if (strcmp(fields[13], "corrective") == 0) {
+			assert_true(count > 0);
+			(*rows)[count - 1].settled = time + duration;
+			continue;
+		}
+		assert_string_equal(fields[13], "saccade");
+		struct event_row *row = &(*rows)[count++];
+		row->time = time;
 		snprintf(row->target, sizeof row->target, "%s", fields[4]);
 		snprintf(row->direction, sizeof row->direction, "%s", fields[5]);
 		row->magnitude = strtod(fields[6], NULL);
-		row->duration = strtod(fields[11], NULL) / 1000.0;
+		row->duration = duration;
+		row->settled = time + duration;
 		row->fixation = strtod(fields[12], NULL);
 	}
-	long count = lines.count - 1;
 	engine_lines_free(&lines);
 	return count;
 }
@@ -563,7 +575,8 @@ static void check_bml(const char *text, const char *events_text,
 					       : 1.5 + 4.5;
 		for (long f = 0; f < trace->rows; f++) {
 			const struct trace_row *row = &trace->row[f];
-			if (row->time < end + 0.002 || row->time > next - 0.002)
+			if (row->time < fmax(end, event->settled) + 0.002 ||
+			    row->time > next - 0.002)
 				continue;
 			near(calibrated ? row->look_x : row->gaze_x, x, tolerance,
 			     "the line of sight after a gaze shift (x)", f);
@@ -1338,11 +1351,16 @@ static void test_library_frames(void **state)
 			continue;
 		/* Settled 20 degrees up-right, smiling: the left eye turns in
 		 * towards the nose, the right one out. */
-		/* The gaze is there but for the fixational movements. */
+		/* The line of sight is there but for the fixational
+		 * movements; the eye in the head is it less the head's part. */
 		double side = 20.0 / sqrt(2.0);
 		double x = frame.gaze_x_deg, y = frame.gaze_y_deg;
-		near(x, side, 1.5, "gaze x", frame.index);
-		near(y, side, 1.5, "gaze y", frame.index);
+		near(frame.look_x_deg, side, 1.5, "line of sight x", frame.index);
+		near(frame.look_y_deg, side, 1.5, "line of sight y", frame.index);
+		near(x, frame.look_x_deg + frame.head_yaw_deg, 1e-6, "gaze x",
+		     frame.index);
+		near(y, frame.look_y_deg + frame.head_pitch_deg, 1e-6, "gaze y",
+		     frame.index);
 		double v = frame.vergence_deg;
 		near(v, atan(0.0315) * 180.0 / PI, 1e-6, "vergence", frame.index);
 		near(coefficients[ARKIT_EYE_LOOK_IN_LEFT], (x + v) / 26.5, 1e-6,

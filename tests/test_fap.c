@@ -369,11 +369,17 @@ static void test_face_profile_file(void **state)
 	char *storyboard = source_path("examples/storyboards/shame.gdl");
 	struct fap_file file = generate_checked(dir, storyboard, NULL, "25", 450,
 						face);
-	/* shame's inner brows up 0.9, of 100 now; head pitch -0.05 of 1000,
-	 * plus what distress' head coupling adds, within +-1000. */
+	/* shame's inner brows up 0.9, of 100 now. The profile scales the
+	 * expression's head pitch (-0.05 of 1000); the calibrated head's
+	 * gaze and ambient parts are degrees, within the neck's 50 degrees
+	 * (87,266 FAP units) either way. */
 	assert_int_equal(fap_file_value(&file, 200, 31), 90);
+	long largest = 0;
 	for (long f = 0; f < file.frame_count; f++)
-		assert_true(labs(fap_file_value(&file, f, 48)) <= 1000);
+		largest = labs(fap_file_value(&file, f, 48)) > largest
+				  ? labs(fap_file_value(&file, f, 48))
+				  : largest;
+	assert_true(largest > 1000 && largest <= 87266);
 	fap_file_free(&file);
 	free(storyboard);
 	free(face);

@@ -590,7 +590,7 @@ static void test_events_file(void **state)
 	*end = '\0';
 	assert_string_equal(line, "frame,time_s,action,behaviour,target,direction,"
 				  "magnitude_deg,from_x_deg,from_y_deg,to_x_deg,"
-				  "to_y_deg,duration_ms,fixation_s");
+				  "to_y_deg,duration_ms,fixation_s,kind");
 	static const char *const names[8] = { "left", "up-left", "up", "up-right",
 					      "right", "down-right", "down",
 					      "down-left" };
@@ -600,7 +600,9 @@ static void test_events_file(void **state)
 		end = strchr(line, '\n');
 		*end = '\0';
 		char *f[16];
-		assert_int_equal(split_fields(line, f, 16), 13);
+		assert_int_equal(split_fields(line, f, 16), 14);
+		/* The thesis model has no corrective saccades. */
+		assert_string_equal(f[13], "saccade");
 		rows++;
 		double time = strtod(f[1], NULL);
 		assert_true(time > previous);

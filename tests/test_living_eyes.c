@@ -217,7 +217,7 @@ static void test_fixational_movements_at_any_rate(void **state)
 			assert_int_equal(a.target, b.target);
 			still += frames > 0 && a.gaze_x_deg == last.gaze_x_deg &&
 				 a.gaze_y_deg == last.gaze_y_deg;
-			farthest = fmax(farthest, hypot(a.gaze_x_deg, a.gaze_y_deg));
+			farthest = fmax(farthest, hypot(a.look_x_deg, a.look_y_deg));
 			last = a;
 			frames++;
 		}
@@ -225,8 +225,9 @@ static void test_fixational_movements_at_any_rate(void **state)
 		generator_free(fast);
 		if (still > frames / 100)
 			fail_msg("%lld of %lld frames still", still, frames);
-		/* static holds the primary position but for microsaccades
-		 * and drift. */
+		/* static holds the line of sight at the primary position but
+		 * for microsaccades and drift (the eye counter-rotates the
+		 * head's ambient motion). */
 		if (kind == 1 && farthest > 2.0)
 			fail_msg("static strays %.3f degrees", farthest);
 	}
@@ -234,7 +235,8 @@ static void test_fixational_movements_at_any_rate(void **state)
 
 /* plot --from --to: two seconds of static show the microsaccades, steps
  * of the gaze x curve of many pixels between two frames (the gaze panel
- * spans +-1 degree there); the earlier +-5 degree panel made them 2 px. */
+ * spans a few degrees there, as the eye also counter-rotates the head's
+ * ambient motion); the earlier +-5 degree panel made them 2 px. */
 static void test_zoomed_plot_shows_microsaccades(void **state)
 {
 	(void)state;
@@ -267,7 +269,7 @@ static void test_zoomed_plot_shows_microsaccades(void **state)
 		points = *end == ' ' ? end + 1 : end;
 	}
 	assert_int_equal(count, 51);
-	if (largest_step < 8.0)
+	if (largest_step < 5.0)
 		fail_msg("the largest step of gaze x is %.1f px", largest_step);
 	free(svg);
 	free(svg_path);

@@ -49,24 +49,27 @@ static const struct recorded_run recorded[] = {
 #include "tests/thesis_digests.h"
 };
 
-/* The columns the trace gained after the recording; the digest covers
- * the others, in their order. */
-static const char *const later_columns[] = { "target", "look_x_deg",
-					     "look_y_deg" };
+/* The columns the trace and the events gained after the recording,
+ * NULL-terminated; the digests cover the others, in their order. */
+static const char *const later_trace_columns[] = { "target", "look_x_deg",
+						   "look_y_deg", NULL };
+static const char *const later_events_columns[] = { "kind", NULL };
 
 /* True when name is one of later_columns. */
-static bool is_later_column(const char *name, size_t length)
+static bool is_later_column(const char *const *later_columns, const char *name,
+			    size_t length)
 {
-	for (size_t i = 0; i < sizeof later_columns / sizeof later_columns[0]; i++)
+	for (size_t i = 0; later_columns[i]; i++)
 		if (strlen(later_columns[i]) == length &&
 		    strncmp(later_columns[i], name, length) == 0)
 			return true;
 	return false;
 }
 
-/* Writes the trace at path back without later_columns (the examples'
+/* Writes the file at path back without later_columns (the examples'
  * fields hold no comma or quote, so a field ends at a comma). */
-static void drop_later_columns(const char *path)
+static void drop_later_columns(const char *path,
+			       const char *const *later_columns)
 {
 	char *text = file_read(path);
 	assert_non_null(text);
@@ -84,7 +87,7 @@ static void drop_later_columns(const char *path)
 				stop = end;
 			assert_true(column < 64);
 			if (header)
-				drop[column] = is_later_column(field,
+				drop[column] = is_later_column(later_columns, field,
 							       (size_t)(stop - field));
 			if (!drop[column]) {
 				if (!first)
@@ -214,7 +217,8 @@ static void run_case(const char *dir, const struct recorded_run *run,
 		fail_msg("%s seed %s fps %s: status %d: %s", run->storyboard,
 			 run->seed, run->fps, result.status, result.err);
 	run_result_free(&result);
-	drop_later_columns(trace);
+	drop_later_columns(trace, later_trace_columns);
+	drop_later_columns(events, later_events_columns);
 	digests[0] = sha256_of(fap);
 	digests[1] = sha256_of(events);
 	digests[2] = sha256_of(trace);
