@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "generate/generate.h"
+#include "tests/generator_helpers.h"
 
 /* What one run gathers. */
 struct record {
@@ -279,19 +280,6 @@ static void test_a_new_action_decides_at_once(void **state)
 		fail_msg("%d of 20 seeds moved at the action's start", at_once);
 }
 
-/* lookTo of magnitude towards direction after a static second. */
-static void look(struct generator *generator, enum gdl_direction direction,
-		 double magnitude, long frames)
-{
-	struct generator_action action = { .name = "lookTo", .frames = frames };
-	gdl_behaviour_defaults(GDL_BEHAVIOUR_LOOK_TO, &action.behaviour);
-	action.behaviour.direction = direction;
-	action.behaviour.magnitude = magnitude;
-	struct olhar_error err;
-	if (generator_push(generator, &action, &err))
-		fail_msg("generator_push: %s", err.message);
-}
-
 /* What a lookTo's events say of its first saccade: where the head heads. */
 static void keep_head_target(const struct generator_event *event, void *data)
 {
@@ -316,7 +304,7 @@ static void look_right(double magnitude, double settle_s, double *landing,
 	*head_yaw = NAN;
 	if (generator_create(NULL, 3, &options, &generator, &err))
 		fail_msg("generator_create: %s", err.message);
-	look(generator, GDL_DIRECTION_RIGHT, magnitude, 75);
+	test_push_look(generator, GDL_DIRECTION_RIGHT, magnitude, 75);
 	double arrival = lee_duration_ms(magnitude) / 1000.0 + settle_s;
 	struct generator_frame frame;
 	*landing = -1.0;
@@ -514,7 +502,7 @@ static void test_large_shifts_bring_a_blink(void **state)
 	struct record record;
 	struct generator *generator = calibrated(25, 6, &record);
 	for (int i = 0; i < 200; i++)
-		look(generator, i % 2 ? GDL_DIRECTION_LEFT : GDL_DIRECTION_RIGHT,
+		test_push_look(generator, i % 2 ? GDL_DIRECTION_LEFT : GDL_DIRECTION_RIGHT,
 		     40.0, 25);
 	struct generator_frame frame;
 	while (generator_next_frame(generator, &frame))
@@ -572,17 +560,6 @@ static void test_peak_velocity_on_the_main_sequence(void **state)
 	assert_true(calibrated_peak_velocity(60.0) > calibrated_peak_velocity(30.0));
 }
 
-/* Finds a row of a report by its statistic. */
-static struct model_check_row *row_of(struct model_check_report *report,
-				      const char *name)
-{
-	for (size_t i = 0; i < report->count; i++)
-		if (strcmp(report->rows[i].statistic, name) == 0)
-			return &report->rows[i];
-	fail_msg("no row '%s'", name);
-	return NULL;
-}
-
 /* Evaluates a copy of sample after breaking it with change; asserts that
  * the row `name` (and the report) fail. */
 static void assert_breaks(const struct model_check_sample *sample,
@@ -600,7 +577,7 @@ static void assert_breaks(const struct model_check_sample *sample,
 	struct model_check_report report;
 	model_check_evaluate(&broken, &report);
 	model_check_sample_free(&broken);
-	if (row_of(&report, name)->ok || report.ok)
+	if (test_report_row(&report, name)->ok || report.ok)
 		fail_msg("row '%s' did not fail on a broken sample", name);
 }
 

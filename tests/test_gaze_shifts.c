@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "generate/generate.h"
+#include "tests/generator_helpers.h"
 #include "tests/harness.h"
 
 /* The rule's figures, as docs/generate.md gives them. */
@@ -47,28 +48,8 @@ static struct generator *calibrated(int fps, uint64_t seed,
 {
 	if (events)
 		memset(events, 0, sizeof *events);
-	struct generator_options options = {
-		.fps = fps, .model = GENERATOR_MODEL_CALIBRATED,
-		.on_event = events ? keep_event : NULL, .event_data = events,
-	};
-	struct generator *generator;
-	struct olhar_error err;
-	if (generator_create(NULL, seed, &options, &generator, &err))
-		fail_msg("generator_create: %s", err.message);
-	return generator;
-}
-
-/* Pushes a lookTo of magnitude degrees in direction for frames. */
-static void push_look(struct generator *generator, enum gdl_direction direction,
-		      double magnitude, long frames)
-{
-	struct generator_action action = { .name = "lookTo", .frames = frames };
-	gdl_behaviour_defaults(GDL_BEHAVIOUR_LOOK_TO, &action.behaviour);
-	action.behaviour.direction = direction;
-	action.behaviour.magnitude = magnitude;
-	struct olhar_error err;
-	if (generator_push(generator, &action, &err))
-		fail_msg("generator_push: %s", err.message);
+	return test_generator(GENERATOR_MODEL_CALIBRATED, fps, seed,
+			      events ? keep_event : NULL, events, 0.0);
 }
 
 /* Plays every frame. */
@@ -91,7 +72,7 @@ static void test_saccades_land_short_and_correct(void **state)
 	static struct events events;
 	for (uint64_t seed = 1; seed <= 300; seed++) {
 		struct generator *generator = calibrated(25, seed, &events);
-		push_look(generator, GDL_DIRECTION_RIGHT, 30.0, 25);
+		test_push_look(generator, GDL_DIRECTION_RIGHT, 30.0, 25);
 		play(generator);
 		generator_free(generator);
 		assert_true(events.count >= 1);
@@ -145,9 +126,9 @@ static void test_head_turns_by_shift_and_eye_start(void **state)
 	(void)state;
 	static struct events events;
 	struct generator *generator = calibrated(25, 7, &events);
-	push_look(generator, GDL_DIRECTION_RIGHT, 35.0, 50);
-	push_look(generator, GDL_DIRECTION_LEFT, 35.0, 50);
-	push_look(generator, GDL_DIRECTION_LEFT, 45.0, 50);
+	test_push_look(generator, GDL_DIRECTION_RIGHT, 35.0, 50);
+	test_push_look(generator, GDL_DIRECTION_LEFT, 35.0, 50);
+	test_push_look(generator, GDL_DIRECTION_LEFT, 45.0, 50);
 	play(generator);
 	generator_free(generator);
 	/* The line of sight's part the head takes, (x, y). */
@@ -191,7 +172,7 @@ static void test_wide_look_is_one_movement(void **state)
 	(void)state;
 	static struct events events;
 	struct generator *generator = calibrated(250, 3, &events);
-	push_look(generator, GDL_DIRECTION_RIGHT, 60.0, 50);
+	test_push_look(generator, GDL_DIRECTION_RIGHT, 60.0, 50);
 	struct generator_frame frame;
 	double last_yaw = 0.0, last_speed = 0.0, peak = 0.0, jerk = 0.0;
 	double late = (25.0 + 2.4 * 60.0) / 1000.0 + 0.25;
@@ -356,17 +337,6 @@ static const char *const shift_rows[] = {
 };
 #define SHIFT_ROWS (sizeof shift_rows / sizeof shift_rows[0])
 
-/* The report's row named statistic. */
-static const struct model_check_row *row_named(const struct model_check_report *report,
-					       const char *statistic)
-{
-	for (size_t i = 0; i < report->count; i++)
-		if (strcmp(report->rows[i].statistic, statistic) == 0)
-			return &report->rows[i];
-	fail_msg("no row '%s'", statistic);
-	return NULL;
-}
-
 /* Breaks sample for row i (as a model that lands exactly, whose head
  * is slow or never moves, would). */
 static void break_shifts(struct model_check_sample *sample, size_t i)
@@ -407,15 +377,15 @@ static void test_model_check_rows_of_gaze_shifts(void **state)
 	struct model_check_report report;
 	model_check_evaluate(&sample, &report);
 	for (size_t i = 0; i < SHIFT_ROWS; i++)
-		if (!row_named(&report, shift_rows[i])->ok)
+		if (!test_report_row(&report, shift_rows[i])->ok)
 			fail_msg("row '%s' is off: %g", shift_rows[i],
-				 row_named(&report, shift_rows[i])->observed);
+				 test_report_row(&report, shift_rows[i])->observed);
 	for (size_t i = 0; i < SHIFT_ROWS; i++) {
 		struct model_check_sample broken = sample;
 		break_shifts(&broken, i);
 		model_check_evaluate(&broken, &report);
 		assert_false(report.ok);
-		assert_false(row_named(&report, shift_rows[i])->ok);
+		assert_false(test_report_row(&report, shift_rows[i])->ok);
 	}
 	model_check_sample_free(&sample);
 }

@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "generate/generate.h"
+#include "tests/generator_helpers.h"
 #include "tests/harness.h"
 #include "tests/test_fap_reader.h"
 
@@ -52,18 +53,8 @@ static struct generator *calibrated(int fps, uint64_t seed,
 		memset(record, 0, sizeof *record);
 		record->smallest = HUGE_VAL;
 	}
-	struct generator_options options = {
-		.fps = fps,
-		.on_event = record ? record_event : NULL,
-		.event_data = record,
-		.model = GENERATOR_MODEL_CALIBRATED,
-		.target_distance_m = distance_m,
-	};
-	struct generator *generator;
-	struct olhar_error err;
-	if (generator_create(NULL, seed, &options, &generator, &err))
-		fail_msg("generator_create: %s", err.message);
-	return generator;
+	return test_generator(GENERATOR_MODEL_CALIBRATED, fps, seed,
+			      record ? record_event : NULL, record, distance_m);
 }
 
 /* Pushes {"default", mode} (or another behaviour's defaults) for frames. */
@@ -314,17 +305,6 @@ static void test_lids_never_overlap(void **state)
 
 /* ---- model check's rows ---- */
 
-/* The row of report named statistic. */
-static const struct model_check_row *row_named(const struct model_check_report *report,
-					       const char *statistic)
-{
-	for (size_t i = 0; i < report->count; i++)
-		if (strcmp(report->rows[i].statistic, statistic) == 0)
-			return &report->rows[i];
-	fail_msg("no row '%s'", statistic);
-	return NULL;
-}
-
 static const char *const living_rows[] = {
 	"saccades to nowhere", "eye yaws apart at mutual deg",
 	"lid overlap frames", "upper lid gain down", "upper lid gain up",
@@ -396,16 +376,16 @@ static void test_model_check_rows_of_the_living_eyes(void **state)
 	struct model_check_report report;
 	model_check_evaluate(&sample, &report);
 	for (size_t i = 0; i < LIVING_ROWS; i++)
-		if (!row_named(&report, living_rows[i])->ok)
+		if (!test_report_row(&report, living_rows[i])->ok)
 			fail_msg("row '%s' is off: %g", living_rows[i],
-				 row_named(&report, living_rows[i])->observed);
+				 test_report_row(&report, living_rows[i])->observed);
 	/* Each row fails on a sample broken for it. */
 	for (size_t i = 0; i < LIVING_ROWS; i++) {
 		struct model_check_sample broken = sample;
 		break_living(&broken.living, i);
 		model_check_evaluate(&broken, &report);
 		assert_false(report.ok);
-		assert_false(row_named(&report, living_rows[i])->ok);
+		assert_false(test_report_row(&report, living_rows[i])->ok);
 	}
 	model_check_sample_free(&sample);
 }
