@@ -260,9 +260,32 @@ struct gdl_study_question {
 	bool required;
 };
 
+/*
+ * The fixed texts a participant sees on a session page (docs/study.md,
+ * "Languages"): each has a key a study file's `texts = { ... }` may set,
+ * and a wording in every language olhar ships, `language` choosing which
+ * (en, the default, or pt-BR). gdl/study_texts.c holds them.
+ */
+enum gdl_study_text {
+	GDL_TEXT_SESSION, GDL_TEXT_NEEDS_JAVASCRIPT, GDL_TEXT_WELCOME,
+	GDL_TEXT_START, GDL_TEXT_NEXT, GDL_TEXT_BACK, GDL_TEXT_SCENE,
+	GDL_TEXT_CLIP, GDL_TEXT_CLIP_ALT, GDL_TEXT_WATCH, GDL_TEXT_ANIMATION,
+	GDL_TEXT_SHOWING, GDL_TEXT_OPTIONAL, GDL_TEXT_MISSING_ONE,
+	GDL_TEXT_MISSING_MANY, GDL_TEXT_LAST_QUESTIONS, GDL_TEXT_THANK_YOU,
+	GDL_TEXT_SAVE_NOTE, GDL_TEXT_SAVE, GDL_TEXT_SAVED, GDL_TEXT_PLAY,
+	GDL_TEXT_PAUSE, GDL_TEXT_FRAME, GDL_TEXT_TIME, GDL_TEXT_KEYS,
+	GDL_TEXT_FACE,
+	GDL_STUDY_TEXT_COUNT
+};
+#define GDL_STUDY_LANGUAGE_COUNT 2      /* en, pt-BR */
+
 struct gdl_study {
 	char *name;                 /* an id; NULL: not given */
 	char *title;
+	int language;               /* 0 en, 1 pt-BR (gdl_study_language_name) */
+	bool has_language;          /* written in the file */
+	char *texts[GDL_STUDY_TEXT_COUNT]; /* the file's own; NULL: the
+	                               language's */
 	struct gdl_paragraphs introduction, closing;
 	char *gdl_dir;              /* NULL: none */
 	char *face;                 /* NULL: the default face */
@@ -305,6 +328,13 @@ const char *gdl_study_gaze_name(enum gdl_study_gaze gaze);
 const char *gdl_gaze_model_name(enum gdl_gaze_model model);
 const char *gdl_question_kind_name(enum gdl_question_kind kind);
 const char *gdl_question_scope_name(enum gdl_question_scope scope);
+
+/* A language's name ("en", "pt-BR"); a text's key in `texts`; the text a
+ * study's pages show (its own, else its language's; placeholders such as
+ * {label} left for the page to fill). All static or the study's. */
+const char *gdl_study_language_name(int language);
+const char *gdl_study_text_key(enum gdl_study_text text);
+const char *gdl_study_text(const struct gdl_study *study, enum gdl_study_text text);
 
 /* The sandbox's limits (docs/gdl.md §5). */
 #define GDL_MEMORY_LIMIT (16u * 1024u * 1024u)

@@ -234,6 +234,13 @@ void gdl_validate_face(const struct gdl_value *value,
 void gdl_validate_study(const struct gdl_value *value,
 			struct gdl_report *report, struct gdl_study *study);
 
+/* A study's language = "pt-BR" and texts = { key = "...", ... }
+ * (study_texts.c): unknown languages, keys and placeholders reported. */
+void gdl_read_study_language(struct gdl_report *report, const char *path,
+			     const struct gdl_value *value, struct gdl_study *study);
+void gdl_read_study_texts(struct gdl_report *report, const char *path,
+			  const struct gdl_value *value, struct gdl_study *study);
+
 /* ---- emission (emit.c; the study's in study.c) ---- */
 
 /* Appends a float in the canonical style (gdl_format_number, as_float),

@@ -686,10 +686,11 @@ static void check_references(struct gdl_report *report,
 void gdl_validate_study(const struct gdl_value *value,
 			struct gdl_report *report, struct gdl_study *study)
 {
-	static const char *const keys[] = { "name", "title", "introduction",
-					    "closing", "gdl_dir", "face", "fps",
-					    "model", "scenes", "conditions",
-					    "questions", "design" };
+	static const char *const keys[] = { "name", "title", "language",
+					    "texts", "introduction", "closing",
+					    "gdl_dir", "face", "fps", "model",
+					    "scenes", "conditions", "questions",
+					    "design" };
 	const char *path = "Study";
 	memset(study, 0, sizeof *study);
 	study->fps = 25;
@@ -698,7 +699,7 @@ void gdl_validate_study(const struct gdl_value *value,
 	study->compare[0] = study->compare[1] = -1;
 	if (!gdl_expect_table(report, path, value, "a table"))
 		return;
-	gdl_check_keys(report, path, value, keys, 12);
+	gdl_check_keys(report, path, value, keys, 14);
 	char *part;
 	const struct gdl_value *item = field(value, path, "name", &part);
 	if (item)
@@ -709,6 +710,12 @@ void gdl_validate_study(const struct gdl_value *value,
 	else
 		gdl_report_path(report, path, "a study needs a title, shown to "
 				"its participants (title = \"...\")");
+	free(part);
+	if ((item = field(value, path, "language", &part)))
+		gdl_read_study_language(report, part, item, study);
+	free(part);
+	if ((item = field(value, path, "texts", &part)))
+		gdl_read_study_texts(report, part, item, study);
 	free(part);
 	if ((item = field(value, path, "introduction", &part)))
 		read_paragraphs(report, part, item, &study->introduction);
@@ -805,6 +812,8 @@ void gdl_study_free(struct gdl_study *study)
 {
 	free(study->name);
 	free(study->title);
+	for (size_t i = 0; i < GDL_STUDY_TEXT_COUNT; i++)
+		free(study->texts[i]);
 	free_strings(study->introduction.texts, study->introduction.count);
 	free_strings(study->closing.texts, study->closing.count);
 	free(study->gdl_dir);
@@ -973,6 +982,20 @@ void gdl_emit_study(struct strbuf *buf, const struct gdl_study *study)
 	strbuf_append(buf, "Study = {\n");
 	emit_text_field(buf, "  ", "name", study->name);
 	emit_text_field(buf, "  ", "title", study->title);
+	if (study->has_language)
+		emit_text_field(buf, "  ", "language",
+				gdl_study_language_name(study->language));
+	bool texts = false;
+	for (size_t i = 0; i < GDL_STUDY_TEXT_COUNT; i++) {
+		if (study->texts[i] == NULL)
+			continue;
+		if (!texts)
+			strbuf_append(buf, "  texts = {\n");
+		texts = true;
+		emit_text_field(buf, "    ", gdl_study_text_key(i), study->texts[i]);
+	}
+	if (texts)
+		strbuf_append(buf, "  },\n");
 	emit_paragraphs(buf, "introduction", &study->introduction);
 	emit_paragraphs(buf, "closing", &study->closing);
 	emit_text_field(buf, "  ", "gdl_dir", study->gdl_dir);

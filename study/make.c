@@ -258,9 +258,8 @@ static void fingerprint(const struct study *study, const struct animations *anim
 
 /* ---- the pages ---- */
 
+/* The start of a page, after <html ... lang="LANGUAGE">. */
 static const char *const page_head =
-	"<!DOCTYPE html>\n"
-	"<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n"
 	"<head>\n"
 	"<meta charset=\"utf-8\"/>\n"
 	"<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
@@ -307,6 +306,41 @@ static char *clip_name(const struct study *study, size_t scene)
 	return strbuf_take(&name);
 }
 
+/* Appends the page's first lines in language ("en", "pt-BR"). */
+static void append_page_head(struct strbuf *html, const char *language)
+{
+	strbuf_printf(html, "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" "
+			    "lang=\"%s\">\n",
+		      language);
+	strbuf_append(html, page_head);
+}
+
+/* Appends text (a study's text) escaped, its "{name}" replaced by value. */
+static void append_filled(struct strbuf *html, const char *text, const char *name,
+			  const char *value)
+{
+	const char *at = strstr(text, name);
+	struct strbuf filled = { 0 };
+	if (at) {
+		strbuf_append_bytes(&filled, text, (size_t)(at - text));
+		strbuf_append(&filled, value);
+		strbuf_append(&filled, at + strlen(name));
+	} else {
+		strbuf_append(&filled, text);
+	}
+	view_append_escaped(html, filled.data);
+	strbuf_free(&filled);
+}
+
+/* "Session N" in the study's language, escaped. */
+static void append_session_name(struct strbuf *html, const struct gdl_study *spec,
+				int session)
+{
+	char number[16];
+	snprintf(number, sizeof number, "%d", session);
+	append_filled(html, gdl_study_text(spec, GDL_TEXT_SESSION), "{number}", number);
+}
+
 /* Appends window.OLHAR_STUDY: what the page script needs, and nothing
  * that says which condition plays under which label. */
 static void append_session_data(struct strbuf *html, const struct study *study,
@@ -321,7 +355,12 @@ static void append_session_data(struct strbuf *html, const struct study *study,
 	append_paragraphs(html, &spec->introduction);
 	strbuf_append(html, ",\n\"closing\":");
 	append_paragraphs(html, &spec->closing);
-	strbuf_append(html, ",\n\"questions\":[");
+	strbuf_append(html, ",\n\"texts\":{");
+	for (size_t i = 0; i < GDL_STUDY_TEXT_COUNT; i++) {
+		strbuf_printf(html, "%s\"%s\":", i ? "," : "", gdl_study_text_key(i));
+		view_append_script_string(html, gdl_study_text(spec, i));
+	}
+	strbuf_append(html, "},\n\"questions\":[");
 	for (size_t i = 0; i < spec->question_count; i++) {
 		const struct gdl_study_question *question = &spec->questions[i];
 		strbuf_printf(html, "%s\n{\"id\":\"%s\",\"kind\":\"%s\",\"scope\":\"%s\","
@@ -399,21 +438,34 @@ static void session_page(struct strbuf *html, const struct study *study,
 			 const char *print, int session,
 			 const struct animations *animations)
 {
-	const char *title = study->spec->title ? study->spec->title : study->name;
-	strbuf_append(html, page_head);
+	const struct gdl_study *spec = study->spec;
+	const char *title = spec->title ? spec->title : study->name;
+	append_page_head(html, gdl_study_language_name(spec->language));
 	strbuf_append(html, "<title>");
 	view_append_escaped(html, title);
-	strbuf_printf(html, ", session %d</title>\n<style>/*<![CDATA[*/\n", session);
+	strbuf_append(html, ", ");
+	append_session_name(html, spec, session);
+	strbuf_append(html, "</title>\n<style>/*<![CDATA[*/\n");
 	strbuf_append(html, page_style);
 	view_player_style(html);
 	strbuf_append(html, "/*]]>*/</style>\n</head>\n<body>\n<header><h1>");
 	view_append_escaped(html, title);
-	strbuf_printf(html, "</h1><p>Session %d</p></header>\n"
-			    "<main id=\"study\"></main>\n<div id=\"stage\" hidden=\"hidden\">\n",
-		      session);
-	view_player_markup(html, false);
-	strbuf_append(html, "</div>\n<noscript><p>This questionnaire needs JavaScript."
-			    "</p></noscript>\n<script>//<![CDATA[\n");
+	strbuf_append(html, "</h1><p>");
+	append_session_name(html, spec, session);
+	strbuf_append(html, "</p></header>\n"
+			    "<main id=\"study\"></main>\n<div id=\"stage\" hidden=\"hidden\">\n");
+	struct view_player_words words = {
+		.face = gdl_study_text(spec, GDL_TEXT_FACE),
+		.play = gdl_study_text(spec, GDL_TEXT_PLAY),
+		.pause = gdl_study_text(spec, GDL_TEXT_PAUSE),
+		.frame = gdl_study_text(spec, GDL_TEXT_FRAME),
+		.time = gdl_study_text(spec, GDL_TEXT_TIME),
+		.keys = gdl_study_text(spec, GDL_TEXT_KEYS),
+	};
+	view_player_markup(html, false, &words);
+	strbuf_append(html, "</div>\n<noscript><p>");
+	view_append_escaped(html, gdl_study_text(spec, GDL_TEXT_NEEDS_JAVASCRIPT));
+	strbuf_append(html, "</p></noscript>\n<script>//<![CDATA[\n");
 	append_session_data(html, study, print, session, animations);
 	strbuf_append(html, "//]]></script>\n<script>//<![CDATA[\n");
 	view_player_script(html);
@@ -423,12 +475,13 @@ static void session_page(struct strbuf *html, const struct study *study,
 	strbuf_append(html, "//]]></script>\n</body>\n</html>\n");
 }
 
-/* The index: the sessions, and what to do with them. */
+/* The index, the researcher's page (in English): the sessions, and what to
+ * do with them. */
 static void index_page(struct strbuf *html, const struct study *study)
 {
 	const struct gdl_study *spec = study->spec;
 	const char *title = spec->title ? spec->title : study->name;
-	strbuf_append(html, page_head);
+	append_page_head(html, "en");
 	strbuf_append(html, "<title>");
 	view_append_escaped(html, title);
 	strbuf_append(html, "</title>\n<style>/*<![CDATA[*/\n");

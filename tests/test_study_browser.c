@@ -7,7 +7,9 @@
  * page's button. The files must import, and their report must be the one
  * of the same answers written by tests/study_answers.c into a database of
  * its own: so the page records what was clicked, under the right
- * conditions, with a checksum olhar accepts.
+ * conditions, with a checksum olhar accepts. The same study in Portuguese
+ * (examples/study/tese.gdl, language = "pt-BR") is taken too: its pages
+ * show the Portuguese texts and no English one, and its file imports.
  *
  * make check installs Debian's chromium and the npm packages first
  * (mk/browser-deps.sh); a missing one is a failure, never a skip.
@@ -34,7 +36,22 @@ struct fixture {
 	char *answers[SESSIONS];        /* the files the pages saved */
 	char *output[SESSIONS];         /* what the driver printed */
 	int status[SESSIONS];
+	/* The Portuguese study's first session. */
+	char *tese_db, *tese_folder, *tese_answers, *tese_output;
+	int tese_status;
 };
+
+/* The Portuguese texts a pt-BR session shows (docs/study.md, "Languages"),
+ * and English words it must not. */
+static const char tese_shown[] =
+	"Boas-vindas|Começar|Cena 1 de 4|Cena 4 de 4|Assista a cada animação quantas "
+	"vezes quiser e depois responda abaixo.|Animação A|Animação B|Mostrando a "
+	"animação B|Avançar|Voltar|Reproduzir|quadro|tempo|Últimas perguntas|(opcional)|"
+	"Muito obrigado|Salvar minhas respostas|Salvo. Envie o arquivo à equipe da "
+	"pesquisa.|Sessão 1";
+static const char tese_hidden[] =
+	"lee,behaviour,Animation,Scene,Watch,Next,Back,Play,Pause,Welcome,Start,Showing,"
+	"optional,frame";
 
 /* Fails unless the browser and the npm packages are there. */
 static void require_browser(void)
@@ -80,6 +97,22 @@ static int setup(void **state)
 		f->answers[s - 1] = strbuf_take(&answers);
 		strbuf_free(&page);
 	}
+	/* The Portuguese study, in a database of its own. */
+	f->tese_db = path_join(f->dir, "tese.db");
+	f->tese_folder = path_join(f->dir, "estudo");
+	f->tese_answers = path_join(f->dir, "tese-01.json");
+	char *tese = source_path("examples/study/tese.gdl");
+	made = run_olhar(&run, NULL, "--db", f->tese_db, "study", "make", tese, "-o",
+			 f->tese_folder, NULL);
+	run_result_free(&run);
+	free(tese);
+	if (made != 0)
+		return -1;
+	f->tese_status = shell(&f->tese_output,
+			       "node '%s' --page '%s/session-01.html' --save '%s' --session 1 "
+			       "--hidden '%s' --shown '%s' 2>&1",
+			       script, f->tese_folder, f->tese_answers, tese_hidden,
+			       tese_shown);
 	free(script);
 	return 0;
 }
@@ -91,6 +124,10 @@ static int teardown(void **state)
 		free(f->answers[s]);
 		free(f->output[s]);
 	}
+	free(f->tese_db);
+	free(f->tese_folder);
+	free(f->tese_answers);
+	free(f->tese_output);
 	scratch_remove(f->dir);
 	free(f->dir);
 	free(f->db);
@@ -207,11 +244,52 @@ static void test_saved_answers_import_and_report(void **state)
 	free(from_browser);
 }
 
+/* The Portuguese study runs: every check passes, its pages showed the
+ * Portuguese texts and none of the English words, and what its page saved
+ * imports, typed answers as typed. */
+static void test_portuguese_session(void **state)
+{
+	struct fixture *f = *state;
+	require_browser();
+	static const char *const checks[] = {
+		"scene-1-complete", "scene-2-complete", "scene-3-complete",
+		"scene-4-complete", "reload-keeps-answers", "animations-played",
+		"conditions-hidden", "saved", "texts-shown", "no-console-error",
+		"no-network-request",
+	};
+	const char *out = f->tese_output ? f->tese_output : "";
+	if (f->tese_status != 0 || strstr(out, "\nDONE\n") == NULL)
+		fail_msg("the pt-BR session: the driver did not finish (status %d):\n%s",
+			 f->tese_status, out);
+	for (size_t i = 0; i < sizeof checks / sizeof checks[0]; i++) {
+		char pass[80];
+		snprintf(pass, sizeof pass, "CHECK %s pass ", checks[i]);
+		if (strstr(out, pass) == NULL)
+			fail_msg("the pt-BR session: %s did not pass:\n%s", checks[i], out);
+	}
+	assert_non_null(strstr(out, "CHECK texts-shown pass 19 texts shown\n"));
+	assert_non_null(strstr(out, "CHECK saved pass tese-session-01.json after 18 questions\n"));
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", f->tese_db, "study", "import",
+				   f->tese_answers, NULL),
+			 0);
+	assert_string_equal(run.out, "study \"tese\": imported 1 session, 18 answers\n");
+	run_result_free(&run);
+	char *texts = NULL;
+	assert_int_equal(shell(&texts, "sqlite3 '%s' \"SELECT count(*) FROM study_response "
+				       "WHERE answer LIKE 'answer to %%'\"",
+			       f->tese_db),
+			 0);
+	assert_string_equal(texts, "3\n");
+	free(texts);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_sessions_taken_by_clicking),
 		cmocka_unit_test(test_saved_answers_import_and_report),
+		cmocka_unit_test(test_portuguese_session),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }

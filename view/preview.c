@@ -66,7 +66,6 @@ static const char *const player_style[] = {
 
 /* The face (inline SVG; ids are what the player drives) and the controls. */
 static const char *const player_face[] = {
-	"<svg id=\"face\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"-200 -235 400 470\" width=\"400\" height=\"470\" role=\"img\" aria-label=\"the character's face\">\n",
 	"<defs>\n",
 	"<clipPath id=\"clip-eye-left\"><ellipse cx=\"48\" cy=\"-20\" rx=\"30\" ry=\"16\"/></clipPath>\n",
 	"<clipPath id=\"clip-eye-right\"><ellipse cx=\"-48\" cy=\"-20\" rx=\"30\" ry=\"16\"/></clipPath>\n",
@@ -112,25 +111,21 @@ static const char *const player_face[] = {
 	"</g>\n",
 	"</g>\n",
 	"</svg>\n",
-	"<div class=\"controls\">\n",
-	"<button id=\"play\" type=\"button\">Play</button>\n",
-	"<input id=\"slider\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" step=\"1\" aria-label=\"frame\"/>\n",
-	"</div>\n",
-	"<dl class=\"readouts\">\n",
-	"<dt>frame</dt><dd id=\"frame-readout\">0</dd>\n",
-	"<dt>time</dt><dd id=\"time-readout\">0:00.000</dd>\n",
 	NULL,
+};
+
+/* The words of the player in English, the preview's. */
+static const struct view_player_words english_words = {
+	.face = "the character's face", .play = "Play", .pause = "Pause",
+	.frame = "frame", .time = "time",
+	.keys = "Space plays and pauses; the arrows step one frame (with Shift, "
+		"one second); Home and End go to the ends.",
 };
 
 /* The readout of the action, which a blinded page leaves out. */
 static const char *const action_readout =
 	"<dt>action</dt><dd id=\"action-readout\"></dd>\n";
 
-static const char *const player_keys[] = {
-	"</dl>\n",
-	"<p class=\"keys\">Space plays and pauses; the arrows step one frame (with Shift, one second); Home and End go to the ends.</p>\n",
-	NULL,
-};
 
 /* The player: window.olharPlayer (see docs/view.md for its API). */
 static const char *const player_script[] = {
@@ -394,13 +389,13 @@ static const char *const player_script[] = {
 	"      startTime = window.performance.now();\n",
 	"      startFrame = current;\n",
 	"      stats = { shown: 0, skipped: 0, seconds: 0 };\n",
-	"      parts.play.textContent = 'Pause';\n",
+	"      parts.play.textContent = parts.play.getAttribute('data-pause') || 'Pause';\n",
 	"      window.requestAnimationFrame(tick);\n",
 	"    }\n",
 	"\n",
 	"    function pause() {\n",
 	"      playing = false;\n",
-	"      parts.play.textContent = 'Play';\n",
+	"      parts.play.textContent = parts.play.getAttribute('data-play') || 'Play';\n",
 	"    }\n",
 	"\n",
 	"    function seek(frame) {\n",
@@ -652,12 +647,38 @@ void view_player_style(struct strbuf *html)
 	append_lines(html, player_style);
 }
 
-void view_player_markup(struct strbuf *html, bool with_action)
+/* Appends text between before and after, escaped. */
+static void append_word(struct strbuf *html, const char *before, const char *text,
+			const char *after)
 {
+	strbuf_append(html, before);
+	view_append_escaped(html, text);
+	strbuf_append(html, after);
+}
+
+void view_player_markup(struct strbuf *html, bool with_action,
+			const struct view_player_words *words)
+{
+	const struct view_player_words *w = words ? words : &english_words;
+	append_word(html, "<svg id=\"face\" xmlns=\"http://www.w3.org/2000/svg\" "
+			  "viewBox=\"-200 -235 400 470\" width=\"400\" height=\"470\" "
+			  "role=\"img\" aria-label=\"", w->face, "\">\n");
 	append_lines(html, player_face);
+	strbuf_append(html, "<div class=\"controls\">\n<button id=\"play\" type=\"button\"");
+	if (words) {
+		append_word(html, " data-play=\"", w->play, "\"");
+		append_word(html, " data-pause=\"", w->pause, "\"");
+	}
+	append_word(html, ">", w->play, "</button>\n");
+	append_word(html, "<input id=\"slider\" type=\"range\" min=\"0\" max=\"0\" "
+			  "value=\"0\" step=\"1\" aria-label=\"", w->frame, "\"/>\n");
+	strbuf_append(html, "</div>\n<dl class=\"readouts\">\n");
+	append_word(html, "<dt>", w->frame, "</dt><dd id=\"frame-readout\">0</dd>\n");
+	append_word(html, "<dt>", w->time, "</dt><dd id=\"time-readout\">0:00.000</dd>\n");
 	if (with_action)
 		strbuf_append(html, action_readout);
-	append_lines(html, player_keys);
+	strbuf_append(html, "</dl>\n");
+	append_word(html, "<p class=\"keys\">", w->keys, "</p>\n");
 }
 
 void view_player_script(struct strbuf *html)
@@ -681,7 +702,7 @@ void view_preview_html(const struct view_timeline *timeline,
 		strbuf_printf(html, ", frames %ld to %ld", timeline->first_frame,
 			      timeline->first_frame + timeline->frame_count - 1);
 	strbuf_printf(html, "</h1>\n");
-	view_player_markup(html, true);
+	view_player_markup(html, true, NULL);
 	strbuf_append(html, "<noscript><p>This preview needs JavaScript to play.</p></noscript>\n"
 			    "</main>\n");
 	strbuf_append(html, "<script>//<![CDATA[\nwindow.OLHAR_PREVIEW_DATA = ");

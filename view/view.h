@@ -306,10 +306,19 @@ void view_preview_html(const struct view_timeline *timeline,
  * script that defines window.olharPlayer(data) (inside a <script>; its API
  * is docs/view.md's), and view_player_data the data of one animation as a
  * JavaScript object literal (with_actions false leaves out its name and
- * its actions). The page must have one face and one player.
+ * its actions). The page must have one face and one player. words, when
+ * not NULL, are the words of the controls in the page's language (the
+ * preview's English otherwise); they are escaped.
  */
+struct view_player_words {
+	const char *face;           /* the face's accessible name */
+	const char *play, *pause;   /* the button */
+	const char *frame, *time;   /* the readouts (and the slider's name) */
+	const char *keys;           /* the line on the keys */
+};
 void view_player_style(struct strbuf *html);
-void view_player_markup(struct strbuf *html, bool with_action);
+void view_player_markup(struct strbuf *html, bool with_action,
+			const struct view_player_words *words);
 void view_player_script(struct strbuf *html);
 void view_player_data(const struct view_timeline *timeline, bool with_actions,
 		      struct strbuf *html);

@@ -10,7 +10,7 @@
  *
  * Usage:
  *   node take_study.js --page SESSION.html --save FILE.json --session N
- *        [--hidden WORD,WORD]
+ *        [--hidden WORD,WORD] [--shown 'TEXT|TEXT']
  *
  * The answers are a function of where they are asked, so that the test can
  * compute what the report must say: a rating of the animation under label
@@ -18,7 +18,10 @@
  * s on a scale of p points is 1 + (3 t + 2 L + s) mod p; a choice is the label t mod 2 (A or B), but
  * "none" in trial 3 when the question offers it; a rating of the session
  * is 1 + s mod p; a text is "answer to QUESTION".
- * --hidden names words the page must not show (the conditions' names).
+ * --hidden names words the page must not show (the conditions' names, or
+ * English words on a page in another language); --shown names texts the
+ * pages must show somewhere, from the welcome to the save button (the
+ * fixed texts of the page's language).
  *
  * Prints "CHECK name pass|fail detail" lines, then "DONE"; exits 0 when
  * the checks ran, 2 on a usage error, 3 when the browser could not be
@@ -39,7 +42,7 @@ const FLAGS = [
 ];
 
 function parseArguments(argv) {
-  const options = { hidden: [] };
+  const options = { hidden: [], shown: [] };
   for (let i = 0; i < argv.length; i += 2) {
     const name = argv[i];
     const value = argv[i + 1];
@@ -48,6 +51,7 @@ function parseArguments(argv) {
     else if (name === '--save') options.save = path.resolve(value);
     else if (name === '--session') options.session = Number(value);
     else if (name === '--hidden') options.hidden = value.split(',').filter(Boolean);
+    else if (name === '--shown') options.shown = value.split('|').filter(Boolean);
     else throw new Error(`unknown option ${name}`);
   }
   if (!options.page || !options.save || !options.session)
@@ -128,6 +132,8 @@ async function main() {
     await page.goto(pageUrl, { waitUntil: 'load' });
     const trials = await page.evaluate(() => window.OLHAR_STUDY.trials.length);
     const labels = await page.evaluate(() => window.OLHAR_STUDY.trials[0].labels);
+    /* Everything the pages showed, for --shown. */
+    let seen = await page.evaluate(() => document.body.innerText);
     await page.click('#next');
     let asked = 0, played = 0, hiddenShown = [];
     for (let step = 1; step <= trials; step++) {
@@ -141,18 +147,23 @@ async function main() {
         if (frames > 0 && moved > 0) played++;
       }
       const text = await page.evaluate(() => document.body.innerText);
+      seen += '\n' + text;
       for (const word of options.hidden)
         if (new RegExp(`\\b${word}\\b`, 'i').test(text)) hiddenShown.push(`${word} (scene ${step})`);
       asked += await answerStep(page, options.session);
       if (step === 2) {
         /* A reload must keep the answers and the step. */
+        const before = await page.evaluate(() => ({
+          heading: document.querySelector('h2').textContent,
+          checked: document.querySelectorAll('input:checked').length,
+        }));
         await page.reload({ waitUntil: 'load' });
         const kept = await page.evaluate(() => ({
           heading: document.querySelector('h2').textContent,
           checked: document.querySelectorAll('input:checked').length,
         }));
-        check('reload-keeps-answers', kept.heading.startsWith('Scene 2 of') && kept.checked > 0,
-              `after a reload: "${kept.heading}", ${kept.checked} answers checked`);
+        check('reload-keeps-answers', kept.heading === before.heading && kept.checked === before.checked &&
+              kept.checked > 0, `after a reload: "${kept.heading}", ${kept.checked} answers checked`);
       }
       const enabled = await page.evaluate(() => !document.getElementById('next').disabled);
       check(`scene-${step}-complete`, enabled, enabled ? 'next enabled' : 'answers missing');
@@ -162,12 +173,18 @@ async function main() {
           `${played} of ${trials * labels.length} animations played`);
     check('conditions-hidden', hiddenShown.length === 0,
           hiddenShown.length ? `shown: ${hiddenShown.join(', ')}` : 'no condition named');
+    seen += '\n' + await page.evaluate(() => document.body.innerText);
     asked += await answerStep(page, options.session);
     await page.click('#next');
+    seen += '\n' + await page.evaluate(() => document.body.innerText);
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
     await download.saveAs(options.save);
     check('saved', fs.existsSync(options.save),
           `${download.suggestedFilename()} after ${asked} questions`);
+    seen += '\n' + await page.evaluate(() => document.body.innerText);
+    const absent = options.shown.filter((text) => !seen.includes(text));
+    check('texts-shown', absent.length === 0,
+          absent.length ? `not shown: ${absent.join(' | ')}` : `${options.shown.length} texts shown`);
     check('no-console-error', problems.length === 0, problems.length ? problems.join(' | ') : 'none');
     check('no-network-request', requests.length === 0, requests.length ? requests.join(' ') : 'none');
     await context.close();
