@@ -222,3 +222,69 @@ const struct cmd_entry cmd_study_report_entry = {
 	"                     Figure 6.2\n",
 	.exec = study_report_exec,
 };
+
+/* ---- study export ---- */
+
+static const char *const export_format_names[] = { "csv", "json" };
+
+static const struct cmd_option export_options[] = {
+	{ "study", 0, "NAME", OPTION_STUDY, 0 },
+	{ "format", 0, "csv|json", OPTION_FORMAT, 0 },
+	{ "output", 'o', "FILE", OPTION_OUTPUT, CMD_OPTION_OUTPUT },
+	{ 0 },
+};
+
+static int study_export_exec(struct cli_context *context, struct olhar_error *err)
+{
+	const char *name = cli_option_value(context, OPTION_STUDY);
+	const char *output = cli_option_value(context, OPTION_OUTPUT);
+	const char *format_name = cli_option_value(context, OPTION_FORMAT);
+	size_t format = STUDY_EXPORT_CSV;
+	if (format_name && cli_parse_choice("--format", "format", format_name,
+					    export_format_names, 2, &format, err))
+		return err->status;
+	struct strbuf out = { 0 };
+	char *notice = NULL;
+	size_t rows = 0;
+	int status = study_export(context->database_path, name,
+				  (enum study_export_format)format, &out, &rows,
+				  &notice, err);
+	cli_notice(notice);
+	free(notice);
+	if (status == OLHAR_OK && output) {
+		status = view_write_file(output, out.data, out.length, err);
+		if (status == OLHAR_OK)
+			cli_notice_printf("wrote %zu answer%s to %s", rows,
+					  rows == 1 ? "" : "s", output);
+	} else if (status == OLHAR_OK) {
+		fwrite(out.data, 1, out.length, stdout);
+	}
+	strbuf_free(&out);
+	return status;
+}
+
+const struct cmd_entry cmd_study_export_entry = {
+	.group = "study",
+	.name = "export",
+	.operands = "",
+	.maximum_operands = 0,
+	.options = export_options,
+	.summary = "every answer of a study, one row a trial's answer, for R or Python",
+	.help =
+	"Writes every answer the database holds for a study (--study NAME, or\n"
+	"the only one), one row an answer, session by session in the order\n"
+	"imported: participant, session, trial, scene, condition, label,\n"
+	"question, answer, response_ms. condition and label are the animation\n"
+	"rated, or the one chosen; answer is the rating, the label chosen\n"
+	"(\"none\" for none of them) or the text; response_ms the milliseconds\n"
+	"from when the page first showed the trial (for a session's question,\n"
+	"its last questions) to the answer's last change. What does not apply,\n"
+	"or is not known (answers files of pages that recorded no times), is\n"
+	"empty in CSV and null in JSON. docs/study.md, \"Exporting the answers\".\n"
+	"\n"
+	"  --study NAME       the study (needed when the database holds several)\n"
+	"  --format F         csv (the default; RFC 4180's quoting) or json (an\n"
+	"                     array of objects)\n"
+	"  -o, --output FILE  write the rows to FILE instead of stdout\n",
+	.exec = study_export_exec,
+};

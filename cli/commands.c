@@ -56,6 +56,7 @@ extern const struct cmd_entry cmd_render_entry;
 extern const struct cmd_entry cmd_study_make_entry;
 extern const struct cmd_entry cmd_study_import_entry;
 extern const struct cmd_entry cmd_study_report_entry;
+extern const struct cmd_entry cmd_study_export_entry;
 
 const struct cmd_entry *const cli_commands[] = {
 	&cmd_help_entry,
@@ -110,5 +111,6 @@ const struct cmd_entry *const cli_commands[] = {
 	&cmd_study_make_entry,
 	&cmd_study_import_entry,
 	&cmd_study_report_entry,
+	&cmd_study_export_entry,
 	NULL,
 };

@@ -703,12 +703,16 @@ int db_study_session_add(struct db *db, const struct db_study_session *session,
 
 /* One answer (schema/004_study.sql says what each column holds): trial
  * and repetition 0 and strings NULL where they do not apply, value NAN
- * when it is no rating. session is set by db_study_response_each. */
+ * when it is no rating, response_ms the response time
+ * (schema/010_response_times.sql), -1 when not known. session and
+ * participant are set by db_study_response_each. */
 struct db_study_response {
 	int session;
+	char *participant;
 	int trial, repetition;
 	char *scene, *question, *condition, *label, *answer;
 	double value;
+	int64_t response_ms;
 };
 
 /* Stores an answer of session (its row id) inside the caller's
@@ -718,7 +722,8 @@ int db_study_response_add(struct db *db, int64_t session,
 			  struct olhar_error *err);
 
 /* Visits every answer of the study, session by session in the order
- * stored; the strings are valid during the visit only. */
+ * stored; the strings are valid during the visit only. A database read
+ * as it is without the response times gives -1 for each. */
 int db_study_response_each(struct db *db, int64_t study,
 			   int (*visit)(const struct db_study_response *response,
 					void *data),

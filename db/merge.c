@@ -1788,15 +1788,20 @@ static int session_copy(struct merge *m, sqlite3_stmt *session, int64_t study,
 	int64_t id = sqlite3_last_insert_rowid(db_handle(m->db));
 	if (status != OLHAR_OK)
 		return status;
-	if (other_prepare(m, "SELECT trial, scene, repetition, question, condition, "
-			     "label, value, answer FROM study_response WHERE session = ?1 "
-			     "ORDER BY id",
+	/* The response times, where the other copy has them (migration 10). */
+	if (other_prepare(m, other_has_column(m, "study_response", "response_ms")
+				     ? "SELECT trial, scene, repetition, question, condition, "
+				       "label, value, answer, response_ms FROM study_response "
+				       "WHERE session = ?1 ORDER BY id"
+				     : "SELECT trial, scene, repetition, question, condition, "
+				       "label, value, answer, NULL FROM study_response "
+				       "WHERE session = ?1 ORDER BY id",
 			  &answers, err))
 		return err->status;
 	if (db_prepare(m->db,
 		       "INSERT INTO study_response (session, trial, scene, repetition, "
-		       "question, condition, label, value, answer) VALUES (?1, ?2, ?3, "
-		       "?4, ?5, ?6, ?7, ?8, ?9)",
+		       "question, condition, label, value, answer, response_ms) VALUES "
+		       "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
 		       &answer, err)) {
 		sqlite3_finalize(answers);
 		return err->status;
@@ -1804,7 +1809,7 @@ static int session_copy(struct merge *m, sqlite3_stmt *session, int64_t study,
 	sqlite3_bind_int64(answers, 1, sqlite3_column_int64(session, 0));
 	while (status == OLHAR_OK && sqlite3_step(answers) == SQLITE_ROW) {
 		sqlite3_bind_int64(answer, 1, id);
-		for (int i = 0; i < 8; i++)
+		for (int i = 0; i < 9; i++)
 			sqlite3_bind_value(answer, i + 2, sqlite3_column_value(answers, i));
 		if (sqlite3_step(answer) != SQLITE_DONE)
 			status = db_fail(m->db, "adding a study answer", err);

@@ -237,8 +237,8 @@ int db_study_response_add(struct db *db, int64_t session,
 {
 	sqlite3_stmt *statement;
 	if (db_prepare(db, "INSERT INTO study_response (session, trial, scene, "
-			   "repetition, question, condition, label, value, answer) "
-			   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+			   "repetition, question, condition, label, value, answer, "
+			   "response_ms) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
 		       &statement, err))
 		return err->status;
 	sqlite3_bind_int64(statement, 1, session);
@@ -253,6 +253,10 @@ int db_study_response_add(struct db *db, int64_t session,
 	else
 		sqlite3_bind_double(statement, 8, response->value);
 	db_bind_text(statement, 9, response->answer);
+	if (response->response_ms >= 0)
+		sqlite3_bind_int64(statement, 10, response->response_ms);
+	else
+		sqlite3_bind_null(statement, 10);
 	int status = OLHAR_OK;
 	if (sqlite3_step(statement) != SQLITE_DONE)
 		status = db_fail(db, "storing an answer", err);
@@ -268,18 +272,34 @@ static char *column_or_null(sqlite3_stmt *statement, int column)
 	return db_column_strdup(statement, column);
 }
 
+/* Whether study_response has its response times (a database read as it
+ * is may be older than schema/010_response_times.sql). */
+static bool responses_have_times(struct db *db)
+{
+	int64_t count = 0;
+	struct olhar_error ignored;
+	return db_query_integer(db, "SELECT count(*) FROM pragma_table_info("
+				    "'study_response') WHERE name = 'response_ms'",
+				&count, &ignored) == OLHAR_OK &&
+	       count == 1;
+}
+
 int db_study_response_each(struct db *db, int64_t study,
 			   int (*visit)(const struct db_study_response *response,
 					void *data),
 			   void *data, struct olhar_error *err)
 {
 	sqlite3_stmt *statement;
-	if (db_prepare(db, "SELECT s.session, r.trial, r.scene, r.repetition, "
-			   "r.question, r.condition, r.label, r.value, r.answer "
-			   "FROM study_response r JOIN study_session s ON "
-			   "s.id = r.session WHERE s.study = ?1 "
-			   "ORDER BY s.session, r.id",
-		       &statement, err))
+	const char *sql = responses_have_times(db)
+		? "SELECT s.session, r.trial, r.scene, r.repetition, r.question, "
+		  "r.condition, r.label, r.value, r.answer, s.participant, "
+		  "r.response_ms FROM study_response r JOIN study_session s ON "
+		  "s.id = r.session WHERE s.study = ?1 ORDER BY s.session, r.id"
+		: "SELECT s.session, r.trial, r.scene, r.repetition, r.question, "
+		  "r.condition, r.label, r.value, r.answer, s.participant, NULL "
+		  "FROM study_response r JOIN study_session s ON s.id = r.session "
+		  "WHERE s.study = ?1 ORDER BY s.session, r.id";
+	if (db_prepare(db, sql, &statement, err))
 		return err->status;
 	sqlite3_bind_int64(statement, 1, study);
 	int status = OLHAR_OK, result;
@@ -296,6 +316,10 @@ int db_study_response_each(struct db *db, int64_t study,
 					 ? NAN
 					 : sqlite3_column_double(statement, 7),
 			.answer = column_or_null(statement, 8),
+			.participant = db_column_strdup(statement, 9),
+			.response_ms = sqlite3_column_type(statement, 10) == SQLITE_NULL
+					       ? -1
+					       : sqlite3_column_int64(statement, 10),
 		};
 		status = visit(&response, data);
 		free(response.scene);
@@ -303,6 +327,7 @@ int db_study_response_each(struct db *db, int64_t study,
 		free(response.condition);
 		free(response.label);
 		free(response.answer);
+		free(response.participant);
 	}
 	if (status == OLHAR_OK && result != SQLITE_DONE)
 		status = db_fail(db, "reading the answers", err);

@@ -20,6 +20,7 @@
 /* One file's answers as checked, ready to store. */
 struct checked_file {
 	const char *path;
+	int version;                    /* of the file's format */
 	int session;
 	char *participant, *started, *finished;
 	char checksum[SHA256_HEX_SIZE];
@@ -182,6 +183,7 @@ static void check_answer(struct import_run *run, const char *path, const cJSON *
 	const cJSON *choice_item = cJSON_GetObjectItemCaseSensitive(answer, "choice");
 	const cJSON *value_item = cJSON_GetObjectItemCaseSensitive(answer, "value");
 	const cJSON *text_item = cJSON_GetObjectItemCaseSensitive(answer, "text");
+	const cJSON *ms_item = cJSON_GetObjectItemCaseSensitive(answer, "ms");
 	const char *id = string_member(run, path, answer, "question");
 	if (id == NULL)
 		return;
@@ -194,7 +196,7 @@ static void check_answer(struct import_run *run, const char *path, const cJSON *
 	}
 	const struct gdl_study_question *question = &spec->questions[q];
 	size_t trials = study_trial_count(spec);
-	struct db_study_response response = { .value = NAN };
+	struct db_study_response response = { .value = NAN, .response_ms = -1 };
 	struct study_trial trial = { 0 };
 	const char *label = NULL, *choice = NULL;
 	if (question->scope == GDL_SCOPE_SESSION) {
@@ -249,6 +251,19 @@ static void check_answer(struct import_run *run, const char *path, const cJSON *
 		return;
 	}
 	bool valid = true;
+	if (ms_item && file->version < 2) {
+		problem(run, path, "%s.ms: answers files of version %d have no response "
+				   "times; this one says version %d",
+			where, 2, file->version);
+		valid = false;
+	} else if (ms_item && !whole_in(ms_item, 0, STUDY_MAX_RESPONSE_MS)) {
+		problem(run, path, "%s.ms: expected the response time, a whole number of "
+				   "milliseconds from 0 to %.0f",
+			where, STUDY_MAX_RESPONSE_MS);
+		valid = false;
+	} else if (ms_item) {
+		response.response_ms = (int64_t)ms_item->valuedouble;
+	}
 	if (question->kind == GDL_QUESTION_CHOICE) {
 		choice = cJSON_IsString(choice_item) ? choice_item->valuestring : NULL;
 		bool none = choice && strcmp(choice, "none") == 0 && question->none;
@@ -306,6 +321,11 @@ static void check_answer(struct import_run *run, const char *path, const cJSON *
 	strbuf_append_char(checksum, '\t');
 	if (cJSON_IsString(text_item))
 		strbuf_append(checksum, text_item->valuestring);
+	if (file->version >= 2) {
+		strbuf_append_char(checksum, '\t');
+		if (response.response_ms >= 0)
+			strbuf_printf(checksum, "%lld", (long long)response.response_ms);
+	}
 	strbuf_append_char(checksum, '\n');
 	response.question = xstrdup(id);
 	if (!valid) {
@@ -481,10 +501,13 @@ static void check_file(struct import_run *run, const char *path, struct checked_
 	if (format && strcmp(format, STUDY_ANSWERS_FORMAT) != 0)
 		problem(run, path, "format: %s is not an answers file's (\"%s\")",
 			text_dquoted(format, shown), STUDY_ANSWERS_FORMAT);
-	else if (format && !whole_in(version, STUDY_ANSWERS_VERSION, STUDY_ANSWERS_VERSION))
-		problem(run, path, "version: this olhar reads answers files of version "
-				   "%d",
-			STUDY_ANSWERS_VERSION);
+	else if (format && !whole_in(version, STUDY_ANSWERS_FIRST_VERSION,
+				    STUDY_ANSWERS_VERSION))
+		problem(run, path, "version: this olhar reads answers files of versions "
+				   "%d to %d",
+			STUDY_ANSWERS_FIRST_VERSION, STUDY_ANSWERS_VERSION);
+	else if (format)
+		file->version = (int)version->valuedouble;
 	const char *name = string_member(run, path, root, "study");
 	const char *print = string_member(run, path, root, "fingerprint");
 	const char *participant = string_member(run, path, root, "participant");
@@ -516,7 +539,7 @@ static void check_file(struct import_run *run, const char *path, struct checked_
 	struct strbuf lines = { 0 }, seen = { 0 };
 	strbuf_append_char(&seen, '\n');
 	strbuf_printf(&lines, "%s %d\n%s\n%s\n%d\n%s\n%s\n%s\n", STUDY_ANSWERS_FORMAT,
-		      STUDY_ANSWERS_VERSION, name, print, file->session, participant,
+		      file->version, name, print, file->session, participant,
 		      started, finished);
 	int index = 0;
 	const cJSON *answer;

@@ -6,6 +6,8 @@
 
 #include "study/study.h"
 
+struct db_study;
+
 /* The session pages' script (study/page_script.c), line by line, NULL
  * last. */
 extern const char *const study_page_script[];
@@ -15,14 +17,28 @@ extern const char *const study_page_script[];
 #define STUDY_MARKER ".olhar-study"
 
 /* The first line of an answers file's checksum text and its format
- * name (docs/study.md, "The answers file"). */
+ * name (docs/study.md, "The answers file"). The pages write version 2
+ * (answers with their response times, "ms"); import reads version 1 too,
+ * the files of pages made before, whose answers have no time. */
 #define STUDY_ANSWERS_FORMAT "olhar-study-answers"
-#define STUDY_ANSWERS_VERSION 1
+#define STUDY_ANSWERS_VERSION 2
+#define STUDY_ANSWERS_FIRST_VERSION 1
+
+/* The longest response time import takes, in ms (about 31 years: any a
+ * clock gives; olhar's own bound, to keep it an exact whole number). */
+#define STUDY_MAX_RESPONSE_MS 1e12
 
 /* Opens the database for a study command (created when missing and
  * create is true); *notice as in struct study_made. */
 int study_open_database(const char *database_path, bool create, bool read_only,
 			struct db **db, char **notice, struct olhar_error *err);
+
+/* The study called name (NULL: the only one) of the open database into
+ * *row (db_study_free); none is OLHAR_INVALID saying which the database
+ * holds, or how to make one (database_path names it). */
+int study_find_recorded(struct db *db, const char *database_path,
+			const char *name, struct db_study *row,
+			struct olhar_error *err);
 
 /*
  * A scene's clip as the study file writes it (study/clip.c): returns the

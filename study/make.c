@@ -30,6 +30,29 @@ int study_open_database(const char *database_path, bool create, bool read_only,
 	return status;
 }
 
+int study_find_recorded(struct db *db, const char *database_path,
+			const char *name, struct db_study *row,
+			struct olhar_error *err)
+{
+	bool found;
+	int status = db_study_get(db, name, row, &found, err);
+	if (status != OLHAR_OK || found)
+		return status;
+	struct strbuf names = { 0 };
+	db_study_names(db, &names, err);
+	status = name && names.length
+			 ? error_set(err, OLHAR_INVALID,
+				     "--study %s: the database holds no such study "
+				     "(it holds %s)",
+				     name, names.data)
+			 : error_set(err, OLHAR_INVALID,
+				     "%s: the database holds no study; make one with "
+				     "olhar study make STUDY.gdl -o DIR",
+				     database_path);
+	strbuf_free(&names);
+	return status;
+}
+
 /* ---- playing the animations ---- */
 
 /* Resolves a state for one condition: its expressions folder first, then

@@ -994,24 +994,7 @@ int study_report(const char *database_path, const char *name,
 	if (status != OLHAR_OK)
 		return status;
 	struct db_study row;
-	bool found;
-	status = db_study_get(db, name, &row, &found, err);
-	if (status == OLHAR_OK && !found) {
-		struct strbuf names = { 0 };
-		db_study_names(db, &names, err);
-		status = name && names.length
-				 ? error_set(err, OLHAR_INVALID,
-					     "--study %s: the database holds no such study "
-					     "(it holds %s)",
-					     name, names.data)
-				 : error_set(err, OLHAR_INVALID,
-					     "%s: the database holds no study; make one with "
-					     "olhar study make STUDY.gdl -o DIR",
-					     database_path);
-		strbuf_free(&names);
-		db_close(db);
-		return status;
-	}
+	status = study_find_recorded(db, database_path, name, &row, err);
 	if (status != OLHAR_OK) {
 		db_close(db);
 		return status;

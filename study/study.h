@@ -186,6 +186,23 @@ int study_report(const char *database_path, const char *name,
 		 enum study_report_format format, struct strbuf *out,
 		 struct strbuf *chart, char **notice, struct olhar_error *err);
 
+/* ---- export ---- */
+
+enum study_export_format { STUDY_EXPORT_CSV, STUDY_EXPORT_JSON };
+
+/*
+ * Appends every answer of a study the database holds (name NULL: the only
+ * one) to out, one row an answer, session by session in the order
+ * imported (docs/study.md, "Exporting the answers"): participant,
+ * session, trial, scene, condition, label, question, answer and
+ * response_ms, empty (CSV) or null (JSON) where they do not apply or are
+ * not known. CSV fields are quoted as RFC 4180 says; JSON is an array of
+ * objects. *rows gets how many; *notice as in struct study_made.
+ */
+int study_export(const char *database_path, const char *name,
+		 enum study_export_format format, struct strbuf *out,
+		 size_t *rows, char **notice, struct olhar_error *err);
+
 /* ---- statistics (study/statistics.c): pure functions ---- */
 
 /* The mean, the median and the sample standard deviation of count values

@@ -20,13 +20,21 @@ const char *study_policy_choice(int trial, bool has_none)
 	return trial % 2 ? "B" : "A";
 }
 
-/* Appends one answer to json and its line to lines. */
+long study_policy_ms(int n)
+{
+	return 1500 + 250L * n;
+}
+
+/* Appends one answer to json and its line to lines; count[0] counts the
+ * answers, count[1] is the one left out, count[2] the file's version. */
 static void answer(struct strbuf *json, struct strbuf *lines, int *count, int trial,
 		   const char *scene, const char *question, const char *label,
 		   const char *choice, int value, const char *text)
 {
 	if (++count[0] == count[1])
 		return;
+	/* The answers written so far, for their response time. */
+	int written = count[0] - (count[1] > 0 && count[1] < count[0]);
 	strbuf_append(json, count[0] == 1 || (count[0] == 2 && count[1] == 1) ? "\n  {" : ",\n  {");
 	if (trial)
 		strbuf_printf(json, "\"trial\": %d, \"scene\": \"%s\", ", trial, scene);
@@ -39,6 +47,8 @@ static void answer(struct strbuf *json, struct strbuf *lines, int *count, int tr
 		strbuf_printf(json, ", \"value\": %d", value);
 	if (text)
 		strbuf_printf(json, ", \"text\": \"%s\"", text);
+	if (count[2] >= 2)
+		strbuf_printf(json, ", \"ms\": %ld", study_policy_ms(written));
 	strbuf_append_char(json, '}');
 	if (trial)
 		strbuf_printf(lines, "%d", trial);
@@ -46,19 +56,29 @@ static void answer(struct strbuf *json, struct strbuf *lines, int *count, int tr
 		      label ? label : "", choice ? choice : "");
 	if (value)
 		strbuf_printf(lines, "%d", value);
-	strbuf_printf(lines, "\t%s\n", text ? text : "");
+	strbuf_printf(lines, "\t%s", text ? text : "");
+	if (count[2] >= 2)
+		strbuf_printf(lines, "\t%ld", study_policy_ms(written));
+	strbuf_append_char(lines, '\n');
 }
 
 void study_answers_file(const struct study *study, const char *fingerprint,
 			int session, int omit, struct strbuf *json)
 {
+	study_answers_file_version(study, fingerprint, session, omit, 2, json);
+}
+
+void study_answers_file_version(const struct study *study, const char *fingerprint,
+				int session, int omit, int version, struct strbuf *json)
+{
 	const struct gdl_study *spec = study->spec;
 	struct strbuf lines = { 0 }, answers = { 0 };
 	const char *participant = "0123abcd", *started = "2026-01-02T10:00:00.000Z",
 		   *finished = "2026-01-02T10:20:00.000Z";
-	strbuf_printf(&lines, "olhar-study-answers 1\n%s\n%s\n%d\n%s\n%s\n%s\n",
-		      study->name, fingerprint, session, participant, started, finished);
-	int count[2] = { 0, omit };
+	strbuf_printf(&lines, "olhar-study-answers %d\n%s\n%s\n%d\n%s\n%s\n%s\n",
+		      version, study->name, fingerprint, session, participant, started,
+		      finished);
+	int count[3] = { 0, omit, version };
 	size_t trials = study_trial_count(spec);
 	for (size_t t = 0; t < trials; t++) {
 		struct study_trial trial;
@@ -120,13 +140,13 @@ void study_answers_file(const struct study *study, const char *fingerprint,
 	}
 	char checksum[SHA256_HEX_SIZE];
 	sha256_hex(lines.data, lines.length, checksum);
-	strbuf_printf(json, "{\n \"format\": \"olhar-study-answers\",\n \"version\": 1,\n"
+	strbuf_printf(json, "{\n \"format\": \"olhar-study-answers\",\n \"version\": %d,\n"
 			    " \"study\": \"%s\",\n \"fingerprint\": \"%s\",\n \"session\": %d,\n"
 			    " \"participant\": \"%s\",\n \"started\": \"%s\",\n"
 			    " \"finished\": \"%s\",\n \"answers\": [%s\n ],\n"
 			    " \"checksum\": \"%s\"\n}\n",
-		      study->name, fingerprint, session, participant, started, finished,
-		      answers.data, checksum);
+		      version, study->name, fingerprint, session, participant, started,
+		      finished, answers.data, checksum);
 	strbuf_free(&lines);
 	strbuf_free(&answers);
 }

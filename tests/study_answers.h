@@ -16,12 +16,21 @@ int study_policy_rating(int session, int trial, int position, int points);
 /* take_study.js's choice in trial (1..): "A", "B" or "none". */
 const char *study_policy_choice(int trial, bool has_none);
 
+/* The response time the tests' files give the n-th answer of a file
+ * (1..): 1500 + 250 n ms. */
+long study_policy_ms(int n);
+
 /*
  * Appends session's answers file for study (loaded from its file), by the
- * policy, with fingerprint and its checksum, to json. Every question is
- * answered but the omit-th answer (1..; 0: none is left out).
+ * policy, with fingerprint and its checksum, to json, in the format the
+ * pages write now (version 2: each answer with its response time, by
+ * study_policy_ms). Every question is answered but the omit-th answer
+ * (1..; 0: none is left out). study_answers_file_version writes version 1
+ * (the pages' format before response times) or 2.
  */
 void study_answers_file(const struct study *study, const char *fingerprint,
 			int session, int omit, struct strbuf *json);
+void study_answers_file_version(const struct study *study, const char *fingerprint,
+				int session, int omit, int version, struct strbuf *json);
 
 #endif

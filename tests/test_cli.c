@@ -319,9 +319,9 @@ static void test_every_command_has_help(void **state)
 		count++;
 	}
 	/* help, version; 6 db, 8 film, 3 character, 2 annotator, 3 emotion,
-	 * 11 annotate, 5 gdl, 3 study; compile, coverage, agreement, check,
+	 * 11 annotate, 5 gdl, 4 study; compile, coverage, agreement, check,
 	 * generate, model check, plot, preview, render. */
-	assert_int_equal(count, 52);
+	assert_int_equal(count, 53);
 	free(commands);
 }
 

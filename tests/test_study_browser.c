@@ -25,6 +25,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "tests/harness.h"
 #include "tests/study_answers.h"
 
@@ -244,6 +246,47 @@ static void test_saved_answers_import_and_report(void **state)
 	free(from_browser);
 }
 
+/* The pages record response times: each saved answer carries its ms,
+ * from its trial's first showing to its last change. The driver plays
+ * both animations of a trial (150 ms each, at least) before it answers,
+ * and gives up after 150 s, which bound them. */
+static void test_response_times_recorded(void **state)
+{
+	struct fixture *f = *state;
+	require_browser();
+	for (int s = 0; s < SESSIONS; s++) {
+		char *text = file_read(f->answers[s]);
+		cJSON *root = cJSON_Parse(text);
+		free(text);
+		assert_non_null(root);
+		assert_int_equal(cJSON_GetObjectItemCaseSensitive(root, "version")->valueint, 2);
+		const cJSON *answers = cJSON_GetObjectItemCaseSensitive(root, "answers");
+		assert_int_equal(cJSON_GetArraySize(answers), 18);
+		const cJSON *answer;
+		double previous = 0;
+		int previous_trial = -1;
+		cJSON_ArrayForEach(answer, answers) {
+			const cJSON *ms = cJSON_GetObjectItemCaseSensitive(answer, "ms");
+			const cJSON *trial = cJSON_GetObjectItemCaseSensitive(answer, "trial");
+			if (!cJSON_IsNumber(ms))
+				fail_msg("session %d: an answer without its time", s + 1);
+			if (ms->valuedouble != (double)(long)ms->valuedouble ||
+			    ms->valuedouble > 150000 || (trial && ms->valuedouble < 300))
+				fail_msg("session %d: an answer of trial %d in %.1f ms", s + 1,
+					 trial ? trial->valueint : 0, ms->valuedouble);
+			/* Within a trial (and among the session's answers) the
+			 * driver answers in the file's order. */
+			int number = trial ? trial->valueint : 0;
+			if (number == previous_trial && ms->valuedouble < previous)
+				fail_msg("session %d: the answers of trial %d out of order",
+					 s + 1, number);
+			previous_trial = number;
+			previous = ms->valuedouble;
+		}
+		cJSON_Delete(root);
+	}
+}
+
 /* The Portuguese study runs: every check passes, its pages showed the
  * Portuguese texts and none of the English words, and what its page saved
  * imports, typed answers as typed. */
@@ -282,6 +325,17 @@ static void test_portuguese_session(void **state)
 			 0);
 	assert_string_equal(texts, "3\n");
 	free(texts);
+	/* Its export has every answer's response time. */
+	assert_int_equal(run_olhar(&run, NULL, "--db", f->tese_db, "study", "export", NULL), 0);
+	size_t rows = 0;
+	for (char *line = strchr(run.out, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+		char *end = strchr(line + 1, '\n');
+		if (end == NULL || end[-1] == ',')
+			fail_msg("a row without its response time:\n%s", run.out);
+		rows++;
+	}
+	assert_int_equal(rows, 18);
+	run_result_free(&run);
 }
 
 int main(void)
@@ -289,6 +343,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_sessions_taken_by_clicking),
 		cmocka_unit_test(test_saved_answers_import_and_report),
+		cmocka_unit_test(test_response_times_recorded),
 		cmocka_unit_test(test_portuguese_session),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);

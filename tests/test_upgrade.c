@@ -26,6 +26,7 @@
 #include "base/base.h"
 #include "schema/schema.h"
 #include "tests/harness.h"
+#include "tests/study_answers.h"
 
 /* Every table of the schema, for comparing contents. */
 static const char *const tables[] = {
@@ -152,15 +153,15 @@ static char *upgrade_notice(const char *db)
 	return strbuf_take(&line);
 }
 
-/* The migrations are 001 to 009 here; only 002 to 004 and 006 to 009
+/* The migrations are 001 to 010 here; only 002 to 004 and 006 to 010
  * may be skipped by a reader of a read-only database (005 adds the
- * folded names olhar reads; olhar reads 006's media columns and 008's
- * film aliases only where they exist; 007 only widens a CHECK; 009's
- * merge record is looked for before it is read). */
+ * folded names olhar reads; olhar reads 006's media columns, 008's
+ * film aliases and 010's response times only where they exist; 007 only
+ * widens a CHECK; 009's merge record is looked for before it is read). */
 static void test_migrations_marked(void **state)
 {
 	(void)state;
-	assert_int_equal(schema_migration_count, 9);
+	assert_int_equal(schema_migration_count, 10);
 	assert_string_equal(schema_migrations[0].name, "001_init.sql");
 	assert_false(schema_migrations[0].read_compatible);
 	assert_string_equal(schema_migrations[1].name, "002_equality_checks.sql");
@@ -179,6 +180,8 @@ static void test_migrations_marked(void **state)
 	assert_true(schema_migrations[7].read_compatible);
 	assert_string_equal(schema_migrations[8].name, "009_merges.sql");
 	assert_true(schema_migrations[8].read_compatible);
+	assert_string_equal(schema_migrations[9].name, "010_response_times.sql");
+	assert_true(schema_migrations[9].read_compatible);
 }
 
 /* From every older version the sqlite3 shell can make (005 on need
@@ -689,6 +692,129 @@ static void test_read_only_database_without_aliases(void **state)
 	free(folder);
 }
 
+/* Writes session's answers file of the thesis' study (fingerprint print)
+ * in the given version under dir; returns its path (caller frees). */
+static char *thesis_answers(const char *dir, const char *print, int session, int version)
+{
+	char *example = source_path("examples/study/thesis.gdl");
+	struct study study;
+	struct gdl_problems problems = {0};
+	struct olhar_error err = {0};
+	assert_int_equal(study_load_file(example, &study, &problems, &err), OLHAR_OK);
+	struct strbuf json = {0}, name = {0};
+	study_answers_file_version(&study, print, session, 0, version, &json);
+	strbuf_printf(&name, "%s/answers-%d-v%d.json", dir, session, version);
+	file_write(name.data, json.data);
+	strbuf_free(&json);
+	gdl_problems_free(&problems);
+	study_free(&study);
+	free(example);
+	return strbuf_take(&name);
+}
+
+/* `olhar study export` of db (caller frees its output). */
+static char *study_export_of(const char *db)
+{
+	struct run_result run;
+	int status = run_olhar(&run, NULL, "--db", db, "study", "export", NULL);
+	if (status != 0)
+		fail_msg("study export failed (%d): %s", status, run.err);
+	char *out = run.out;
+	run.out = NULL;
+	run_result_free(&run);
+	return out;
+}
+
+/* The answers of a database older than response times (schema 4, the
+ * first with studies) keep every row through the upgrade, with no time;
+ * answers imported after it have theirs; a read-only database of version
+ * 9 is exported as it is, its times empty. */
+static void test_upgrade_keeps_study_answers(void **state)
+{
+	const char *dir = *state;
+	char *fresh = path_join(dir, "fresh.db"), *old = path_join(dir, "old.db");
+	char *folder = path_join(dir, "pages");
+	char *example = source_path("examples/study/thesis.gdl");
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", fresh, "study", "make", example,
+				   "-o", folder, NULL), 0);
+	run_result_free(&run);
+	char *print = query(fresh, "SELECT fingerprint FROM study");
+	print[64] = '\0';
+	char *one = thesis_answers(dir, print, 1, 1), *two = thesis_answers(dir, print, 2, 1);
+	assert_int_equal(run_olhar(&run, NULL, "--db", fresh, "study", "import", one, two,
+				   NULL), 0);
+	run_result_free(&run);
+	/* The same rows in a database of version 4, as its olhar kept them. */
+	make_old_database(old, 4, NULL);
+	assert_int_equal(shell(NULL, "{ sqlite3 '%s' \".mode insert study\" \"SELECT * FROM "
+			       "study\"; sqlite3 '%s' \".mode insert study_session\" \"SELECT * "
+			       "FROM study_session\"; sqlite3 '%s' \".mode insert study_response\" "
+			       "\"SELECT id, session, trial, scene, repetition, question, "
+			       "condition, label, value, answer FROM study_response\"; } | "
+			       "sqlite3 '%s'",
+			       fresh, fresh, fresh, old), 0);
+	char *expected = study_export_of(fresh);
+	assert_int_equal(run_olhar(&run, NULL, "--db", old, "study", "export", NULL), 0);
+	struct strbuf notice = {0};
+	strbuf_printf(&notice, "olhar: %s: upgraded the database from schema version 4 "
+			       "to %d\n", old, schema_migration_count);
+	assert_string_equal(run.err, notice.data);
+	assert_string_equal(run.out, expected);
+	/* 18 answers a session, none with a time. */
+	assert_non_null(strstr(run.out, "\n0123abcd,1,1,anger,lee,A,performance,"));
+	assert_int_equal(version_of(old), schema_migration_count);
+	run_result_free(&run);
+	char *rows = query(old, "SELECT count(*), count(response_ms) FROM study_response");
+	assert_string_equal(rows, "36|0\n");
+	free(rows);
+	/* A session imported after the upgrade has its times. */
+	char *three = thesis_answers(dir, print, 3, 2);
+	assert_int_equal(run_olhar(&run, NULL, "--db", old, "study", "import", three, NULL), 0);
+	run_result_free(&run);
+	rows = query(old, "SELECT count(*), count(response_ms), min(response_ms), "
+			  "max(response_ms) FROM study_response");
+	assert_string_equal(rows, "54|18|1750|6000\n");
+	free(rows);
+	assert_check_healthy(old, "0 observations, 0 deleted");
+	/* A read-only database of version 9 (no response_ms) is read as it is. */
+	char *published = path_join(dir, "published");
+	assert_int_equal(mkdir(published, 0755), 0);
+	assert_int_equal(chmod(dir, 0711), 0);
+	char *nine = path_join(published, "nine.db");
+	assert_int_equal(shell(NULL, "sqlite3 '%s' \"PRAGMA wal_checkpoint(TRUNCATE)\" "
+			       ">/dev/null && cp '%s' '%s' && sqlite3 '%s' \"ALTER TABLE "
+			       "study_response DROP COLUMN response_ms; PRAGMA user_version = %d; "
+			       "PRAGMA wal_checkpoint(TRUNCATE)\" >/dev/null",
+			       fresh, fresh, nine, nine, schema_migration_count - 1),
+			 0);
+	assert_int_equal(chmod(nine, 0444), 0);
+	assert_int_equal(chmod(published, 0555), 0);
+	const char *as_user = geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 "
+					       "--clear-groups "
+					     : "";
+	char *out = NULL;
+	assert_int_equal(shell(&out, "%s'%s' --db '%s' study export 2>/dev/null",
+			       as_user, olhar_binary(), nine), 0);
+	assert_string_equal(out, expected);
+	free(out);
+	assert_int_equal(chmod(published, 0755), 0);
+	assert_int_equal(chmod(nine, 0644), 0);
+	assert_int_equal(version_of(nine), schema_migration_count - 1);
+	free(nine);
+	free(published);
+	strbuf_free(&notice);
+	free(expected);
+	free(three);
+	free(one);
+	free(two);
+	free(print);
+	free(example);
+	free(folder);
+	free(old);
+	free(fresh);
+}
+
 /* A database newer than this olhar is refused, clearly, and kept. */
 static void test_newer_database_refused(void **state)
 {
@@ -921,6 +1047,8 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_upgrade_adds_film_aliases,
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_read_only_database_without_aliases,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_upgrade_keeps_study_answers,
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_newer_database_refused,
 						scratch_setup, scratch_teardown),

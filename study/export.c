@@ -1,0 +1,152 @@
+/*
+ * study/export.c: `olhar study export`: every answer a study's database
+ * holds as one row (docs/study.md, "Exporting the answers"): the
+ * participant, the session, the trial, the scene, the condition and label
+ * of the animation rated or chosen, the question, the answer and its
+ * response time, as CSV (RFC 4180's quoting) or JSON, for R, Python or a
+ * spreadsheet.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "db/db.h"
+#include "study/internal.h"
+#include "view/view.h"
+
+/* The CSV's header: the rows' fields, in order. */
+static const char csv_header[] =
+	"participant,session,trial,scene,condition,label,question,answer,response_ms\n";
+
+/* What the visit of the answers writes to. */
+struct export_run {
+	enum study_export_format format;
+	struct strbuf *out;
+	size_t rows;
+};
+
+/* Appends one CSV field as RFC 4180 quotes it: as it is, or in double
+ * quotes (each quote doubled) when it holds a comma, a quote, a carriage
+ * return or a line feed. NULL is an empty field. */
+static void append_csv_field(struct strbuf *out, const char *text)
+{
+	if (text == NULL)
+		return;
+	if (strpbrk(text, ",\"\r\n") == NULL) {
+		strbuf_append(out, text);
+		return;
+	}
+	strbuf_append_char(out, '"');
+	for (const char *p = text; *p; p++) {
+		if (*p == '"')
+			strbuf_append_char(out, '"');
+		strbuf_append_char(out, *p);
+	}
+	strbuf_append_char(out, '"');
+}
+
+/* Appends "key": and a JSON string, or null for NULL. */
+static void append_json_text(struct strbuf *out, const char *key, const char *text)
+{
+	strbuf_printf(out, "\"%s\":", key);
+	if (text)
+		view_append_script_string(out, text);
+	else
+		strbuf_append(out, "null");
+}
+
+/* Appends "key": and a whole number, or null when it is below 0. */
+static void append_json_count(struct strbuf *out, const char *key, long long value)
+{
+	if (value >= 0)
+		strbuf_printf(out, "\"%s\":%lld", key, value);
+	else
+		strbuf_printf(out, "\"%s\":null", key);
+}
+
+/* Writes one answer as a row (a db_study_response_each visitor). */
+static int export_row(const struct db_study_response *response, void *data)
+{
+	struct export_run *run = data;
+	struct strbuf *out = run->out;
+	/* A choice of "none of them" names no animation. */
+	bool none = response->label && strcmp(response->label, "none") == 0;
+	const char *label = none ? NULL : response->label;
+	const char *condition = none ? NULL : response->condition;
+	bool rating = !isnan(response->value);
+	if (run->format == STUDY_EXPORT_CSV) {
+		append_csv_field(out, response->participant);
+		strbuf_printf(out, ",%d,", response->session);
+		if (response->trial > 0)
+			strbuf_printf(out, "%d", response->trial);
+		strbuf_append_char(out, ',');
+		append_csv_field(out, response->scene);
+		strbuf_append_char(out, ',');
+		append_csv_field(out, condition);
+		strbuf_append_char(out, ',');
+		append_csv_field(out, label);
+		strbuf_append_char(out, ',');
+		append_csv_field(out, response->question);
+		strbuf_append_char(out, ',');
+		if (rating)
+			strbuf_append_number(out, response->value);
+		else
+			append_csv_field(out, response->answer);
+		strbuf_append_char(out, ',');
+		if (response->response_ms >= 0)
+			strbuf_printf(out, "%lld", (long long)response->response_ms);
+		strbuf_append_char(out, '\n');
+	} else {
+		strbuf_append(out, run->rows ? ",\n{" : "\n{");
+		append_json_text(out, "participant", response->participant);
+		strbuf_printf(out, ",\"session\":%d,", response->session);
+		append_json_count(out, "trial", response->trial > 0 ? response->trial : -1);
+		strbuf_append_char(out, ',');
+		append_json_text(out, "scene", response->scene);
+		strbuf_append_char(out, ',');
+		append_json_text(out, "condition", condition);
+		strbuf_append_char(out, ',');
+		append_json_text(out, "label", label);
+		strbuf_append_char(out, ',');
+		append_json_text(out, "question", response->question);
+		strbuf_append(out, ",\"answer\":");
+		if (rating)
+			strbuf_append_number(out, response->value);
+		else if (response->answer)
+			view_append_script_string(out, response->answer);
+		else
+			strbuf_append(out, "null");
+		strbuf_append_char(out, ',');
+		append_json_count(out, "response_ms", response->response_ms);
+		strbuf_append_char(out, '}');
+	}
+	run->rows++;
+	return OLHAR_OK;
+}
+
+int study_export(const char *database_path, const char *name,
+		 enum study_export_format format, struct strbuf *out,
+		 size_t *rows, char **notice, struct olhar_error *err)
+{
+	*rows = 0;
+	struct db *db;
+	int status = study_open_database(database_path, false, true, &db, notice, err);
+	if (status != OLHAR_OK)
+		return status;
+	struct db_study row;
+	status = study_find_recorded(db, database_path, name, &row, err);
+	if (status != OLHAR_OK) {
+		db_close(db);
+		return status;
+	}
+	struct export_run run = { .format = format, .out = out };
+	strbuf_append(out, format == STUDY_EXPORT_CSV ? csv_header : "[");
+	status = db_study_response_each(db, row.id, export_row, &run, err);
+	if (format == STUDY_EXPORT_JSON)
+		strbuf_append(out, run.rows ? "\n]\n" : "]\n");
+	*rows = run.rows;
+	db_close(db);
+	db_study_free(&row);
+	return status;
+}
