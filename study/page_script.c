@@ -1,8 +1,9 @@
 /*
  * study/page_script.c: the script of a study's session pages (docs/study.md,
- * "The pages"): the questionnaire's steps, the answers kept in
- * localStorage, SHA-256 (FIPS 180-4) for the answers file's checksum, and
- * the download of that file. It drives the preview's player
+ * "The pages"): the questionnaire's steps, their fixed texts in the
+ * study's language (S.texts, "Languages"), the answers and their response
+ * times kept in localStorage, SHA-256 (FIPS 180-4) for the answers file's
+ * checksum, and the download of that file. It drives the preview's player
  * (window.olharPlayer, view/) with one animation at a time.
  */
 #include "study/internal.h"

@@ -90,7 +90,8 @@ static char *dump(const char *db)
 }
 
 /* A study and its answers as `olhar study import` stores them: session
- * number, participant, file checksum digit. */
+ * number, participant, file checksum digit; the answer's response time
+ * is 1000 + session ms. */
 static void add_session(const char *db, int session, const char *participant,
 			char digit)
 {
@@ -105,11 +106,11 @@ static void add_session(const char *db, int session, const char *participant,
 		 "'2026-01-0%dT10:20:00Z', '%s', 'answers-%d.json', "
 		 "'2026-01-0%dT11:00:00Z');"
 		 "INSERT INTO study_response (session, trial, scene, repetition, "
-		 "question, condition, label, value, answer) VALUES "
+		 "question, condition, label, value, answer, response_ms) VALUES "
 		 "(last_insert_rowid(), 1, 'scene-1', 1, 'natural', 'thesis', 'A', "
-		 "%d, NULL);",
+		 "%d, NULL, %d);",
 		 session, participant, session, session, checksum, session, session,
-		 session + 2);
+		 session + 2, 1000 + session);
 	execute(db, sql);
 }
 
@@ -303,10 +304,11 @@ static void test_three_copies_merge(void **state)
 	assert_string_equal(names, "Ice Age,Up|Ana,Bruno,Carla|Contente\n");
 	free(names);
 	char *sessions = rows(copies.a,
-			      "SELECT s.session, s.participant, r.value FROM study_session "
-			      "s JOIN study_response r ON r.session = s.id ORDER BY "
-			      "s.session");
-	assert_string_equal(sessions, "1|p-ana|3.0\n2|p-bruno|4.0\n3|p-carla|5.0\n");
+			      "SELECT s.session, s.participant, r.value, r.response_ms FROM "
+			      "study_session s JOIN study_response r ON r.session = s.id "
+			      "ORDER BY s.session");
+	assert_string_equal(sessions, "1|p-ana|3.0|1001\n2|p-bruno|4.0|1002\n"
+				      "3|p-carla|5.0|1003\n");
 	free(sessions);
 	/* The history says which versions the merges brought. */
 	char *history = olhar_output(copies.a, "annotate", "history", "1", NULL);

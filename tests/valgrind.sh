@@ -4,7 +4,7 @@
 # import, add/edit/rm/restore, export (CSV, JSON, ELAN), suggest, compile, coverage, agreement, gdl
 # check/import/export, generate, plot, preview, render (alone and beside
 # a clip), db check/backup/stats,
-# study make/import/report,
+# study make (English and pt-BR)/import/report/export,
 # and a few refusals. Fails on any memory error or definite leak, and on
 # a command that does not end with the status it should.
 # Usage: tests/valgrind.sh path/to/olhar SOURCE_DIR   (make valgrind)
@@ -99,6 +99,7 @@ fi
 check 2 render "$story" -o "$work/story.avi"
 check 0 study make "$source/examples/study/thesis.gdl" -o "$work/study"
 check 0 study make "$source/examples/study/thesis.gdl" -o "$work/study"
+check 0 study export
 check 0 db check
 check 0 db backup "$work/backup.db"
 check 0 db stats
@@ -112,6 +113,9 @@ check 3 generate "$work/missing.gdl"
 printf '{"format": "olhar-study-answers", "version": 1, "study": "thesis"' >"$work/cut.json"
 check 1 study import "$work/cut.json" "$work/cut.json"
 check 1 study report
+check 1 study export --study nobody
+check 0 study make "$source/examples/study/tese.gdl" -o "$work/estudo"
+check 0 study export --study tese --format json
 
 if [ "$failures" -ne 0 ]; then
 	echo "valgrind: $failures of $count commands failed" >&2
