@@ -16,7 +16,8 @@
 /* The output formats: a name and the writer that renders the report. */
 struct agreement_format {
 	const char *name;
-	void (*write)(const struct agreement_report *report, struct strbuf *buf);
+	int (*write)(struct db *db, const struct agreement_report *report,
+		     FILE *stream, struct olhar_error *err);
 };
 
 static const struct agreement_format agreement_formats[] = {
@@ -148,23 +149,25 @@ static int agreement_rows_exec(struct cli_context *context,
 	/* The rows need no interval: the resamples are the report's. */
 	if (path == NULL)
 		agreement->resamples = 0;
+	/* The report reads the database again for its lists: one snapshot. */
 	struct agreement_report report;
-	status = agreement_collect(db, agreement, &report, err);
-	bool collected = status == OLHAR_OK;
-	db_close(db);
+	status = db_read_begin(db, err);
+	bool collected = false;
+	if (status == OLHAR_OK) {
+		status = agreement_collect(db, agreement, &report, err);
+		collected = status == OLHAR_OK;
+	}
 	strbuf_free(&output.rows);
 	if (status == OLHAR_OK)
 		status = atomic_file_commit(&file, err);
 	else
 		atomic_file_abort(&file);
-	if (status == OLHAR_OK && path) {
-		struct strbuf out = {0};
-		format->write(&report, &out);
-		fputs(out.data, stdout);
-		strbuf_free(&out);
-	}
+	if (status == OLHAR_OK && path)
+		status = format->write(db, &report, stdout, err);
 	if (collected)
 		agreement_report_free(&report);
+	db_read_end(db);
+	db_close(db);
 	return status;
 }
 
@@ -186,17 +189,19 @@ static int agreement_exec(struct cli_context *context, struct olhar_error *err)
 	struct db *db = NULL;
 	if (cli_open_database(context, false, true, &db, err))
 		return err->status;
+	/* The report reads the database again for its lists: one snapshot. */
 	struct agreement_report report;
-	int status = agreement_collect(db, &agreement, &report, err);
+	int status = db_read_begin(db, err);
+	if (status == OLHAR_OK) {
+		status = agreement_collect(db, &agreement, &report, err);
+		if (status == OLHAR_OK) {
+			status = format->write(db, &report, stdout, err);
+			agreement_report_free(&report);
+		}
+		db_read_end(db);
+	}
 	db_close(db);
-	if (status)
-		return status;
-	struct strbuf out = {0};
-	format->write(&report, &out);
-	fputs(out.data, stdout);
-	strbuf_free(&out);
-	agreement_report_free(&report);
-	return OLHAR_OK;
+	return status;
 }
 
 const struct cmd_entry cmd_agreement_entry = {

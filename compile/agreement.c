@@ -101,15 +101,11 @@ struct agreement_builder {
 	bool *annotator_paired;
 	size_t paired_capacity;
 	int64_t scenes, observations, superseded;
-	/* The report's lists, built as scenes are found. */
-	struct agreement_observation *unpaired;
-	size_t unpaired_count, unpaired_capacity;
-	struct agreement_disagreement *disagreements;
-	size_t disagreement_count, disagreement_capacity;
-	struct agreement_observation *members;
-	size_t member_count, member_capacity;
-	struct agreement_best_overlap *best_overlaps;
-	size_t best_overlap_count, best_overlap_capacity;
+	/* The lists are counted; options.unpaired and options.scene are told
+	 * them, and nothing of them is kept. */
+	size_t unpaired_count, disagreement_count;
+	struct agreement_overlap *best;   /* one unpaired observation's */
+	size_t best_capacity;
 	struct agreement_alias *aliases;
 	size_t alias_count, alias_capacity;
 };
@@ -122,6 +118,8 @@ void agreement_options_default(struct agreement_options *options)
 	options->seed = 1;
 	options->scene = NULL;
 	options->scene_data = NULL;
+	options->unpaired = NULL;
+	options->unpaired_data = NULL;
 }
 
 struct agreement_builder *agreement_builder_new(const struct agreement_options *options)
@@ -156,10 +154,7 @@ void agreement_builder_free(struct agreement_builder *builder)
 	free(builder->coded);
 	free(builder->units_of_size);
 	free(builder->annotator_paired);
-	free(builder->unpaired);
-	free(builder->disagreements);
-	free(builder->members);
-	free(builder->best_overlaps);
+	free(builder->best);
 	free(builder->aliases);
 	free(builder);
 }
@@ -223,52 +218,6 @@ static void mark_paired(struct agreement_builder *builder, size_t annotator)
 	builder->annotator_paired[annotator] = true;
 }
 
-/* The observation as the report names it. */
-static struct agreement_observation named(const struct agreement_builder *builder,
-					  const struct coded *coded, int value)
-{
-	struct agreement_observation observation;
-	observation.id = coded->id;
-	observation.film = builder->film;
-	observation.character = coded->character;
-	observation.annotator = coded->annotator;
-	observation.start_ms = coded->start_ms;
-	observation.end_ms = coded->end_ms;
-	observation.value = value;
-	return observation;
-}
-
-/* Records the scene members[0 .. count) disagreeing on field. */
-static void record_disagreement(struct agreement_builder *builder,
-				const struct coded *const *members, size_t count,
-				int field)
-{
-	builder->disagreements = grow(builder->disagreements,
-				      builder->disagreement_count,
-				      &builder->disagreement_capacity,
-				      sizeof *builder->disagreements);
-	struct agreement_disagreement *disagreement =
-		&builder->disagreements[builder->disagreement_count++];
-	disagreement->film = builder->film;
-	disagreement->character = members[0]->character;
-	disagreement->field = field;
-	disagreement->first = builder->member_count;
-	disagreement->count = count;
-	disagreement->start_ms = members[0]->start_ms;
-	disagreement->end_ms = members[0]->end_ms;
-	for (size_t i = 0; i < count; i++) {
-		if (members[i]->start_ms < disagreement->start_ms)
-			disagreement->start_ms = members[i]->start_ms;
-		if (members[i]->end_ms > disagreement->end_ms)
-			disagreement->end_ms = members[i]->end_ms;
-		builder->members = grow(builder->members, builder->member_count,
-					&builder->member_capacity,
-					sizeof *builder->members);
-		builder->members[builder->member_count++] =
-			named(builder, members[i], members[i]->fields[field]);
-	}
-}
-
 /* Orders a scene's members by annotator name. */
 static const struct name_list *member_names;
 
@@ -316,6 +265,9 @@ static void tell_scene(const struct agreement_builder *builder,
 			shared_start = coded->start_ms;
 		if (coded->end_ms < shared_end)
 			shared_end = coded->end_ms;
+		for (int field = 0; field < AGREEMENT_FIELD_COUNT; field++)
+			scene.differs[field] = scene.differs[field] ||
+					       coded->fields[field] != members[0]->fields[field];
 	}
 	bool equal = true;
 	for (size_t i = 1; i < count; i++)
@@ -361,7 +313,7 @@ static void add_scene(struct agreement_builder *builder,
 		agreement_accumulator_add_unit(&builder->fields[field], values, count);
 		bool listed = builder->options.key < 0 || builder->options.key == field;
 		if (differ && listed)
-			record_disagreement(builder, members, count, field);
+			builder->disagreement_count++;
 		if (field == builder->options.key)
 			for (size_t i = 0; i < count; i++)
 				for (size_t j = 0; j < count; j++)
@@ -388,35 +340,41 @@ static void add_scene(struct agreement_builder *builder,
 	}
 }
 
-/* Notes why coded[alone] pairs with nobody: its best overlap with each
- * other annotator's observations among [first, last), its character's. */
-static void explain_unpaired(struct agreement_builder *builder, size_t first,
-			     size_t last, size_t alone)
+/* Tells options.unpaired of coded[alone], which pairs with nobody, with
+ * its best overlap with each other annotator's observations among
+ * [first, last), its character's. */
+static void tell_unpaired(struct agreement_builder *builder, size_t first,
+			  size_t last, size_t alone)
 {
 	const struct coded *coded = builder->coded;
-	size_t start = builder->best_overlap_count;
+	size_t count = 0;
 	for (size_t j = first; j < last; j++) {
 		if (coded[j].superseded || coded[j].annotator == coded[alone].annotator)
 			continue;
 		double overlap = compile_span_overlap(coded[alone].start_ms,
 						      coded[alone].end_ms,
 						      coded[j].start_ms, coded[j].end_ms);
-		size_t k = start;
-		while (k < builder->best_overlap_count &&
-		       builder->best_overlaps[k].annotator != coded[j].annotator)
+		const char *name = builder->annotators.names[coded[j].annotator];
+		size_t k = 0;
+		while (k < count && builder->best[k].annotator != name)
 			k++;
-		if (k == builder->best_overlap_count) {
-			builder->best_overlaps = grow(builder->best_overlaps,
-						      builder->best_overlap_count,
-						      &builder->best_overlap_capacity,
-						      sizeof *builder->best_overlaps);
-			builder->best_overlaps[builder->best_overlap_count++] =
-				(struct agreement_best_overlap){ builder->unpaired_count,
-								 coded[j].annotator, overlap };
-		} else if (overlap > builder->best_overlaps[k].overlap) {
-			builder->best_overlaps[k].overlap = overlap;
+		if (k == count) {
+			builder->best = grow(builder->best, count, &builder->best_capacity,
+					     sizeof *builder->best);
+			builder->best[count++] = (struct agreement_overlap){ name, overlap };
+		} else if (overlap > builder->best[k].overlap) {
+			builder->best[k].overlap = overlap;
 		}
 	}
+	struct agreement_unpaired unpaired = {
+		.id = coded[alone].id,
+		.film = builder->films.names[builder->film],
+		.character = builder->characters.names[coded[alone].character],
+		.annotator = builder->annotators.names[coded[alone].annotator],
+		.start_ms = coded[alone].start_ms, .end_ms = coded[alone].end_ms,
+		.best_count = count, .best = builder->best,
+	};
+	builder->options.unpaired(&unpaired, builder->options.unpaired_data);
 }
 
 /* The seconds (in ms) the sorted spans [first, last) of coded cover, as
@@ -463,15 +421,19 @@ static void covered_overlap(const int64_t *a, size_t a_count, const int64_t *b,
 	*either = a_length + b_length - shared;
 }
 
-/* True when no annotator logged both [a, a_end) and [b, b_end). */
+/* True when no annotator logged both [a, a_end) and [b, b_end); seen
+ * holds a flag per annotator, all false, and is left so. */
 static bool annotators_apart(const struct coded *coded, size_t a, size_t a_end,
-			     size_t b, size_t b_end)
+			     size_t b, size_t b_end, bool *seen)
 {
 	for (size_t i = a; i < a_end; i++)
-		for (size_t j = b; j < b_end; j++)
-			if (coded[i].annotator == coded[j].annotator)
-				return false;
-	return true;
+		seen[coded[i].annotator] = true;
+	bool apart = true;
+	for (size_t j = b; j < b_end && apart; j++)
+		apart = !seen[coded[j].annotator];
+	for (size_t i = a; i < a_end; i++)
+		seen[coded[i].annotator] = false;
+	return apart;
 }
 
 /* Notes the likely aliases of the film being read: two characters whose
@@ -489,6 +451,7 @@ static void find_aliases(struct agreement_builder *builder)
 	starts[characters] = n;
 	int64_t *spans = xmalloc(2 * (n ? n : 1) * sizeof *spans);
 	int64_t *other = xmalloc(2 * (n ? n : 1) * sizeof *other);
+	bool *seen = xcalloc(builder->annotators.count + 1, sizeof *seen);
 	for (size_t a = 0; a < characters; a++) {
 		if (builder->characters.names[coded[starts[a]].character][0] == '\0')
 			continue;
@@ -496,7 +459,7 @@ static void find_aliases(struct agreement_builder *builder)
 		for (size_t b = a + 1; b < characters; b++) {
 			if (builder->characters.names[coded[starts[b]].character][0] == '\0' ||
 			    !annotators_apart(coded, starts[a], starts[a + 1], starts[b],
-					      starts[b + 1]))
+					      starts[b + 1], seen))
 				continue;
 			size_t b_count = covered_spans(coded, starts[b], starts[b + 1], other);
 			double both, either;
@@ -511,6 +474,7 @@ static void find_aliases(struct agreement_builder *builder)
 				coded[starts[b]].character, both / either };
 		}
 	}
+	free(seen);
 	free(other);
 	free(spans);
 	free(starts);
@@ -552,12 +516,9 @@ static void pair_character(struct agreement_builder *builder, size_t first,
 			add_scene(builder, members, members_count);
 			continue;
 		}
-		explain_unpaired(builder, first, last, items[i].index);
-		builder->unpaired = grow(builder->unpaired, builder->unpaired_count,
-					 &builder->unpaired_capacity,
-					 sizeof *builder->unpaired);
-		builder->unpaired[builder->unpaired_count++] =
-			named(builder, &coded[items[i].index], -1);
+		builder->unpaired_count++;
+		if (builder->options.unpaired)
+			tell_unpaired(builder, first, last, items[i].index);
 	}
 	free(members);
 	free(items);
@@ -682,16 +643,6 @@ static void finish_pairs(struct agreement_builder *builder,
 		}
 }
 
-/* Orders best overlaps by unpaired observation, then annotator. */
-static int compare_best_overlaps(const void *a, const void *b)
-{
-	const struct agreement_best_overlap *left = a, *right = b;
-	if (left->unpaired != right->unpaired)
-		return left->unpaired < right->unpaired ? -1 : 1;
-	return (left->annotator > right->annotator) -
-	       (left->annotator < right->annotator);
-}
-
 void agreement_builder_finish(struct agreement_builder *builder,
 			      struct agreement_report *report)
 {
@@ -730,29 +681,8 @@ void agreement_builder_finish(struct agreement_builder *builder,
 	for (size_t i = 0; i < count; i++)
 		report->annotators[i] = xstrdup(builder->annotators.names[order[i]]);
 	report->annotator_name_count = count;
-	/* The lists name annotators by their new place. */
-	report->unpaired = builder->unpaired;
 	report->unpaired_count = builder->unpaired_count;
-	builder->unpaired = NULL;
-	for (size_t i = 0; i < report->unpaired_count; i++)
-		report->unpaired[i].annotator = rank[report->unpaired[i].annotator];
-	report->members = builder->members;
-	report->member_count = builder->member_count;
-	builder->members = NULL;
-	for (size_t i = 0; i < report->member_count; i++)
-		report->members[i].annotator = rank[report->members[i].annotator];
-	report->disagreements = builder->disagreements;
 	report->disagreement_count = builder->disagreement_count;
-	builder->disagreements = NULL;
-	report->best_overlaps = builder->best_overlaps;
-	report->best_overlap_count = builder->best_overlap_count;
-	builder->best_overlaps = NULL;
-	for (size_t i = 0; i < report->best_overlap_count; i++)
-		report->best_overlaps[i].annotator =
-			rank[report->best_overlaps[i].annotator];
-	if (report->best_overlap_count > 1)
-		qsort(report->best_overlaps, report->best_overlap_count,
-		      sizeof *report->best_overlaps, compare_best_overlaps);
 	report->aliases = builder->aliases;
 	report->alias_count = builder->alias_count;
 	builder->aliases = NULL;
@@ -791,10 +721,6 @@ void agreement_report_free(struct agreement_report *report)
 		free(lists[l]);
 	}
 	free(report->pairs);
-	free(report->unpaired);
-	free(report->disagreements);
-	free(report->members);
-	free(report->best_overlaps);
 	free(report->aliases);
 	free(report->coincidences);
 	memset(report, 0, sizeof *report);
@@ -867,4 +793,32 @@ int agreement_collect(struct db *db, const struct agreement_options *options,
 		agreement_builder_finish(builder, report);
 	agreement_builder_free(builder);
 	return status;
+}
+
+int agreement_list(struct db *db, const struct agreement_report *report,
+		   void (*unpaired)(const struct agreement_unpaired *unpaired, void *data),
+		   void (*scene)(const struct agreement_scene *scene, void *data),
+		   void *data, struct olhar_error *err)
+{
+	struct agreement_options options = report->options;
+	options.resamples = 0;
+	options.unpaired = unpaired;
+	options.unpaired_data = data;
+	options.scene = scene;
+	options.scene_data = data;
+	struct agreement_report again;
+	int status = agreement_collect(db, &options, &again, err);
+	if (status == OLHAR_OK)
+		agreement_report_free(&again);
+	return status;
+}
+
+size_t agreement_annotator_rank(const struct agreement_report *report,
+				const char *name)
+{
+	size_t rank = 0;
+	while (rank < report->annotator_name_count &&
+	       strcmp(report->annotators[rank], name) != 0)
+		rank++;
+	return rank;
 }

@@ -10,6 +10,27 @@
 
 #include "compile/compile.h"
 
+/* A report being written: its text gathers in buf and is handed to
+ * stream whenever it passes OUTPUT_CHUNK bytes, and at the end, so that
+ * lists of any length pass through a buffer of one chunk. */
+struct report_output {
+	const struct agreement_report *report;
+	FILE *stream;
+	struct strbuf buf;
+	size_t items;              /* JSON: the items of the list being written */
+};
+
+#define OUTPUT_CHUNK 65536
+
+/* Hands buf to the stream when it holds a chunk, or when all. */
+static void output_spill(struct report_output *out, bool all)
+{
+	if (out->buf.length == 0 || (!all && out->buf.length < OUTPUT_CHUNK))
+		return;
+	fwrite(out->buf.data, 1, out->buf.length, out->stream);
+	strbuf_reset(&out->buf);
+}
+
 /* True when field is shown: every field, or the one --key names. */
 static bool field_shown(const struct agreement_report *report, size_t field)
 {
@@ -26,14 +47,13 @@ static void append_time(struct strbuf *buf, int64_t ms)
 
 /* Appends "Film, Character, start-end" of a scene or an observation (a
  * character not given is left out). */
-static void append_place(struct strbuf *buf, const struct agreement_report *report,
-			 size_t film, size_t character, int64_t start, int64_t end)
+static void append_place(struct strbuf *buf, const char *film, const char *character,
+			 int64_t start, int64_t end)
 {
-	strbuf_append_printable(buf, report->films[film], strlen(report->films[film]));
-	const char *name = report->characters[character];
-	if (name[0]) {
+	strbuf_append_printable(buf, film, strlen(film));
+	if (character[0]) {
 		strbuf_append(buf, ", ");
-		strbuf_append_printable(buf, name, strlen(name));
+		strbuf_append_printable(buf, character, strlen(character));
 	}
 	strbuf_append(buf, ", ");
 	append_time(buf, start);
@@ -42,11 +62,37 @@ static void append_place(struct strbuf *buf, const struct agreement_report *repo
 }
 
 /* Appends an annotator's name as a table shows it. */
+static void append_name(struct strbuf *buf, const char *name)
+{
+	strbuf_append_printable(buf, name, strlen(name));
+}
+
+/* Appends annotator i of the report as a table shows it. */
 static void append_annotator(struct strbuf *buf,
 			     const struct agreement_report *report, size_t annotator)
 {
-	const char *name = report->annotators[annotator];
-	strbuf_append_printable(buf, name, strlen(name));
+	append_name(buf, report->annotators[annotator]);
+}
+
+/* The order of an unpaired observation's best overlaps in the report: by
+ * the place of their annotators in report->annotators. A new array of
+ * indices into one->best, the caller's to free. */
+static size_t *best_order(const struct agreement_report *report,
+			  const struct agreement_unpaired *one)
+{
+	size_t *order = xmalloc((one->best_count ? one->best_count : 1) * sizeof *order);
+	size_t *rank = xmalloc((one->best_count ? one->best_count : 1) * sizeof *rank);
+	for (size_t k = 0; k < one->best_count; k++) {
+		rank[k] = agreement_annotator_rank(report, one->best[k].annotator);
+		size_t at = k;
+		while (at > 0 && rank[order[at - 1]] > rank[k]) {
+			order[at] = order[at - 1];
+			at--;
+		}
+		order[at] = k;
+	}
+	free(rank);
+	return order;
 }
 
 /* A number with three decimals, or "undefined". */
@@ -189,23 +235,22 @@ static void table_coincidences(const struct agreement_report *report,
 	free(totals);
 }
 
-/* Why unpaired observation i pairs with nobody: "; best IoU with bia
+/* Why an unpaired observation pairs with nobody: "; best IoU with bia
  * 0.31, cid 0 (--min-overlap 0.50)", or that no other annotator logged
  * its character. */
 static void append_best_overlaps(struct strbuf *buf,
-				 const struct agreement_report *report, size_t i)
+				 const struct agreement_report *report,
+				 const struct agreement_unpaired *one)
 {
-	bool any = false;
-	for (size_t k = 0; k < report->best_overlap_count; k++) {
-		const struct agreement_best_overlap *best = &report->best_overlaps[k];
-		if (best->unpaired != i)
-			continue;
-		strbuf_append(buf, any ? ", " : "; best IoU with ");
-		append_annotator(buf, report, best->annotator);
+	size_t *order = best_order(report, one);
+	for (size_t k = 0; k < one->best_count; k++) {
+		const struct agreement_overlap *best = &one->best[order[k]];
+		strbuf_append(buf, k ? ", " : "; best IoU with ");
+		append_name(buf, best->annotator);
 		strbuf_printf(buf, " %.2f", best->overlap);
-		any = true;
 	}
-	if (any)
+	free(order);
+	if (one->best_count)
 		strbuf_printf(buf, " (--min-overlap %.2f)", report->options.min_overlap);
 	else
 		strbuf_append(buf, "; no other annotator logged the character");
@@ -232,57 +277,74 @@ static void table_aliases(const struct agreement_report *report, struct strbuf *
 	}
 }
 
-/* The observations paired with nobody. */
-static void table_unpaired(const struct agreement_report *report, struct strbuf *buf)
+/* agreement_list's visitor: one line of the table's unpaired list. */
+static void table_unpaired_one(const struct agreement_unpaired *one, void *data)
 {
-	if (report->unpaired_count == 0)
-		return;
-	strbuf_printf(buf, "\nUnpaired (%zu): logged by one annotator, or "
+	struct report_output *out = data;
+	strbuf_append(&out->buf, "  ");
+	append_place(&out->buf, one->film, one->character, one->start_ms, one->end_ms);
+	strbuf_append(&out->buf, ", ");
+	append_name(&out->buf, one->annotator);
+	strbuf_printf(&out->buf, " (observation %lld)", (long long)one->id);
+	append_best_overlaps(&out->buf, out->report, one);
+	strbuf_append_char(&out->buf, '\n');
+	output_spill(out, false);
+}
+
+/* The observations paired with nobody, read again from db. */
+static int table_unpaired(struct db *db, struct report_output *out,
+			  struct olhar_error *err)
+{
+	if (out->report->unpaired_count == 0)
+		return OLHAR_OK;
+	strbuf_printf(&out->buf, "\nUnpaired (%zu): logged by one annotator, or "
 		      "overlapping no other's observation enough:\n",
-		      report->unpaired_count);
-	for (size_t i = 0; i < report->unpaired_count; i++) {
-		const struct agreement_observation *one = &report->unpaired[i];
-		strbuf_append(buf, "  ");
-		append_place(buf, report, one->film, one->character, one->start_ms,
-			     one->end_ms);
-		strbuf_append(buf, ", ");
-		append_annotator(buf, report, one->annotator);
-		strbuf_printf(buf, " (observation %lld)", (long long)one->id);
-		append_best_overlaps(buf, report, i);
-		strbuf_append_char(buf, '\n');
-	}
+		      out->report->unpaired_count);
+	return agreement_list(db, out->report, table_unpaired_one, NULL, out, err);
 }
 
-/* The scenes whose annotators gave a field different values. */
-static void table_disagreements(const struct agreement_report *report,
-				struct strbuf *buf)
+/* agreement_list's visitor: the table's lines of a scene's disagreements. */
+static void table_scene_disagreements(const struct agreement_scene *scene, void *data)
 {
-	if (report->disagreement_count == 0)
-		return;
-	strbuf_printf(buf, "\nDisagreements (%zu), to watch again:\n",
-		      report->disagreement_count);
-	for (size_t i = 0; i < report->disagreement_count; i++) {
-		const struct agreement_disagreement *one = &report->disagreements[i];
-		strbuf_append(buf, "  ");
-		append_place(buf, report, one->film, one->character, one->start_ms,
-			     one->end_ms);
-		strbuf_printf(buf, ", %s:", agreement_field_name((size_t)one->field));
-		for (size_t m = 0; m < one->count; m++) {
-			const struct agreement_observation *member =
-				&report->members[one->first + m];
-			strbuf_append(buf, m ? ", " : " ");
-			append_annotator(buf, report, member->annotator);
-			strbuf_printf(buf, " %s", agreement_value_name(report, one->field,
-								   member->value));
-			strbuf_printf(buf, " (%lld)", (long long)member->id);
+	struct report_output *out = data;
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!scene->differs[field] || !field_shown(out->report, field))
+			continue;
+		strbuf_append(&out->buf, "  ");
+		append_place(&out->buf, scene->film, scene->character, scene->start_ms,
+			     scene->end_ms);
+		strbuf_printf(&out->buf, ", %s:", agreement_field_name(field));
+		for (size_t m = 0; m < scene->count; m++) {
+			const struct agreement_member *member = &scene->members[m];
+			strbuf_append(&out->buf, m ? ", " : " ");
+			append_name(&out->buf, member->annotator);
+			strbuf_printf(&out->buf, " %s", member->values[field]);
+			strbuf_printf(&out->buf, " (%lld)", (long long)member->id);
 		}
-		strbuf_append(buf, "\n");
+		strbuf_append(&out->buf, "\n");
 	}
+	output_spill(out, false);
 }
 
-void agreement_write_table(const struct agreement_report *report,
-			   struct strbuf *buf)
+/* The scenes whose annotators gave a field different values, read again
+ * from db. */
+static int table_disagreements(struct db *db, struct report_output *out,
+			       struct olhar_error *err)
 {
+	if (out->report->disagreement_count == 0)
+		return OLHAR_OK;
+	strbuf_printf(&out->buf, "\nDisagreements (%zu), to watch again:\n",
+		      out->report->disagreement_count);
+	return agreement_list(db, out->report, NULL, table_scene_disagreements, out,
+			      err);
+}
+
+int agreement_write_table(struct db *db, const struct agreement_report *report,
+			  FILE *stream, struct olhar_error *err)
+{
+	struct report_output out = { report, stream, { 0 }, 0 };
+	struct strbuf *buf = &out.buf;
+	int status = OLHAR_OK;
 	if (report->scenes == 0) {
 		strbuf_printf(buf, "No scene was logged by two or more annotators: "
 			      "%lld observation%s by %zu annotator%s, and ",
@@ -294,10 +356,12 @@ void agreement_write_table(const struct agreement_report *report,
 		strbuf_append(buf, ", so there is no agreement to measure yet.\n");
 		/* With two annotators or more, why none paired. */
 		if (report->logging_annotators >= 2) {
-			table_unpaired(report, buf);
+			status = table_unpaired(db, &out, err);
 			table_aliases(report, buf);
 		}
-		return;
+		output_spill(&out, true);
+		strbuf_free(buf);
+		return status;
 	}
 	/* Every scene of its observations: those of two or more annotators,
 	 * and those of one (each unpaired observation is one). */
@@ -318,9 +382,14 @@ void agreement_write_table(const struct agreement_report *report,
 	table_pairs(report, buf);
 	if (report->options.key >= 0)
 		table_coincidences(report, buf);
-	table_unpaired(report, buf);
-	table_aliases(report, buf);
-	table_disagreements(report, buf);
+	status = table_unpaired(db, &out, err);
+	if (status == OLHAR_OK) {
+		table_aliases(report, buf);
+		status = table_disagreements(db, &out, err);
+	}
+	output_spill(&out, true);
+	strbuf_free(buf);
+	return status;
 }
 
 /* Appends a CSV field. */
@@ -350,8 +419,8 @@ static void csv_number(struct strbuf *buf, bool defined, double value,
 		strbuf_append(buf, none);
 }
 
-void agreement_write_csv(const struct agreement_report *report,
-			 struct strbuf *buf)
+/* The CSV's rows of the figures into buf. */
+static void csv_rows(const struct agreement_report *report, struct strbuf *buf)
 {
 	strbuf_append(buf, "field,alpha,alpha_low,alpha_high,fleiss_kappa,scenes,"
 		      "values,pairs,note");
@@ -390,6 +459,18 @@ void agreement_write_csv(const struct agreement_report *report,
 	}
 }
 
+int agreement_write_csv(struct db *db, const struct agreement_report *report,
+			FILE *stream, struct olhar_error *err)
+{
+	(void)db; /* the CSV has no lists */
+	(void)err;
+	struct report_output out = { report, stream, { 0 }, 0 };
+	csv_rows(report, &out.buf);
+	output_spill(&out, true);
+	strbuf_free(&out.buf);
+	return OLHAR_OK;
+}
+
 /* A number or null. */
 static void json_number(cJSON *object, const char *name, bool defined,
 			double value)
@@ -409,19 +490,18 @@ static void json_time(cJSON *object, const char *name, int64_t ms)
 	strbuf_free(&text);
 }
 
-/* One observation: id, film, character, annotator, start, end (and the
- * value of the field of a disagreement). */
-static cJSON *json_observation(const struct agreement_report *report,
-			       const struct agreement_observation *one, int field)
+/* One observation: id, annotator, start, end, and the value of a
+ * disagreement's field (NULL: none). */
+static cJSON *json_observation(int64_t id, const char *annotator, int64_t start_ms,
+			       int64_t end_ms, const char *value)
 {
 	cJSON *item = cJSON_CreateObject();
-	cJSON_AddNumberToObject(item, "id", (double)one->id);
-	cJSON_AddStringToObject(item, "annotator", report->annotators[one->annotator]);
-	json_time(item, "start", one->start_ms);
-	json_time(item, "end", one->end_ms);
-	if (field >= 0)
-		cJSON_AddStringToObject(item, "value",
-					agreement_value_name(report, field, one->value));
+	cJSON_AddNumberToObject(item, "id", (double)id);
+	cJSON_AddStringToObject(item, "annotator", annotator);
+	json_time(item, "start", start_ms);
+	json_time(item, "end", end_ms);
+	if (value)
+		cJSON_AddStringToObject(item, "value", value);
 	return item;
 }
 
@@ -464,30 +544,86 @@ static void json_fields(cJSON *root, const struct agreement_report *report)
 	}
 }
 
-/* The unpaired observations and the disagreements. */
+/* Where a list's items go in the printed report: the placeholder item
+ * that stands for them while the rest is printed. A control character
+ * in a name is printed escaped with a backslash of its own, so no name
+ * prints as these. */
+#define JSON_UNPAIRED_MARK "\001unpaired\001"
+#define JSON_DISAGREEMENTS_MARK "\001disagreements\001"
+#define JSON_UNPAIRED_PRINTED "[\"\\u0001unpaired\\u0001\"]"
+#define JSON_DISAGREEMENTS_PRINTED "[\"\\u0001disagreements\\u0001\"]"
+
+/* Appends item (then frees it) as the next of the list being written:
+ * printed as cJSON_Print prints it in the report, where the list (a
+ * member of the root) puts it two levels deeper. */
+static void json_item_out(struct report_output *out, cJSON *item)
+{
+	char *text = cJSON_Print(item);
+	cJSON_Delete(item);
+	if (out->items++)
+		strbuf_append(&out->buf, ", ");
+	for (const char *p = text; *p; p++) {
+		strbuf_append_char(&out->buf, *p);
+		if (*p == '\n')
+			strbuf_append(&out->buf, "\t\t");
+	}
+	cJSON_free(text);
+	output_spill(out, false);
+}
+
+/* agreement_list's visitor: one item of the JSON's unpaired list. */
+static void json_unpaired_one(const struct agreement_unpaired *one, void *data)
+{
+	struct report_output *out = data;
+	cJSON *item = json_observation(one->id, one->annotator, one->start_ms,
+				       one->end_ms, NULL);
+	cJSON_AddStringToObject(item, "film", one->film);
+	cJSON_AddStringToObject(item, "character", one->character);
+	cJSON *best = cJSON_AddArrayToObject(item, "best_overlaps");
+	size_t *order = best_order(out->report, one);
+	for (size_t k = 0; k < one->best_count; k++) {
+		cJSON *entry = cJSON_CreateObject();
+		cJSON_AddStringToObject(entry, "annotator", one->best[order[k]].annotator);
+		cJSON_AddNumberToObject(entry, "overlap", one->best[order[k]].overlap);
+		cJSON_AddItemToArray(best, entry);
+	}
+	free(order);
+	json_item_out(out, item);
+}
+
+/* agreement_list's visitor: the JSON's items of a scene's disagreements. */
+static void json_scene_disagreements(const struct agreement_scene *scene, void *data)
+{
+	struct report_output *out = data;
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++) {
+		if (!scene->differs[field] || !field_shown(out->report, field))
+			continue;
+		cJSON *item = cJSON_CreateObject();
+		cJSON_AddStringToObject(item, "film", scene->film);
+		cJSON_AddStringToObject(item, "character", scene->character);
+		json_time(item, "start", scene->start_ms);
+		json_time(item, "end", scene->end_ms);
+		cJSON_AddStringToObject(item, "field", agreement_field_name(field));
+		cJSON *members = cJSON_AddArrayToObject(item, "observations");
+		for (size_t m = 0; m < scene->count; m++) {
+			const struct agreement_member *member = &scene->members[m];
+			cJSON_AddItemToArray(members,
+					     json_observation(member->id, member->annotator,
+							      member->start_ms,
+							      member->end_ms,
+							      member->values[field]));
+		}
+		json_item_out(out, item);
+	}
+}
+
+/* The lists: unpaired and disagreements as placeholders for
+ * agreement_write_json to fill, the likely aliases whole. */
 static void json_lists(cJSON *root, const struct agreement_report *report)
 {
 	cJSON *unpaired = cJSON_AddArrayToObject(root, "unpaired");
-	for (size_t i = 0; i < report->unpaired_count; i++) {
-		const struct agreement_observation *one = &report->unpaired[i];
-		cJSON *item = json_observation(report, one, -1);
-		cJSON_AddStringToObject(item, "film", report->films[one->film]);
-		cJSON_AddStringToObject(item, "character",
-					report->characters[one->character]);
-		cJSON *best = cJSON_AddArrayToObject(item, "best_overlaps");
-		for (size_t k = 0; k < report->best_overlap_count; k++) {
-			const struct agreement_best_overlap *one_best =
-				&report->best_overlaps[k];
-			if (one_best->unpaired != i)
-				continue;
-			cJSON *entry = cJSON_CreateObject();
-			cJSON_AddStringToObject(entry, "annotator",
-						report->annotators[one_best->annotator]);
-			cJSON_AddNumberToObject(entry, "overlap", one_best->overlap);
-			cJSON_AddItemToArray(best, entry);
-		}
-		cJSON_AddItemToArray(unpaired, item);
-	}
+	if (report->unpaired_count)
+		cJSON_AddItemToArray(unpaired, cJSON_CreateString(JSON_UNPAIRED_MARK));
 	cJSON *aliases = cJSON_AddArrayToObject(root, "likely_aliases");
 	for (size_t i = 0; i < report->alias_count; i++) {
 		const struct agreement_alias *alias = &report->aliases[i];
@@ -500,24 +636,27 @@ static void json_lists(cJSON *root, const struct agreement_report *report)
 		cJSON_AddItemToArray(aliases, item);
 	}
 	cJSON *disagreements = cJSON_AddArrayToObject(root, "disagreements");
-	for (size_t i = 0; i < report->disagreement_count; i++) {
-		const struct agreement_disagreement *one = &report->disagreements[i];
-		cJSON *item = cJSON_CreateObject();
-		cJSON_AddStringToObject(item, "film", report->films[one->film]);
-		cJSON_AddStringToObject(item, "character",
-					report->characters[one->character]);
-		json_time(item, "start", one->start_ms);
-		json_time(item, "end", one->end_ms);
-		cJSON_AddStringToObject(item, "field",
-					agreement_field_name((size_t)one->field));
-		cJSON *members = cJSON_AddArrayToObject(item, "observations");
-		for (size_t m = 0; m < one->count; m++)
-			cJSON_AddItemToArray(members,
-					     json_observation(report,
-							      &report->members[one->first + m],
-							      one->field));
-		cJSON_AddItemToArray(disagreements, item);
-	}
+	if (report->disagreement_count)
+		cJSON_AddItemToArray(disagreements,
+				     cJSON_CreateString(JSON_DISAGREEMENTS_MARK));
+}
+
+/* Appends text up to the placeholder printed (from *at), then the list
+ * it stands for, read again from db; *at moves past it. Without the
+ * placeholder (an empty list) nothing is appended. */
+static int json_fill(struct db *db, struct report_output *out, const char **at,
+		     const char *printed,
+		     void (*unpaired)(const struct agreement_unpaired *, void *),
+		     void (*scene)(const struct agreement_scene *, void *),
+		     struct olhar_error *err)
+{
+	const char *mark = strstr(*at, printed);
+	if (mark == NULL)
+		return OLHAR_OK;
+	strbuf_append_bytes(&out->buf, *at, (size_t)(mark - *at) + 1);
+	*at = mark + strlen(printed) - 1;
+	out->items = 0;
+	return agreement_list(db, out->report, unpaired, scene, out, err);
 }
 
 /* The key's coincidences: its values and the square of them. */
@@ -540,8 +679,8 @@ static void json_coincidences(cJSON *root, const struct agreement_report *report
 	}
 }
 
-void agreement_write_json(const struct agreement_report *report,
-			  struct strbuf *buf)
+int agreement_write_json(struct db *db, const struct agreement_report *report,
+			 FILE *stream, struct olhar_error *err)
 {
 	cJSON *root = cJSON_CreateObject();
 	cJSON_AddNumberToObject(root, "scenes", (double)report->scenes);
@@ -568,8 +707,21 @@ void agreement_write_json(const struct agreement_report *report,
 		json_coincidences(root, report);
 	json_lists(root, report);
 	char *text = cJSON_Print(root);
-	strbuf_append(buf, text);
-	strbuf_append(buf, "\n");
-	cJSON_free(text);
 	cJSON_Delete(root);
+	/* The printed report with its placeholders filled, list by list. */
+	struct report_output out = { report, stream, { 0 }, 0 };
+	const char *at = text;
+	int status = json_fill(db, &out, &at, JSON_UNPAIRED_PRINTED, json_unpaired_one,
+			       NULL, err);
+	if (status == OLHAR_OK)
+		status = json_fill(db, &out, &at, JSON_DISAGREEMENTS_PRINTED, NULL,
+				   json_scene_disagreements, err);
+	if (status == OLHAR_OK) {
+		strbuf_append(&out.buf, at);
+		strbuf_append(&out.buf, "\n");
+	}
+	cJSON_free(text);
+	output_spill(&out, true);
+	strbuf_free(&out.buf);
+	return status;
 }

@@ -22,6 +22,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "base/base.h"
 #include "db/db.h"
@@ -618,6 +619,7 @@ void agreement_bootstrap(const struct agreement_accumulator *accumulator,
 #define AGREEMENT_FIELD_EMOTION (DB_KEY_COUNT + 1)
 
 struct agreement_scene;
+struct agreement_unpaired;
 
 /* How agreement pairs observations and what it computes. */
 struct agreement_options {
@@ -632,6 +634,10 @@ struct agreement_options {
 	 * (agreement --units, --consensus); NULL for none. */
 	void (*scene)(const struct agreement_scene *scene, void *data);
 	void *scene_data;
+	/* Called for each observation that pairs with nobody, as it is
+	 * found (agreement_list); NULL for none. */
+	void (*unpaired)(const struct agreement_unpaired *unpaired, void *data);
+	void *unpaired_data;
 };
 
 /* One member of a scene: an annotator's observation and its values. */
@@ -654,6 +660,25 @@ struct agreement_scene {
 	double overlap;
 	size_t count;
 	const struct agreement_member *members;
+	bool differs[AGREEMENT_FIELD_COUNT]; /* members gave the field different values */
+};
+
+/* Another annotator's observation nearest an unpaired one: the best
+ * overlap (IoU) of any of them with it (0: none overlaps it). */
+struct agreement_overlap {
+	const char *annotator;
+	double overlap;
+};
+
+/* An observation that pairs with nobody, as agreement found it, valid
+ * during the call: with its best overlap with each other annotator of its
+ * film and character, in the order those annotators were first met. */
+struct agreement_unpaired {
+	int64_t id;
+	const char *film, *character, *annotator;
+	int64_t start_ms, end_ms;
+	size_t best_count;
+	const struct agreement_overlap *best;
 };
 
 /* agreement --units: the CSV header, then a scene's rows: one per member
@@ -677,32 +702,6 @@ void agreement_consensus_rows(const struct agreement_scene *scene,
 #define AGREEMENT_MIN_OVERLAP COMPILE_MIN_OVERLAP
 #define AGREEMENT_RESAMPLES 1000
 void agreement_options_default(struct agreement_options *options);
-
-/* One observation as the report names it. value is the field's value
- * index (a disagreement's field), -1 otherwise. */
-struct agreement_observation {
-	int64_t id;
-	size_t film, character, annotator;   /* into the report's names */
-	int64_t start_ms, end_ms;
-	int value;
-};
-
-/* A scene whose annotators gave a field different values. */
-struct agreement_disagreement {
-	size_t film, character;
-	int64_t start_ms, end_ms;  /* the earliest start, the latest end */
-	int field;
-	size_t first, count;       /* members, in the report's members */
-};
-
-/* Why an observation is unpaired: its best overlap (IoU) with the
- * observations of another annotator of its film and character (0: none
- * overlaps it). */
-struct agreement_best_overlap {
-	size_t unpaired;           /* into the report's unpaired */
-	size_t annotator;          /* the other annotator */
-	double overlap;
-};
 
 /* Two characters of a film whose observations cover the same seconds
  * (the IoU of the time each covers at least min_overlap), logged by no
@@ -735,17 +734,10 @@ struct agreement_report {
 	size_t annotator_count;    /* annotators in scenes with others */
 	struct agreement_pair *pairs;
 	size_t pair_count;
-	struct agreement_observation *unpaired;
-	size_t unpaired_count;
-	struct agreement_disagreement *disagreements;
-	size_t disagreement_count;
-	struct agreement_observation *members;
-	size_t member_count;
-	/* Each unpaired observation's best overlap with each other annotator
-	 * of its character, in the order of unpaired; and the likely
-	 * aliases. */
-	struct agreement_best_overlap *best_overlaps;
-	size_t best_overlap_count;
+	/* The lists are not kept: agreement_list reads them again. */
+	size_t unpaired_count;     /* observations paired with nobody */
+	size_t disagreement_count; /* scenes and listed fields whose values differ */
+	/* The likely aliases. */
 	struct agreement_alias *aliases;
 	size_t alias_count;
 	/* With options.key: the key's coincidences (Krippendorff), values ×
@@ -778,6 +770,24 @@ const char *agreement_value_name(const struct agreement_report *report,
 int agreement_collect(struct db *db, const struct agreement_options *options,
 		      struct agreement_report *report, struct olhar_error *err);
 
+/*
+ * The report's lists, read again from db (which must hold what it held
+ * for agreement_collect: read both in one db_read_begin): unpaired is
+ * called for each observation paired with nobody, scene for each scene
+ * (whose differs say the disagreements), in the order found; either may
+ * be NULL. data goes to both. The memory needed stays that of one film's
+ * observations, whatever the lists' length.
+ */
+int agreement_list(struct db *db, const struct agreement_report *report,
+		   void (*unpaired)(const struct agreement_unpaired *unpaired, void *data),
+		   void (*scene)(const struct agreement_scene *scene, void *data),
+		   void *data, struct olhar_error *err);
+
+/* The place of the annotator named name in report->annotators (the
+ * report's order: those of scenes with others first, by name). */
+size_t agreement_annotator_rank(const struct agreement_report *report,
+				const char *name);
+
 /* The pure part of collect: observations in db_observation_each's order
  * (film, start, character, id), pushed one by one; then finish. */
 struct agreement_builder;
@@ -788,11 +798,15 @@ void agreement_builder_finish(struct agreement_builder *builder,
 			      struct agreement_report *report);
 void agreement_builder_free(struct agreement_builder *builder);
 
-void agreement_write_table(const struct agreement_report *report,
-			   struct strbuf *buf);
-void agreement_write_csv(const struct agreement_report *report,
-			 struct strbuf *buf);
-void agreement_write_json(const struct agreement_report *report,
-			  struct strbuf *buf);
+/* The report's three forms, written to stream as they are made; the
+ * table and JSON read their lists again from db (agreement_list), so a
+ * report of any length is written in the memory of one film. Returns the
+ * status of reading db, with err set. */
+int agreement_write_table(struct db *db, const struct agreement_report *report,
+			  FILE *stream, struct olhar_error *err);
+int agreement_write_csv(struct db *db, const struct agreement_report *report,
+			FILE *stream, struct olhar_error *err);
+int agreement_write_json(struct db *db, const struct agreement_report *report,
+			 FILE *stream, struct olhar_error *err);
 
 #endif

@@ -900,6 +900,16 @@ int db_begin(struct db *db, struct olhar_error *err)
 	}
 }
 
+int db_read_begin(struct db *db, struct olhar_error *err)
+{
+	return db_exec(db, "BEGIN", "starting to read", err);
+}
+
+void db_read_end(struct db *db)
+{
+	db_exec(db, "ROLLBACK", "ending the read", NULL);
+}
+
 int db_change_finish(struct db *db, bool own, int status,
 		     struct olhar_error *err)
 {

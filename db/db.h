@@ -147,6 +147,12 @@ int db_begin(struct db *db, struct olhar_error *err);
 int db_commit(struct db *db, struct olhar_error *err);
 void db_rollback(struct db *db);
 
+/* BEGIN (deferred), for reading only: every read until db_read_end sees
+ * the same commit, whatever other connections write meanwhile (agreement
+ * reads the database more than once). */
+int db_read_begin(struct db *db, struct olhar_error *err);
+void db_read_end(struct db *db);
+
 /*
  * The transaction of a bulk insert (annotate import): db_begin, then the
  * two INSERT reference triggers (of scene and observation) are set aside

@@ -137,6 +137,58 @@ static struct db_observation coded(const char *film, int64_t start, int64_t end,
 	return made;
 }
 
+/* What a builder told of its lists: the unpaired observations' ids and
+ * the disagreeing scenes' first members. */
+struct told {
+	int64_t unpaired[8];
+	size_t unpaired_count;
+	int64_t start_ms, end_ms;     /* the last scene that disagreed */
+	size_t count;
+	char first[16], second_value[16];
+	size_t disagreements;         /* scenes and fields */
+};
+
+/* options.unpaired: notes the observation's id. */
+static void tell_unpaired(const struct agreement_unpaired *unpaired, void *data)
+{
+	struct told *told = data;
+	if (told->unpaired_count < 8)
+		told->unpaired[told->unpaired_count] = unpaired->id;
+	told->unpaired_count++;
+}
+
+/* options.scene: notes a scene whose members differ on eyes.direction. */
+static void tell_scene(const struct agreement_scene *scene, void *data)
+{
+	struct told *told = data;
+	for (size_t field = 0; field < AGREEMENT_FIELD_COUNT; field++)
+		told->disagreements += scene->differs[field];
+	if (!scene->differs[DB_KEY_EYES_DIRECTION])
+		return;
+	told->start_ms = scene->start_ms;
+	told->end_ms = scene->end_ms;
+	told->count = scene->count;
+	snprintf(told->first, sizeof told->first, "%s", scene->members[0].annotator);
+	snprintf(told->second_value, sizeof told->second_value, "%s",
+		 scene->members[1].values[DB_KEY_EYES_DIRECTION]);
+}
+
+/* Runs a builder of options over list[0 .. count), telling into *told. */
+static void build(struct agreement_options *options, const struct db_observation *list,
+		  size_t count, struct agreement_report *report, struct told *told)
+{
+	memset(told, 0, sizeof *told);
+	options->unpaired = tell_unpaired;
+	options->unpaired_data = told;
+	options->scene = tell_scene;
+	options->scene_data = told;
+	struct agreement_builder *builder = agreement_builder_new(options);
+	for (size_t i = 0; i < count; i++)
+		agreement_builder_add(builder, &list[i]);
+	agreement_builder_finish(builder, report);
+	agreement_builder_free(builder);
+}
+
 /* Each annotator's latest observation of a span is its value; one
  * annotator is no unit; no annotator and deleted ones do not count; an
  * annotator is never twice in a scene. */
@@ -154,19 +206,19 @@ static void test_builder_scenes(void **state)
 	list[7] = coded("F", 5000, 6000, "bia", 8, 4);
 	list[7].deleted = true;
 	list[8] = coded("G", 5000, 6000, "bia", 9, 4); /* alone */
-	struct agreement_builder *builder = agreement_builder_new(NULL);
-	for (int i = 0; i < 9; i++)
-		agreement_builder_add(builder, &list[i]);
+	struct agreement_options options;
+	agreement_options_default(&options);
 	struct agreement_report report;
-	agreement_builder_finish(builder, &report);
-	agreement_builder_free(builder);
+	struct told told;
+	build(&options, list, 9, &report, &told);
 	assert_int_equal(report.scenes, 2);
 	assert_int_equal(report.annotator_count, 2);
 	/* ana's 0-2000 overlaps rui's 0-1000 by IoU 0.5, but the scene
 	 * already holds ana: it is alone, as is bia's in G. */
 	assert_int_equal(report.unpaired_count, 2);
-	assert_int_equal(report.unpaired[0].id, 3);
-	assert_int_equal(report.unpaired[1].id, 9);
+	assert_int_equal(told.unpaired_count, 2);
+	assert_int_equal(told.unpaired[0], 3);
+	assert_int_equal(told.unpaired[1], 9);
 	assert_int_equal(report.superseded, 1);
 	const struct agreement_figure *direction = &report.fields[DB_KEY_EYES_DIRECTION];
 	assert_int_equal(direction->units, 2);
@@ -564,46 +616,40 @@ static void test_overlapping_spans_pair(void **state)
 	agreement_options_default(&options);
 	options.resamples = 0;
 	options.key = DB_KEY_EYES_DIRECTION;
-	struct agreement_builder *builder = agreement_builder_new(&options);
-	for (int i = 0; i < 8; i++)
-		agreement_builder_add(builder, &list[i]);
 	struct agreement_report report;
-	agreement_builder_finish(builder, &report);
-	agreement_builder_free(builder);
+	struct told told;
+	build(&options, list, 8, &report, &told);
 	assert_int_equal(report.scenes, 2);
 	assert_int_equal(report.superseded, 1);
 	assert_int_equal(report.unpaired_count, 2);
-	assert_int_equal(report.unpaired[0].id, 4);
-	assert_int_equal(report.unpaired[1].id, 5);
+	assert_int_equal(told.unpaired_count, 2);
+	assert_int_equal(told.unpaired[0], 4);
+	assert_int_equal(told.unpaired[1], 5);
 	const struct agreement_figure *direction = &report.fields[DB_KEY_EYES_DIRECTION];
 	assert_int_equal(direction->units, 2);
 	assert_int_equal(direction->values, 5);
+	/* Listed: eyes.direction only (--key); the scene's values of the
+	 * other fields agree anyway. */
 	assert_int_equal(report.disagreement_count, 1);
-	const struct agreement_disagreement *one = &report.disagreements[0];
-	assert_int_equal(one->start_ms, 62000);
-	assert_int_equal(one->end_ms, 64000);
-	assert_int_equal(one->count, 3);
+	assert_int_equal(told.disagreements, 1);
+	assert_int_equal(told.start_ms, 62000);
+	assert_int_equal(told.end_ms, 64000);
+	assert_int_equal(told.count, 3);
 	/* Members by annotator name: ana, bia, rui. */
-	assert_string_equal(report.annotators[report.members[one->first].annotator], "ana");
-	assert_string_equal(agreement_value_name(&report, one->field,
-						 report.members[one->first + 1].value),
-			    "right");
+	assert_string_equal(told.first, "ana");
+	assert_string_equal(told.second_value, "right");
 	/* Cohen's kappa of each pair that shared a scene. */
 	assert_int_equal(report.pair_count, 3);
 	assert_int_equal(report.pairs[0].units, 2);  /* ana/bia */
 	agreement_report_free(&report);
 	/* Stricter, the first scene splits: ana and rui overlap by 0.75. */
 	options.min_overlap = 0.8;
-	builder = agreement_builder_new(&options);
-	for (int i = 0; i < 8; i++)
-		agreement_builder_add(builder, &list[i]);
-	agreement_builder_finish(builder, &report);
-	agreement_builder_free(builder);
+	build(&options, list, 8, &report, &told);
 	/* bia's 62300-63900 overlaps ana's by 1400/1700 (first) and rui's
 	 * by 0.8, but rui and ana only by 0.75: rui is left alone. */
 	assert_int_equal(report.scenes, 2);
 	assert_int_equal(report.unpaired_count, 3);
-	assert_int_equal(report.unpaired[0].id, 2);
+	assert_int_equal(told.unpaired[0], 2);
 	agreement_report_free(&report);
 }
 
