@@ -6,7 +6,9 @@
  * makes the scenes (docs/compile.md, "Which observations are of one
  * scene"); a scene of two or more observations is a unit of every figure,
  * an observation alone is unpaired, and an annotator's earlier
- * observations of one span are superseded by the latest.
+ * observations of one span are superseded by the latest. The report keeps
+ * the figures and counts its lists; agreement_list reads the database
+ * again to tell the lists one by one, so nothing grows with them.
  */
 #include <stdlib.h>
 #include <string.h>
