@@ -545,13 +545,11 @@ static void json_fields(cJSON *root, const struct agreement_report *report)
 }
 
 /* Where a list's items go in the printed report: the placeholder item
- * that stands for them while the rest is printed. A control character
- * in a name is printed escaped with a backslash of its own, so no name
- * prints as these. */
-#define JSON_UNPAIRED_MARK "\001unpaired\001"
-#define JSON_DISAGREEMENTS_MARK "\001disagreements\001"
-#define JSON_UNPAIRED_PRINTED "[\"\\u0001unpaired\\u0001\"]"
-#define JSON_DISAGREEMENTS_PRINTED "[\"\\u0001disagreements\\u0001\"]"
+ * that stands for them while the rest is printed, as cJSON prints it
+ * (escaped). It is looked for as the root's member, whose raw line break
+ * and tab no string prints. */
+#define JSON_PLACEHOLDER "\001list\001"
+#define JSON_PLACEHOLDER_PRINTED "\"\\u0001list\\u0001\""
 
 /* Appends item (then frees it) as the next of the list being written:
  * printed as cJSON_Print prints it in the report, where the list (a
@@ -623,7 +621,7 @@ static void json_lists(cJSON *root, const struct agreement_report *report)
 {
 	cJSON *unpaired = cJSON_AddArrayToObject(root, "unpaired");
 	if (report->unpaired_count)
-		cJSON_AddItemToArray(unpaired, cJSON_CreateString(JSON_UNPAIRED_MARK));
+		cJSON_AddItemToArray(unpaired, cJSON_CreateString(JSON_PLACEHOLDER));
 	cJSON *aliases = cJSON_AddArrayToObject(root, "likely_aliases");
 	for (size_t i = 0; i < report->alias_count; i++) {
 		const struct agreement_alias *alias = &report->aliases[i];
@@ -637,26 +635,35 @@ static void json_lists(cJSON *root, const struct agreement_report *report)
 	}
 	cJSON *disagreements = cJSON_AddArrayToObject(root, "disagreements");
 	if (report->disagreement_count)
-		cJSON_AddItemToArray(disagreements,
-				     cJSON_CreateString(JSON_DISAGREEMENTS_MARK));
+		cJSON_AddItemToArray(disagreements, cJSON_CreateString(JSON_PLACEHOLDER));
 }
 
-/* Appends text up to the placeholder printed (from *at), then the list
- * it stands for, read again from db; *at moves past it. Without the
- * placeholder (an empty list) nothing is appended. */
+/* Appends the printed report from *at to the list member of the root
+ * named list, then the items its placeholder stands for, read again from
+ * db; *at moves to the list's closing bracket. Without the placeholder
+ * (an empty list) nothing is appended. */
 static int json_fill(struct db *db, struct report_output *out, const char **at,
-		     const char *printed,
+		     const char *list,
 		     void (*unpaired)(const struct agreement_unpaired *, void *),
 		     void (*scene)(const struct agreement_scene *, void *),
 		     struct olhar_error *err)
 {
-	const char *mark = strstr(*at, printed);
-	if (mark == NULL)
-		return OLHAR_OK;
-	strbuf_append_bytes(&out->buf, *at, (size_t)(mark - *at) + 1);
-	*at = mark + strlen(printed) - 1;
-	out->items = 0;
-	return agreement_list(db, out->report, unpaired, scene, out, err);
+	struct strbuf opening = {0};
+	strbuf_printf(&opening, "\n\t\"%s\":\t[", list);
+	struct strbuf member = {0};
+	strbuf_printf(&member, "%s%s]", opening.data, JSON_PLACEHOLDER_PRINTED);
+	const char *found = strstr(*at, member.data);
+	int status = OLHAR_OK;
+	if (found) {
+		strbuf_append_bytes(&out->buf, *at,
+				    (size_t)(found - *at) + opening.length);
+		*at = found + member.length - 1;
+		out->items = 0;
+		status = agreement_list(db, out->report, unpaired, scene, out, err);
+	}
+	strbuf_free(&opening);
+	strbuf_free(&member);
+	return status;
 }
 
 /* The key's coincidences: its values and the square of them. */
@@ -711,10 +718,9 @@ int agreement_write_json(struct db *db, const struct agreement_report *report,
 	/* The printed report with its placeholders filled, list by list. */
 	struct report_output out = { report, stream, { 0 }, 0 };
 	const char *at = text;
-	int status = json_fill(db, &out, &at, JSON_UNPAIRED_PRINTED, json_unpaired_one,
-			       NULL, err);
+	int status = json_fill(db, &out, &at, "unpaired", json_unpaired_one, NULL, err);
 	if (status == OLHAR_OK)
-		status = json_fill(db, &out, &at, JSON_DISAGREEMENTS_PRINTED, NULL,
+		status = json_fill(db, &out, &at, "disagreements", NULL,
 				   json_scene_disagreements, err);
 	if (status == OLHAR_OK) {
 		strbuf_append(&out.buf, at);
