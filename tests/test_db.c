@@ -659,6 +659,40 @@ static void test_open_refusals(void **state)
 	free(text);
 }
 
+/* The films of db, counted through its own connection. */
+static int count_films(struct db *db)
+{
+	sqlite3_stmt *statement;
+	assert_int_equal(sqlite3_prepare_v2(db_handle(db), "SELECT count(*) FROM film", -1,
+					    &statement, NULL),
+			 SQLITE_OK);
+	assert_int_equal(sqlite3_step(statement), SQLITE_ROW);
+	int count = sqlite3_column_int(statement, 0);
+	sqlite3_finalize(statement);
+	return count;
+}
+
+/* Between db_read_begin and db_read_end every read sees one commit: a
+ * film another connection adds meanwhile shows only after the end. */
+static void test_read_sees_one_commit(void **state)
+{
+	struct fixture *fixture = *state;
+	struct olhar_error err = {0};
+	assert_int_equal(db_read_begin(fixture->db, &err), OLHAR_OK);
+	assert_int_equal(count_films(fixture->db), 0);
+	struct db *other;
+	assert_int_equal(db_open(fixture->path, false, false, &other, &err), OLHAR_OK);
+	struct db_film film = { 0 };
+	film.title = "Up";
+	int64_t id;
+	assert_int_equal(db_film_add(other, &film, &id, &err), OLHAR_OK);
+	assert_int_equal(count_films(other), 1);
+	assert_int_equal(count_films(fixture->db), 0);
+	db_read_end(fixture->db);
+	assert_int_equal(count_films(fixture->db), 1);
+	db_close(other);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -689,6 +723,8 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_read_only, fixture_setup,
 						fixture_teardown),
 		cmocka_unit_test_setup_teardown(test_open_refusals, fixture_setup,
+						fixture_teardown),
+		cmocka_unit_test_setup_teardown(test_read_sees_one_commit, fixture_setup,
 						fixture_teardown),
 	};
 	return cmocka_run_group_tests_name("db", tests, NULL, NULL);
