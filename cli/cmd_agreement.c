@@ -152,8 +152,8 @@ static int agreement_rows_exec(struct cli_context *context,
 	/* The report reads the database again for its lists: one snapshot. */
 	struct agreement_report report;
 	status = db_read_begin(db, err);
-	bool collected = false;
-	if (status == OLHAR_OK) {
+	bool reading = status == OLHAR_OK, collected = false;
+	if (reading) {
 		status = agreement_collect(db, agreement, &report, err);
 		collected = status == OLHAR_OK;
 	}
@@ -166,7 +166,8 @@ static int agreement_rows_exec(struct cli_context *context,
 		status = format->write(db, &report, stdout, err);
 	if (collected)
 		agreement_report_free(&report);
-	db_read_end(db);
+	if (reading)
+		db_read_end(db);
 	db_close(db);
 	return status;
 }
