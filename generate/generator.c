@@ -101,6 +101,7 @@ struct generator {
 	void *event_data;
 	generator_blink_callback on_blink;
 	struct interval_fits fits;      /* the calibrated intervals */
+	struct crossing_memo crossings; /* the other behaviours' chances */
 
 	/* actions: first is playing (once started) */
 	struct queued_action *first, *last;
@@ -916,7 +917,8 @@ static void start_action(struct generator *g)
 	freeze_gaze(g, t);
 	plan_prepare(&g->plan, &action->behaviour, mode, g->model);
 	if (g->model == GENERATOR_MODEL_CALIBRATED)
-		plan_allow_face_stops(&g->plan, g->fits.crossing);
+		plan_allow_face_stops(&g->plan, g->fits.crossing,
+				      &g->crossings);
 	g->has_pending = false;
 	if (g->plan.head == HEAD_RULE_NEVER) {
 		g->head_due = HUGE_VAL;

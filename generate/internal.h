@@ -245,12 +245,28 @@ double plan_crossing_chance(const struct gaze_plan *plan, int pairs);
 #define LEE_CROSSING_PAIRS 20000
 #define PLAN_CROSSING_PAIRS 2000
 
+/* The crossing chances of the other behaviours a generator has played,
+ * each kept with the plan it was drawn under: a plan whose looks away
+ * are drawn alike (plan.c, same_looks_away) has the same chance, since
+ * the pairs come from a fixed stream, so an action playing such a
+ * behaviour again takes the chance kept instead of drawing its pairs.
+ * The oldest entry makes room for a new one. Zeroed: empty. */
+#define CROSSING_MEMO_SIZE 16
+struct crossing_memo {
+	int count, next;
+	struct crossing_entry {
+		struct gaze_plan plan;
+		double chance;
+	} entries[CROSSING_MEMO_SIZE];
+};
+
 /* Sets plan's chance that a look away crossing the face stops on it
  * first (generator.c), s = min(1, p / c), and lowers its mutual
  * probability after a look away by what those stops add: p' = (p - s c)
  * / (1 - s c); c from crossing[mode] for the default behaviour, from
- * plan_crossing_chance otherwise. */
-void plan_allow_face_stops(struct gaze_plan *plan, const double crossing[2]);
+ * plan_crossing_chance otherwise (kept in memo). */
+void plan_allow_face_stops(struct gaze_plan *plan, const double crossing[2],
+			   struct crossing_memo *memo);
 
 /* Fits the four interval distributions so that their means and s.d.
  * are the published ones: a look at mutual cut at 100 ms, a fixation

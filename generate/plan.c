@@ -182,7 +182,27 @@ void plan_prepare(struct gaze_plan *plan, const struct gdl_behaviour *behaviour,
 	signature_prepare(plan);
 }
 
-void plan_allow_face_stops(struct gaze_plan *plan, const double crossing[2])
+static bool same_looks_away(const struct gaze_plan *a, const struct gaze_plan *b);
+
+/* plan_crossing_chance(plan, PLAN_CROSSING_PAIRS), from memo when a plan
+ * whose looks away are drawn alike has had it (kept there otherwise). */
+static double remembered_crossing_chance(const struct gaze_plan *plan,
+					 struct crossing_memo *memo)
+{
+	for (int i = 0; i < memo->count; i++)
+		if (same_looks_away(&memo->entries[i].plan, plan))
+			return memo->entries[i].chance;
+	struct crossing_entry *entry = &memo->entries[memo->next];
+	entry->plan = *plan;
+	entry->chance = plan_crossing_chance(plan, PLAN_CROSSING_PAIRS);
+	memo->next = (memo->next + 1) % CROSSING_MEMO_SIZE;
+	if (memo->count < CROSSING_MEMO_SIZE)
+		memo->count++;
+	return entry->chance;
+}
+
+void plan_allow_face_stops(struct gaze_plan *plan, const double crossing[2],
+			   struct crossing_memo *memo)
 {
 	plan->face_stop = 0.0;
 	if (plan->model != GENERATOR_MODEL_CALIBRATED || !plan->lee ||
@@ -191,7 +211,7 @@ void plan_allow_face_stops(struct gaze_plan *plan, const double crossing[2])
 	/* Lee's own looks away have theirs made once; others their own. */
 	double chance = plan->kind == GDL_BEHAVIOUR_DEFAULT
 				? crossing[plan->mode]
-				: plan_crossing_chance(plan, PLAN_CROSSING_PAIRS);
+				: remembered_crossing_chance(plan, memo);
 	if (chance <= 0.0)
 		return;
 	/* Every crossing stops while the stops stay within the mutual
@@ -221,7 +241,8 @@ void plan_open(struct gaze_plan *plan)
 	plan->active = plan->script_kind;
 }
 
-/* Draws the look away of a decision of Lee's engine under plan. */
+/* Draws the look away of a decision of Lee's engine under plan; what it
+ * reads of the plan is what same_looks_away compares. */
 static void away_choice(const struct gaze_plan *plan, struct gaze_random *random,
 			struct saccade_choice *choice)
 {
@@ -232,6 +253,21 @@ static void away_choice(const struct gaze_plan *plan, struct gaze_random *random
 	choice->direction = lee_direction(random, plan->weights);
 	choice->magnitude = signature_magnitude(plan, choice->direction,
 						choice->magnitude);
+}
+
+/* True when away_choice (with signature_magnitude) draws the same looks
+ * away from the same stream under plans a and b, and plan_crossing_chance
+ * seeds its stream alike for them. */
+static bool same_looks_away(const struct gaze_plan *a, const struct gaze_plan *b)
+{
+	if (a->model != b->model || a->mode != b->mode ||
+	    a->magnitude_factor != b->magnitude_factor ||
+	    a->magnitude_cap != b->magnitude_cap || a->vertical != b->vertical)
+		return false;
+	for (int i = 0; i < GDL_DIRECTION_COUNT; i++)
+		if (a->weights[i] != b->weights[i])
+			return false;
+	return true;
 }
 
 /* A look away's point, degrees. */
