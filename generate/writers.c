@@ -177,9 +177,30 @@ void fap_write_header(FILE *stream, const char *name, int fps,
  * time. */
 #define FAP_WRITER_BUFFER (64 * 1024)
 
+/* The text of one FAP value as a frame line holds it: a space and the
+ * digits (" -2147483648" at most), padded to FAP_VALUE_TEXT. */
+#define FAP_VALUE_TEXT 12
+struct fap_value_text {
+	char bytes[FAP_VALUE_TEXT];
+	int length;
+};
+
+/* The decimal digits of a frame number, most significant first. */
+#define FAP_INDEX_DIGITS 24
+
 struct fap_writer {
 	FILE *stream;                   /* not owned */
 	size_t used;                    /* bytes of buffer holding frames */
+	/* The last frame written: each value and its text, which the next
+	 * frame copies where its value is the same (most FAPs hold still
+	 * from frame to frame), and its number's digits, which the next
+	 * number counts up from. */
+	bool has_last;
+	int last_values[GENERATOR_FAP_COUNT];
+	struct fap_value_text last_texts[GENERATOR_FAP_COUNT];
+	long long last_index;
+	char index_digits[FAP_INDEX_DIGITS];
+	int index_length;
 	char buffer[FAP_WRITER_BUFFER];
 };
 
@@ -212,10 +233,51 @@ struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
 {
 	struct fap_writer *writer = xmalloc(sizeof *writer);
 	writer->stream = stream;
+	writer->has_last = false;
 	writer->used = (size_t)(format_header(writer->buffer, name, fps,
 					      frame_count) -
 				writer->buffer);
 	return writer;
+}
+
+/* Makes writer's index digits those of index: counted up by one from the
+ * last frame's when index follows it (a carry at a time, from the
+ * right), written anew otherwise. */
+static void set_index_digits(struct fap_writer *writer, long long index)
+{
+	char *digits = writer->index_digits;
+	if (writer->has_last && index == writer->last_index + 1 &&
+	    writer->last_index >= 0) {
+		int i = writer->index_length - 1;
+		while (i >= 0 && digits[i] == '9')
+			digits[i--] = '0';
+		if (i >= 0) {
+			digits[i]++;
+		} else { /* 99...9 + 1: one more digit */
+			memmove(digits + 1, digits, (size_t)writer->index_length);
+			digits[0] = '1';
+			writer->index_length++;
+		}
+	} else {
+		writer->index_length = (int)(format_integer(digits, index) - digits);
+	}
+	writer->last_index = index;
+}
+
+/* Writes " value" for FAP i at p, copying the last frame's text when the
+ * value is the same (remembering the new text otherwise); returns the
+ * end. */
+static char *put_fap_value(struct fap_writer *writer, int i, int value, char *p)
+{
+	struct fap_value_text *text = &writer->last_texts[i];
+	if (!writer->has_last || value != writer->last_values[i]) {
+		text->bytes[0] = ' ';
+		text->length = (int)(format_fap_value(text->bytes + 1, value) -
+				     text->bytes);
+		writer->last_values[i] = value;
+	}
+	memcpy(p, text->bytes, FAP_VALUE_TEXT);
+	return p + text->length;
 }
 
 void fap_writer_frame(struct fap_writer *writer,
@@ -225,11 +287,13 @@ void fap_writer_frame(struct fap_writer *writer,
 		fap_writer_flush(writer);
 	char *start = writer->buffer + writer->used;
 	memcpy(start, fap_mask_line, sizeof fap_mask_line - 1);
-	char *p = format_integer(start + sizeof fap_mask_line - 1, frame->index);
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		*p++ = ' ';
-		p = format_fap_value(p, frame->faps[i]);
-	}
+	char *p = start + sizeof fap_mask_line - 1;
+	set_index_digits(writer, frame->index);
+	memcpy(p, writer->index_digits, (size_t)writer->index_length);
+	p += writer->index_length;
+	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+		p = put_fap_value(writer, i, frame->faps[i], p);
+	writer->has_last = true;
 	*p++ = '\n';
 	writer->used += (size_t)(p - start);
 }
