@@ -88,6 +88,15 @@ struct head_axis {
 	double target, error, velocity, since;
 };
 
+/* The FAP values of the last frame before and after rounding, by
+ * generator_fap_numbers: most FAPs hold still from frame to frame, and a
+ * value the same as the last frame's rounds as it did. Zeroed, each
+ * pair is 0.0 and 0, as true as any. */
+struct fap_rounding {
+	double from[GENERATOR_FAP_COUNT];
+	int to[GENERATOR_FAP_COUNT];
+};
+
 struct generator {
 	struct gdl_face face;
 	/* each FAP's range under face, made once (face_fap_range) */
@@ -144,6 +153,8 @@ struct generator {
 	/* the faces blended between actions */
 	struct face_values face_from, face_to;
 	double blend_start;
+
+	struct fap_rounding rounding;   /* the last frame's (round_faps) */
 };
 
 /* ---- small pieces ---- */
@@ -1076,8 +1087,10 @@ static double jaw_at(const struct generator *g, const struct face_values *base,
 
 /* Fills the frame's FAP values, rounded: the eyes' from the gaze (x, y)
  * in degrees (generator_degrees_to_au; set into value first), every
- * other from value. */
-static void round_faps(struct generator_frame *frame, double value[69],
+ * other from value. A value the same as the last frame's takes its
+ * rounding from `rounding`, which keeps this frame's. */
+static void round_faps(struct fap_rounding *rounding,
+		       struct generator_frame *frame, double value[69],
 		       double x, double y)
 {
 	double vergence = frame->vergence_deg;
@@ -1085,21 +1098,17 @@ static void round_faps(struct generator_frame *frame, double value[69],
 	value[FAP_EYE_YAW_LEFT + 1] = degrees_in_au(-(x - vergence));
 	value[FAP_EYE_PITCH_LEFT] = value[FAP_EYE_PITCH_LEFT + 1] =
 		degrees_in_au(-y);
-	/* Gathered first, then rounded in a loop without a call or a branch,
-	 * which the compiler does two or four values at a time. */
-	double written[GENERATOR_FAP_COUNT];
-	bool small = true;
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		written[i] = value[generator_fap_numbers[i]];
-		small &= fabs(written[i]) < GENERATOR_ROUND_SMALL_LIMIT;
+		double written = value[generator_fap_numbers[i]];
+		if (written != rounding->from[i]) {
+			rounding->from[i] = written;
+			rounding->to[i] =
+				fabs(written) < GENERATOR_ROUND_SMALL_LIMIT
+					? (int)generator_round_small(written)
+					: (int)generator_round(written);
+		}
+		frame->faps[i] = rounding->to[i];
 	}
-	if (small) {
-		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-			frame->faps[i] = (int)generator_round_small(written[i]);
-		return;
-	}
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-		frame->faps[i] = (int)generator_round(written[i]);
 }
 
 /* Composes a frame of the calibrated model: the eye takes the line of
@@ -1139,7 +1148,7 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 	frame->expression_head_yaw_deg =
 		clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) * DEGREES_PER_AU;
 	frame->expression_head_roll_deg = frame->head_roll_deg;
-	round_faps(frame, value, x, y);
+	round_faps(&g->rounding, frame, value, x, y);
 }
 
 /* Composes the frame at time t from the state after every event up to t. */
@@ -1205,7 +1214,7 @@ static void compose(struct generator *g, long long index, double t,
 	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
 	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
 	frame->expression_head_roll_deg = frame->head_roll_deg;
-	round_faps(frame, value, x, y);
+	round_faps(&g->rounding, frame, value, x, y);
 }
 
 long long generator_frame_count(const struct generator *g)

@@ -191,13 +191,18 @@ struct fap_value_text {
 struct fap_writer {
 	FILE *stream;                   /* not owned */
 	size_t used;                    /* bytes of buffer holding frames */
-	/* The last frame written: each value and its text, which the next
-	 * frame copies where its value is the same (most FAPs hold still
-	 * from frame to frame), and its number's digits, which the next
-	 * number counts up from. */
+	/* The last frame written: its values, each one's text, and the end
+	 * of its line after the frame number (every value's text and the
+	 * newline), which the next frame copies whole when its values are
+	 * the same, and remakes from the first value that changed otherwise
+	 * (most FAPs hold still from frame to frame); and its number's
+	 * digits, which the next number counts up from. */
 	bool has_last;
 	int last_values[GENERATOR_FAP_COUNT];
 	struct fap_value_text last_texts[GENERATOR_FAP_COUNT];
+	size_t value_starts[GENERATOR_FAP_COUNT]; /* in values_line */
+	char values_line[GENERATOR_FAP_COUNT * FAP_VALUE_TEXT + 1 + FAP_VALUE_TEXT];
+	size_t values_length;
 	long long last_index;
 	char index_digits[FAP_INDEX_DIGITS];
 	int index_length;
@@ -234,6 +239,7 @@ struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
 	struct fap_writer *writer = xmalloc(sizeof *writer);
 	writer->stream = stream;
 	writer->has_last = false;
+	writer->last_index = -1; /* no number yet */
 	writer->used = (size_t)(format_header(writer->buffer, name, fps,
 					      frame_count) -
 				writer->buffer);
@@ -246,8 +252,7 @@ struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
 static void set_index_digits(struct fap_writer *writer, long long index)
 {
 	char *digits = writer->index_digits;
-	if (writer->has_last && index == writer->last_index + 1 &&
-	    writer->last_index >= 0) {
+	if (writer->last_index >= 0 && index == writer->last_index + 1) {
 		int i = writer->index_length - 1;
 		while (i >= 0 && digits[i] == '9')
 			digits[i--] = '0';
@@ -264,20 +269,32 @@ static void set_index_digits(struct fap_writer *writer, long long index)
 	writer->last_index = index;
 }
 
-/* Writes " value" for FAP i at p, copying the last frame's text when the
- * value is the same (remembering the new text otherwise); returns the
- * end. */
-static char *put_fap_value(struct fap_writer *writer, int i, int value, char *p)
+/* Makes writer's values line that of values, from the first value that
+ * differs from the last frame's on (all of it for the first frame). */
+static void remake_values_line(struct fap_writer *writer, const int *values)
 {
-	struct fap_value_text *text = &writer->last_texts[i];
-	if (!writer->has_last || value != writer->last_values[i]) {
-		text->bytes[0] = ' ';
-		text->length = (int)(format_fap_value(text->bytes + 1, value) -
-				     text->bytes);
-		writer->last_values[i] = value;
+	bool all = !writer->has_last;
+	int first = 0;
+	if (!all)
+		while (values[first] == writer->last_values[first])
+			first++; /* some value differs */
+	size_t at = first == 0 ? 0 : writer->value_starts[first];
+	for (int i = first; i < GENERATOR_FAP_COUNT; i++) {
+		struct fap_value_text *text = &writer->last_texts[i];
+		if (all || i == first || values[i] != writer->last_values[i]) {
+			text->bytes[0] = ' ';
+			text->length = (int)(format_fap_value(text->bytes + 1,
+							      values[i]) -
+					     text->bytes);
+			writer->last_values[i] = values[i];
+		}
+		writer->value_starts[i] = at;
+		memcpy(writer->values_line + at, text->bytes, FAP_VALUE_TEXT);
+		at += (size_t)text->length;
 	}
-	memcpy(p, text->bytes, FAP_VALUE_TEXT);
-	return p + text->length;
+	writer->values_line[at++] = '\n';
+	writer->values_length = at;
+	writer->has_last = true;
 }
 
 void fap_writer_frame(struct fap_writer *writer,
@@ -291,10 +308,11 @@ void fap_writer_frame(struct fap_writer *writer,
 	set_index_digits(writer, frame->index);
 	memcpy(p, writer->index_digits, (size_t)writer->index_length);
 	p += writer->index_length;
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-		p = put_fap_value(writer, i, frame->faps[i], p);
-	writer->has_last = true;
-	*p++ = '\n';
+	if (!writer->has_last ||
+	    memcmp(frame->faps, writer->last_values, sizeof frame->faps) != 0)
+		remake_values_line(writer, frame->faps);
+	memcpy(p, writer->values_line, writer->values_length);
+	p += writer->values_length;
 	writer->used += (size_t)(p - start);
 }
 
