@@ -177,13 +177,13 @@ void fap_write_header(FILE *stream, const char *name, int fps,
  * time. */
 #define FAP_WRITER_BUFFER (64 * 1024)
 
-/* The text of one FAP value as a frame line holds it: a space and the
- * digits (" -2147483648" at most), padded to FAP_VALUE_TEXT. */
-#define FAP_VALUE_TEXT 12
-struct fap_value_text {
-	char bytes[FAP_VALUE_TEXT];
-	int length;
-};
+/* The FAP values whose texts a writer keeps: |value| < FAP_TEXT_LIMIT,
+ * nearly every value of a frame (35 degrees of an eye are 61,087 angle
+ * units; the lids, brows and mouth are far smaller). */
+#define FAP_TEXT_LIMIT 100000
+/* A kept text: a space and the digits (" -99999" at most) in the first
+ * seven bytes, their count in the eighth; 0 there: not made yet. */
+#define FAP_TEXT_BYTES 8
 
 /* The decimal digits of a frame number, most significant first. */
 #define FAP_INDEX_DIGITS 24
@@ -191,18 +191,20 @@ struct fap_value_text {
 struct fap_writer {
 	FILE *stream;                   /* not owned */
 	size_t used;                    /* bytes of buffer holding frames */
-	/* The last frame written: its values, each one's text, and the end
-	 * of its line after the frame number (every value's text and the
-	 * newline), which the next frame copies whole when its values are
-	 * the same, and remakes from the first value that changed otherwise
-	 * (most FAPs hold still from frame to frame); and its number's
-	 * digits, which the next number counts up from. */
+	/* The text of each value met so far, by value + FAP_TEXT_LIMIT (the
+	 * same values come back frame after frame), copied eight bytes at
+	 * a time; made the first time a value is written. Allocated zeroed,
+	 * so the system gives pages only to the values met. */
+	char (*texts)[FAP_TEXT_BYTES];
+	/* The last frame's values and the end of its line after the frame
+	 * number (the values' texts and the newline), copied whole when the
+	 * next frame's values are the same (in a still face, most frames). */
 	bool has_last;
 	int last_values[GENERATOR_FAP_COUNT];
-	struct fap_value_text last_texts[GENERATOR_FAP_COUNT];
-	size_t value_starts[GENERATOR_FAP_COUNT]; /* in values_line */
-	char values_line[GENERATOR_FAP_COUNT * FAP_VALUE_TEXT + 1 + FAP_VALUE_TEXT];
+	char values_line[GENERATOR_FAP_COUNT * 12 + 1];
 	size_t values_length;
+	/* The last frame's number and its digits, which the next number
+	 * counts up from. */
 	long long last_index;
 	char index_digits[FAP_INDEX_DIGITS];
 	int index_length;
@@ -238,6 +240,7 @@ struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
 {
 	struct fap_writer *writer = xmalloc(sizeof *writer);
 	writer->stream = stream;
+	writer->texts = xcalloc(2 * FAP_TEXT_LIMIT, sizeof *writer->texts);
 	writer->has_last = false;
 	writer->last_index = -1; /* no number yet */
 	writer->used = (size_t)(format_header(writer->buffer, name, fps,
@@ -269,32 +272,22 @@ static void set_index_digits(struct fap_writer *writer, long long index)
 	writer->last_index = index;
 }
 
-/* Makes writer's values line that of values, from the first value that
- * differs from the last frame's on (all of it for the first frame). */
-static void remake_values_line(struct fap_writer *writer, const int *values)
+/* Writes " value" at p, from texts (a writer's, indexed from its centre:
+ * texts[value] for |value| < FAP_TEXT_LIMIT, made there the first time);
+ * returns the end. */
+static char *put_fap_value(char (*texts)[FAP_TEXT_BYTES], int value, char *p)
 {
-	bool all = !writer->has_last;
-	int first = 0;
-	if (!all)
-		while (values[first] == writer->last_values[first])
-			first++; /* some value differs */
-	size_t at = first == 0 ? 0 : writer->value_starts[first];
-	for (int i = first; i < GENERATOR_FAP_COUNT; i++) {
-		struct fap_value_text *text = &writer->last_texts[i];
-		if (all || i == first || values[i] != writer->last_values[i]) {
-			text->bytes[0] = ' ';
-			text->length = (int)(format_fap_value(text->bytes + 1,
-							      values[i]) -
-					     text->bytes);
-			writer->last_values[i] = values[i];
-		}
-		writer->value_starts[i] = at;
-		memcpy(writer->values_line + at, text->bytes, FAP_VALUE_TEXT);
-		at += (size_t)text->length;
+	if (value <= -FAP_TEXT_LIMIT || value >= FAP_TEXT_LIMIT) {
+		*p = ' ';
+		return format_fap_value(p + 1, value);
 	}
-	writer->values_line[at++] = '\n';
-	writer->values_length = at;
-	writer->has_last = true;
+	char *text = texts[value];
+	if (text[FAP_TEXT_BYTES - 1] == 0) {
+		text[0] = ' ';
+		text[FAP_TEXT_BYTES - 1] = (char)(format_fap_value(text + 1, value) - text);
+	}
+	memcpy(p, text, FAP_TEXT_BYTES);
+	return p + text[FAP_TEXT_BYTES - 1];
 }
 
 void fap_writer_frame(struct fap_writer *writer,
@@ -306,13 +299,23 @@ void fap_writer_frame(struct fap_writer *writer,
 	memcpy(start, fap_mask_line, sizeof fap_mask_line - 1);
 	char *p = start + sizeof fap_mask_line - 1;
 	set_index_digits(writer, frame->index);
-	memcpy(p, writer->index_digits, (size_t)writer->index_length);
+	memcpy(p, writer->index_digits, FAP_INDEX_DIGITS); /* within the room */
 	p += writer->index_length;
-	if (!writer->has_last ||
-	    memcmp(frame->faps, writer->last_values, sizeof frame->faps) != 0)
-		remake_values_line(writer, frame->faps);
-	memcpy(p, writer->values_line, writer->values_length);
-	p += writer->values_length;
+	if (writer->has_last &&
+	    memcmp(frame->faps, writer->last_values, sizeof frame->faps) == 0) {
+		memcpy(p, writer->values_line, writer->values_length);
+		p += writer->values_length;
+	} else {
+		char *values = p;
+		char (*texts)[FAP_TEXT_BYTES] = writer->texts + FAP_TEXT_LIMIT;
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			p = put_fap_value(texts, frame->faps[i], p);
+		*p++ = '\n';
+		writer->values_length = (size_t)(p - values);
+		memcpy(writer->values_line, values, writer->values_length);
+		memcpy(writer->last_values, frame->faps, sizeof frame->faps);
+		writer->has_last = true;
+	}
 	writer->used += (size_t)(p - start);
 }
 
@@ -325,6 +328,9 @@ void fap_writer_flush(struct fap_writer *writer)
 
 void fap_writer_free(struct fap_writer *writer)
 {
+	if (writer == NULL)
+		return;
+	free(writer->texts);
 	free(writer);
 }
 
