@@ -153,6 +153,9 @@ struct generator {
 	/* the faces blended between actions */
 	struct face_values face_from, face_to;
 	double blend_start;
+	/* face_to's FAPs a frame writes, clamped into their ranges
+	 * (clamp_each_written), made when face_to is */
+	double clamped_to[69];
 
 	struct fap_rounding rounding;   /* the last frame's (round_faps) */
 };
@@ -904,6 +907,9 @@ static void freeze_gaze(struct generator *g, double t)
 	g->noise_on = false;
 }
 
+static void clamp_each_written(const struct generator *g,
+			       const struct face_values *base, double value[69]);
+
 /* Starts playing the action at the head of the queue. The face blends
  * from where it is; the eyes carry on (a saccade in flight ends first). */
 static void start_action(struct generator *g)
@@ -918,6 +924,7 @@ static void start_action(struct generator *g)
 	const struct gdl_expression *expression =
 		action->has_expression ? &action->expression : NULL;
 	face_values_of(&g->face, expression, &g->face_to);
+	clamp_each_written(g, &g->face_to, g->clamped_to);
 	g->face_from = g->started ? now : g->face_to;
 	g->blend_start = t;
 	g->started = true;
@@ -1063,15 +1070,28 @@ static void advance(struct generator *g, double t, bool inclusive)
 
 /* ---- frames ---- */
 
-/* value[n] = the expression's FAP n clamped into its range, for each FAP
- * a frame writes (the other entries are left alone and never read). */
-static void clamp_written_faps(const struct generator *g,
+/* value[n] = base's FAP n clamped into its range, for each FAP a frame
+ * writes (the other entries are left alone and never read). */
+static void clamp_each_written(const struct generator *g,
 			       const struct face_values *base, double value[69])
 {
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
 		int number = generator_fap_numbers[i];
 		value[number] = clamp_fap(g, number, base->fap[number]);
 	}
+}
+
+/* clamp_each_written of the expression's face at a frame: copied from
+ * clamped_to while the action's own face shows (no blend), which is most
+ * frames. */
+static void clamp_written_faps(const struct generator *g,
+			       const struct face_values *base, double value[69])
+{
+	if (base == &g->face_to) {
+		memcpy(value, g->clamped_to, sizeof g->clamped_to);
+		return;
+	}
+	clamp_each_written(g, base, value);
 }
 
 /* How open a talking mouth's jaw is at t: the expression's share of
