@@ -97,6 +97,16 @@ struct fap_rounding {
 	int to[GENERATOR_FAP_COUNT];
 };
 
+/* The thesis eye's last gaze, as the frames read it: the point gaze_at
+ * gave, quantized, and the lids' coupling to it (face_lid_coupling). The
+ * eye holds still between saccades, so most frames find it here. */
+struct still_gaze {
+	bool known;
+	double from_x, from_y;          /* gaze_at's */
+	double x, y;                    /* quantize_degrees' */
+	double closing, raise;          /* face_lid_coupling's */
+};
+
 struct generator {
 	struct gdl_face face;
 	/* each FAP's range under face, made once (face_fap_range) */
@@ -158,6 +168,7 @@ struct generator {
 	double clamped_to[69];
 
 	struct fap_rounding rounding;   /* the last frame's (round_faps) */
+	struct still_gaze still;        /* the thesis eye's last (compose) */
 };
 
 /* ---- small pieces ---- */
@@ -1184,8 +1195,18 @@ static void compose(struct generator *g, long long index, double t,
 	const struct face_values *base = face_at(g, t, &blended);
 	double x, y;
 	gaze_at(g, t, &x, &y);
-	x = quantize_degrees(x);
-	y = quantize_degrees(y);
+	struct still_gaze *still = &g->still;
+	if (!still->known || x != still->from_x || y != still->from_y) {
+		still->known = true;
+		still->from_x = x;
+		still->from_y = y;
+		still->x = quantize_degrees(x);
+		still->y = quantize_degrees(y);
+		face_lid_coupling(still->x, still->y, &still->closing,
+				  &still->raise);
+	}
+	x = still->x;
+	y = still->y;
 	double value[69];
 	clamp_written_faps(g, base, value);
 	double expression_pitch = value[FAP_HEAD_PITCH];
@@ -1200,8 +1221,8 @@ static void compose(struct generator *g, long long index, double t,
 						head_value(&g->head_yaw, t) *
 							face->head_yaw);
 
-	double closing, raise, closed = blink_at(g, t);
-	face_lid_coupling(x, y, &closing, &raise);
+	double closing = still->closing, raise = still->raise;
+	double closed = blink_at(g, t);
 	for (int side = 0; side < 2; side++) {
 		int upper = FAP_UPPER_LID_LEFT + side;
 		int lower = FAP_LOWER_LID_LEFT + side;
