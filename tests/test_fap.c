@@ -518,6 +518,65 @@ static void test_writer_formats_every_value(void **state)
 	free(expected);
 }
 
+/* Frames whose values repeat the last frame's, and frame numbers that
+ * count up across every power of ten, jump, go back and start anywhere,
+ * come out as printf would write them; so do values at the edges of the
+ * writer's table of value texts (|value| < 100,000). */
+static void test_writer_repeats_values_and_counts_frames(void **state)
+{
+	(void)state;
+	static const int values[] = {
+		0, 99999, -99999, 100000, -100000, 99998, -100001, 5, -5, 61087,
+	};
+	const size_t value_count = sizeof values / sizeof values[0];
+	/* Runs of consecutive numbers: from, count. */
+	static const long long runs[][2] = {
+		{ 7, 5 },         { 0, 12 },       { 95, 10 },
+		{ 990, 15 },      { 9990, 20 },    { 99998, 4 },
+		{ 999999995, 9 }, { 42, 1 },       { 41, 2 },
+		{ 9999999999999998LL, 3 },
+	};
+	char *written = NULL, *expected = NULL;
+	size_t written_size = 0, expected_size = 0;
+	FILE *stream = open_memstream(&written, &written_size);
+	FILE *reference = open_memstream(&expected, &expected_size);
+	assert_non_null(stream);
+	assert_non_null(reference);
+	struct fap_writer *writer = fap_writer_create(stream, "counts", 25, 81);
+	fprintf(reference, "2.1 counts 25 81\n");
+	struct generator_frame frame;
+	memset(&frame, 0, sizeof frame);
+	long n = 0;
+	for (size_t r = 0; r < sizeof runs / sizeof runs[0]; r++) {
+		for (long long k = 0; k < runs[r][1]; k++, n++) {
+			frame.index = runs[r][0] + k;
+			/* Of every four frames, one changes every value, one
+			 * only the last (whose text ends the line), and two
+			 * repeat the frame before. */
+			if (n % 4 == 0)
+				for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+					frame.faps[i] = values[((size_t)n + (size_t)i) %
+							       value_count];
+			else if (n % 4 == 2)
+				frame.faps[GENERATOR_FAP_COUNT - 1] =
+					values[(size_t)n / 2 % value_count];
+			fprintf(reference, "%s%lld", writer_mask_line, frame.index);
+			for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+				fprintf(reference, " %d", frame.faps[i]);
+			fputc('\n', reference);
+			fap_writer_frame(writer, &frame);
+		}
+	}
+	fap_writer_flush(writer);
+	fap_writer_free(writer);
+	assert_int_equal(fclose(stream), 0);
+	assert_int_equal(fclose(reference), 0);
+	assert_int_equal(written_size, expected_size);
+	assert_memory_equal(written, expected, expected_size);
+	free(written);
+	free(expected);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -536,6 +595,7 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_standard_output, scratch_setup,
 						scratch_teardown),
 		cmocka_unit_test(test_writer_formats_every_value),
+		cmocka_unit_test(test_writer_repeats_values_and_counts_frames),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
