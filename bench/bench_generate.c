@@ -12,8 +12,9 @@
  *      write(2), no stdio. That is the tightest writer of these bytes we
  *      know, so the ratio is what generating the frames adds. The two
  *      files must be equal, byte for byte. BENCH_REPETITIONS pairs,
- *      interleaved, in CPU seconds of this process (the machine may be
- *      shared). Target: at least 0.7 of the writer's frames/s.
+ *      interleaved (each side writing a new file, the pairs taking turns
+ *      at going first), in CPU seconds of this process (the machine may
+ *      be shared). Target: at least 0.7 of the writer's frames/s.
  *   2. Peak memory (VmHWM) of a process generating 10 minutes against one
  *      generating 10 hours. Target: less than 2 MiB apart.
  *
@@ -315,14 +316,25 @@ static int speed_row(const char *dir, enum generator_model model)
 	struct value_text *texts = value_texts(TEN_HOURS, sample, &lowest);
 	double olhar[BENCH_REPETITIONS], bare[BENCH_REPETITIONS];
 	for (int pair = 0; pair < BENCH_REPETITIONS; pair++) {
-		stream = open_in(dir, "olhar.fap", path, sizeof path);
-		double start = bench_cpu_seconds();
-		if (generate(TEN_HOURS, stream, NULL, model) || fclose(stream) != 0)
-			return 1;
-		olhar[pair] = bench_cpu_seconds() - start;
-		start = bench_cpu_seconds();
-		bare_writer(TEN_HOURS, bare_path, sample, texts, lowest);
-		bare[pair] = bench_cpu_seconds() - start;
+		/* Each side writes a new file (truncating the last run's 190
+		 * MB would charge the system's freeing of it to the run), and
+		 * the pairs take turns at going first. */
+		for (int turn = 0; turn < 2; turn++) {
+			if ((turn == 0) == (pair % 2 == 0)) {
+				remove(path);
+				stream = open_in(dir, "olhar.fap", path, sizeof path);
+				double start = bench_cpu_seconds();
+				if (generate(TEN_HOURS, stream, NULL, model) ||
+				    fclose(stream) != 0)
+					return 1;
+				olhar[pair] = bench_cpu_seconds() - start;
+			} else {
+				remove(bare_path);
+				double start = bench_cpu_seconds();
+				bare_writer(TEN_HOURS, bare_path, sample, texts, lowest);
+				bare[pair] = bench_cpu_seconds() - start;
+			}
+		}
 	}
 	if (!same_bytes(path, bare_path)) {
 		fprintf(stderr, "bench_generate: the tightest writer's file "
