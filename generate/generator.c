@@ -1099,7 +1099,10 @@ static void clamp_written_faps(const struct generator *g,
 			       const struct face_values *base, double value[69])
 {
 	if (base == &g->face_to) {
-		memcpy(value, g->clamped_to, sizeof g->clamped_to);
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+			int number = generator_fap_numbers[i];
+			value[number] = g->clamped_to[number];
+		}
 		return;
 	}
 	clamp_each_written(g, base, value);
