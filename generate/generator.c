@@ -107,6 +107,27 @@ struct still_gaze {
 	double closing, raise;          /* face_lid_coupling's */
 };
 
+/* What a thesis frame's face depends on besides the expression's face
+ * (named by when it started to show): the gaze, quantized, the head's
+ * couplings, how closed a blink leaves the lids and how open the jaw is.
+ * Doubles only, so that two are compared bit for bit with memcmp. */
+struct thesis_inputs {
+	double face_since;              /* blend_start */
+	double x, y;                    /* quantize_degrees' */
+	double head_pitch, head_yaw;    /* head_value's */
+	double closed;                  /* blink_at's */
+	double jaw;                     /* jaw_at's */
+};
+
+/* The last thesis frame that showed the action's own face unblended,
+ * and its inputs: a still face (the eye between saccades, the head
+ * settled, no blink) makes the same frame frame after frame. */
+struct still_face {
+	bool known;
+	struct thesis_inputs inputs;
+	struct generator_frame frame;
+};
+
 struct generator {
 	struct gdl_face face;
 	/* each FAP's range under face, made once (face_fap_range) */
@@ -169,6 +190,7 @@ struct generator {
 
 	struct fap_rounding rounding;   /* the last frame's (round_faps) */
 	struct still_gaze still;        /* the thesis eye's last (compose) */
+	struct still_face still_face;   /* the thesis face's last (compose) */
 };
 
 /* ---- small pieces ---- */
@@ -1186,6 +1208,58 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 }
 
 /* Composes the frame at time t from the state after every event up to t. */
+/* Fills a thesis frame's face from base and the frame's inputs (the
+ * fields that depend on the time alone are the caller's). */
+static void thesis_face(struct generator *g,
+			const struct face_values *base,
+			const struct thesis_inputs *in, double closing,
+			double raise, struct generator_frame *frame)
+{
+	const struct gdl_face *face = &g->face;
+	double value[69];
+	clamp_written_faps(g, base, value);
+	double expression_pitch = value[FAP_HEAD_PITCH];
+	double expression_yaw = value[FAP_HEAD_YAW];
+
+	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
+					  base->fap[FAP_HEAD_PITCH] +
+						  in->head_pitch * face->head_pitch);
+	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
+					base->fap[FAP_HEAD_YAW] +
+						in->head_yaw * face->head_yaw);
+
+	for (int side = 0; side < 2; side++) {
+		int upper = FAP_UPPER_LID_LEFT + side;
+		int lower = FAP_LOWER_LID_LEFT + side;
+		frame->expression_lids[side] = value[upper];
+		frame->expression_lids[2 + side] = value[lower];
+		double lid = clamp_fap(g, upper, base->fap[upper] +
+							 closing * face->upper_lid_lowered);
+		lid += (face->upper_lid_closed - lid) * in->closed;
+		value[upper] = clamp_fap(g, upper, lid);
+		value[lower] = clamp_fap(g, lower, base->fap[lower] +
+							   raise * face->lower_lid_raised);
+	}
+	value[FAP_JAW] = clamp_fap(g, FAP_JAW, in->jaw);
+
+	double x = in->x, y = in->y;
+	frame->gaze_x_deg = x;
+	frame->gaze_y_deg = y;
+	frame->vergence_deg = 0.0;
+	double to_degrees = 1e-5 * 180.0 / GAZE_PI;
+	frame->head_pitch_deg = value[FAP_HEAD_PITCH] * to_degrees;
+	frame->head_yaw_deg = value[FAP_HEAD_YAW] * to_degrees;
+	frame->head_roll_deg = value[FAP_HEAD_ROLL] * to_degrees;
+	frame->blink = in->closed;
+	frame->look_x_deg = x - frame->head_yaw_deg;
+	frame->look_y_deg = y - frame->head_pitch_deg;
+	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
+	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
+	frame->expression_head_roll_deg = frame->head_roll_deg;
+	round_faps(&g->rounding, frame, value, x, y);
+}
+
+/* Composes the frame at time t from the state after every event up to t. */
 static void compose(struct generator *g, long long index, double t,
 		    struct generator_frame *frame)
 {
@@ -1193,7 +1267,6 @@ static void compose(struct generator *g, long long index, double t,
 		compose_calibrated(g, index, t, frame);
 		return;
 	}
-	const struct gdl_face *face = &g->face;
 	struct face_values blended;
 	const struct face_values *base = face_at(g, t, &blended);
 	double x, y;
@@ -1208,57 +1281,33 @@ static void compose(struct generator *g, long long index, double t,
 		face_lid_coupling(still->x, still->y, &still->closing,
 				  &still->raise);
 	}
-	x = still->x;
-	y = still->y;
-	double value[69];
-	clamp_written_faps(g, base, value);
-	double expression_pitch = value[FAP_HEAD_PITCH];
-	double expression_yaw = value[FAP_HEAD_YAW];
-
-	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
-					  base->fap[FAP_HEAD_PITCH] +
-						  head_value(&g->head_pitch, t) *
-							  face->head_pitch);
-	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
-					base->fap[FAP_HEAD_YAW] +
-						head_value(&g->head_yaw, t) *
-							face->head_yaw);
-
-	double closing = still->closing, raise = still->raise;
-	double closed = blink_at(g, t);
-	for (int side = 0; side < 2; side++) {
-		int upper = FAP_UPPER_LID_LEFT + side;
-		int lower = FAP_LOWER_LID_LEFT + side;
-		frame->expression_lids[side] = value[upper];
-		frame->expression_lids[2 + side] = value[lower];
-		double lid = clamp_fap(g, upper, base->fap[upper] +
-							 closing * face->upper_lid_lowered);
-		lid += (face->upper_lid_closed - lid) * closed;
-		value[upper] = clamp_fap(g, upper, lid);
-		value[lower] = clamp_fap(g, lower, base->fap[lower] +
-							   raise * face->lower_lid_raised);
+	struct thesis_inputs in = {
+		.face_since = g->blend_start,
+		.x = still->x,
+		.y = still->y,
+		.head_pitch = head_value(&g->head_pitch, t),
+		.head_yaw = head_value(&g->head_yaw, t),
+		.closed = blink_at(g, t),
+		.jaw = jaw_at(g, base, t),
+	};
+	/* The action's own face with the inputs of the last such frame
+	 * (bit for bit) makes that frame's face again. */
+	struct still_face *last = &g->still_face;
+	bool own_face = base == &g->face_to;
+	if (own_face && last->known &&
+	    memcmp(&in, &last->inputs, sizeof in) == 0) {
+		*frame = last->frame;
+	} else {
+		thesis_face(g, base, &in, still->closing, still->raise, frame);
+		last->known = own_face;
+		last->inputs = in;
+		last->frame = *frame;
 	}
-	value[FAP_JAW] = clamp_fap(g, FAP_JAW, jaw_at(g, base, t));
-
 	frame->index = index;
 	frame->time_s = t;
 	frame->action = g->first->name;
 	frame->behaviour = gdl_behaviour_name(g->plan.active);
-	frame->gaze_x_deg = x;
-	frame->gaze_y_deg = y;
-	frame->vergence_deg = 0.0;
-	double to_degrees = 1e-5 * 180.0 / GAZE_PI;
-	frame->head_pitch_deg = value[FAP_HEAD_PITCH] * to_degrees;
-	frame->head_yaw_deg = value[FAP_HEAD_YAW] * to_degrees;
-	frame->head_roll_deg = value[FAP_HEAD_ROLL] * to_degrees;
-	frame->blink = closed;
 	frame->target = g->gaze_target;
-	frame->look_x_deg = x - frame->head_yaw_deg;
-	frame->look_y_deg = y - frame->head_pitch_deg;
-	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
-	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
-	frame->expression_head_roll_deg = frame->head_roll_deg;
-	round_faps(&g->rounding, frame, value, x, y);
 }
 
 long long generator_frame_count(const struct generator *g)
