@@ -1293,15 +1293,17 @@ static void compose(struct generator *g, long long index, double t,
 	/* The action's own face with the inputs of the last such frame
 	 * (bit for bit) makes that frame's face again. */
 	struct still_face *last = &g->still_face;
-	bool own_face = base == &g->face_to;
-	if (own_face && last->known &&
-	    memcmp(&in, &last->inputs, sizeof in) == 0) {
-		*frame = last->frame;
-	} else {
+	if (base != &g->face_to) { /* blending: no frame is the same */
+		last->known = false;
 		thesis_face(g, base, &in, still->closing, still->raise, frame);
-		last->known = own_face;
-		last->inputs = in;
-		last->frame = *frame;
+	} else {
+		if (!last->known || memcmp(&in, &last->inputs, sizeof in) != 0) {
+			thesis_face(g, base, &in, still->closing, still->raise,
+				    &last->frame);
+			last->known = true;
+			last->inputs = in;
+		}
+		*frame = last->frame;
 	}
 	frame->index = index;
 	frame->time_s = t;
