@@ -270,12 +270,28 @@ static bool same_looks_away(const struct gaze_plan *a, const struct gaze_plan *b
 	return true;
 }
 
-/* A look away's point, degrees. */
-static void away_point(const struct saccade_choice *choice, double *x, double *y)
+/* The cosine and sine of each direction's angle, made once for the many
+ * points of plan_crossing_chance. */
+struct direction_units {
+	double cosine[GDL_DIRECTION_COUNT], sine[GDL_DIRECTION_COUNT];
+};
+
+static void direction_units_make(struct direction_units *units)
 {
-	double angle = lee_direction_angle(choice->direction) * GAZE_PI / 180.0;
-	*x = choice->magnitude * cos(angle);
-	*y = choice->magnitude * sin(angle);
+	for (int d = 0; d < GDL_DIRECTION_COUNT; d++) {
+		double angle = lee_direction_angle((enum gdl_direction)d) *
+			       GAZE_PI / 180.0;
+		units->cosine[d] = cos(angle);
+		units->sine[d] = sin(angle);
+	}
+}
+
+/* A look away's point, degrees. */
+static void away_point(const struct direction_units *units,
+		       const struct saccade_choice *choice, double *x, double *y)
+{
+	*x = choice->magnitude * units->cosine[choice->direction];
+	*y = choice->magnitude * units->sine[choice->direction];
 }
 
 /* Draws from a fixed stream, so the same every run. */
@@ -285,14 +301,16 @@ double plan_crossing_chance(const struct gaze_plan *plan, int pairs)
 {
 	struct gaze_random random;
 	gaze_random_seed(&random, CROSSING_STREAM, (uint64_t)plan->mode);
+	struct direction_units units;
+	direction_units_make(&units);
 	int crossed = 0;
 	for (int i = 0; i < pairs; i++) {
 		struct saccade_choice from = {0}, to = {0};
 		double x0, y0, x1, y1;
 		away_choice(plan, &random, &from);
 		away_choice(plan, &random, &to);
-		away_point(&from, &x0, &y0);
-		away_point(&to, &x1, &y1);
+		away_point(&units, &from, &x0, &y0);
+		away_point(&units, &to, &x1, &y1);
 		crossed += calibrated_crosses_face(x0, y0, x1, y1);
 	}
 	return pairs > 0 ? (double)crossed / pairs : 0.0;
