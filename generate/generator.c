@@ -1207,7 +1207,6 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 	round_faps(&g->rounding, frame, value, x, y);
 }
 
-/* Composes the frame at time t from the state after every event up to t. */
 /* Fills a thesis frame's face from base and the frame's inputs (the
  * fields that depend on the time alone are the caller's). */
 static void thesis_face(struct generator *g,
