@@ -92,6 +92,46 @@ struct head_axis {
 	double target, error, velocity, since;
 };
 
+/* The FAP values of the last frame before and after rounding, by
+ * generator_fap_numbers: most FAPs hold still from frame to frame, and a
+ * value the same as the last frame's rounds as it did. Zeroed, each
+ * pair is 0.0 and 0, as true as any. */
+struct fap_rounding {
+	double from[GENERATOR_FAP_COUNT];
+	int to[GENERATOR_FAP_COUNT];
+};
+
+/* The thesis eye's last gaze, as the frames read it: the point gaze_at
+ * gave, quantized, and the lids' coupling to it (face_lid_coupling). The
+ * eye holds still between saccades, so most frames find it here. */
+struct still_gaze {
+	bool known;
+	double from_x, from_y;          /* gaze_at's */
+	double x, y;                    /* quantize_degrees' */
+	double closing, raise;          /* face_lid_coupling's */
+};
+
+/* What a thesis frame's face depends on besides the expression's face
+ * (named by when it started to show): the gaze, quantized, the head's
+ * couplings, how closed a blink leaves the lids and how open the jaw is.
+ * Doubles only, so that two are compared bit for bit with memcmp. */
+struct thesis_inputs {
+	double face_since;              /* blend_start */
+	double x, y;                    /* quantize_degrees' */
+	double head_pitch, head_yaw;    /* head_value's */
+	double closed;                  /* blink_at's */
+	double jaw;                     /* jaw_at's */
+};
+
+/* The last thesis frame that showed the action's own face unblended,
+ * and its inputs: a still face (the eye between saccades, the head
+ * settled, no blink) makes the same frame frame after frame. */
+struct still_face {
+	bool known;
+	struct thesis_inputs inputs;
+	struct generator_frame frame;
+};
+
 struct generator {
 	struct gdl_face face;
 	/* each FAP's range under face, made once (face_fap_range) */
@@ -105,6 +145,7 @@ struct generator {
 	void *event_data;
 	generator_blink_callback on_blink;
 	struct interval_fits fits;      /* the calibrated intervals */
+	struct crossing_memo crossings; /* the other behaviours' chances */
 
 	/* actions: first is playing (once started) */
 	struct queued_action *first, *last;
@@ -159,6 +200,13 @@ struct generator {
 	/* the faces blended between actions */
 	struct face_values face_from, face_to;
 	double blend_start;
+	/* face_to's FAPs a frame writes, clamped into their ranges
+	 * (clamp_each_written), made when face_to is */
+	double clamped_to[69];
+
+	struct fap_rounding rounding;   /* the last frame's (round_faps) */
+	struct still_gaze still;        /* the thesis eye's last (compose) */
+	struct still_face still_face;   /* the thesis face's last (compose) */
 };
 
 /* ---- small pieces ---- */
@@ -1068,6 +1116,9 @@ static void freeze_gaze(struct generator *g, double t)
 	g->noise_on = false;
 }
 
+static void clamp_each_written(const struct generator *g,
+			       const struct face_values *base, double value[69]);
+
 /* Starts playing the action at the head of the queue. The face blends
  * from where it is; the eyes carry on (a saccade in flight ends first). */
 static void start_action(struct generator *g)
@@ -1082,6 +1133,7 @@ static void start_action(struct generator *g)
 	const struct gdl_expression *expression =
 		action->has_expression ? &action->expression : NULL;
 	face_values_of(&g->face, expression, &g->face_to);
+	clamp_each_written(g, &g->face_to, g->clamped_to);
 	g->face_from = g->started ? now : g->face_to;
 	g->blend_start = t;
 	g->started = true;
@@ -1092,7 +1144,8 @@ static void start_action(struct generator *g)
 	freeze_gaze(g, t);
 	plan_prepare(&g->plan, &action->behaviour, mode, g->model);
 	if (g->model == GENERATOR_MODEL_CALIBRATED)
-		plan_allow_face_stops(&g->plan, g->fits.crossing);
+		plan_allow_face_stops(&g->plan, g->fits.crossing,
+				      &g->crossings);
 	g->has_pending = false;
 	g->corrective_due = HUGE_VAL;
 	if (g->plan.head == HEAD_RULE_NEVER &&
@@ -1262,15 +1315,31 @@ static void advance(struct generator *g, double t, bool inclusive)
 
 /* ---- frames ---- */
 
-/* value[n] = the expression's FAP n clamped into its range, for each FAP
- * a frame writes (the other entries are left alone and never read). */
-static void clamp_written_faps(const struct generator *g,
+/* value[n] = base's FAP n clamped into its range, for each FAP a frame
+ * writes (the other entries are left alone and never read). */
+static void clamp_each_written(const struct generator *g,
 			       const struct face_values *base, double value[69])
 {
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
 		int number = generator_fap_numbers[i];
 		value[number] = clamp_fap(g, number, base->fap[number]);
 	}
+}
+
+/* clamp_each_written of the expression's face at a frame: copied from
+ * clamped_to while the action's own face shows (no blend), which is most
+ * frames. */
+static void clamp_written_faps(const struct generator *g,
+			       const struct face_values *base, double value[69])
+{
+	if (base == &g->face_to) {
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
+			int number = generator_fap_numbers[i];
+			value[number] = g->clamped_to[number];
+		}
+		return;
+	}
+	clamp_each_written(g, base, value);
 }
 
 /* How open a talking mouth's jaw is at t: the expression's share of
@@ -1286,8 +1355,10 @@ static double jaw_at(const struct generator *g, const struct face_values *base,
 
 /* Fills the frame's FAP values, rounded: the eyes' from the gaze (x, y)
  * in degrees (generator_degrees_to_au; set into value first), every
- * other from value. */
-static void round_faps(struct generator_frame *frame, double value[69],
+ * other from value. A value the same as the last frame's takes its
+ * rounding from `rounding`, which keeps this frame's. */
+static void round_faps(struct fap_rounding *rounding,
+		       struct generator_frame *frame, double value[69],
 		       double x, double y)
 {
 	double vergence = frame->vergence_deg;
@@ -1295,21 +1366,17 @@ static void round_faps(struct generator_frame *frame, double value[69],
 	value[FAP_EYE_YAW_LEFT + 1] = degrees_in_au(-(x - vergence));
 	value[FAP_EYE_PITCH_LEFT] = value[FAP_EYE_PITCH_LEFT + 1] =
 		degrees_in_au(-y);
-	/* Gathered first, then rounded in a loop without a call or a branch,
-	 * which the compiler does two or four values at a time. */
-	double written[GENERATOR_FAP_COUNT];
-	bool small = true;
 	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		written[i] = value[generator_fap_numbers[i]];
-		small &= fabs(written[i]) < GENERATOR_ROUND_SMALL_LIMIT;
+		double written = value[generator_fap_numbers[i]];
+		if (written != rounding->from[i]) {
+			rounding->from[i] = written;
+			rounding->to[i] =
+				fabs(written) < GENERATOR_ROUND_SMALL_LIMIT
+					? (int)generator_round_small(written)
+					: (int)generator_round(written);
+		}
+		frame->faps[i] = rounding->to[i];
 	}
-	if (small) {
-		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-			frame->faps[i] = (int)generator_round_small(written[i]);
-		return;
-	}
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
-		frame->faps[i] = (int)generator_round(written[i]);
 }
 
 /* Composes a frame of the calibrated model: the eye takes the line of
@@ -1357,7 +1424,58 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 	frame->expression_head_roll_deg =
 		clamp_fap(g, FAP_HEAD_ROLL, base->fap[FAP_HEAD_ROLL]) *
 		DEGREES_PER_AU;
-	round_faps(frame, value, x, y);
+	round_faps(&g->rounding, frame, value, x, y);
+}
+
+/* Fills a thesis frame's face from base and the frame's inputs (the
+ * fields that depend on the time alone are the caller's). */
+static void thesis_face(struct generator *g,
+			const struct face_values *base,
+			const struct thesis_inputs *in, double closing,
+			double raise, struct generator_frame *frame)
+{
+	const struct gdl_face *face = &g->face;
+	double value[69];
+	clamp_written_faps(g, base, value);
+	double expression_pitch = value[FAP_HEAD_PITCH];
+	double expression_yaw = value[FAP_HEAD_YAW];
+
+	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
+					  base->fap[FAP_HEAD_PITCH] +
+						  in->head_pitch * face->head_pitch);
+	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
+					base->fap[FAP_HEAD_YAW] +
+						in->head_yaw * face->head_yaw);
+
+	for (int side = 0; side < 2; side++) {
+		int upper = FAP_UPPER_LID_LEFT + side;
+		int lower = FAP_LOWER_LID_LEFT + side;
+		frame->expression_lids[side] = value[upper];
+		frame->expression_lids[2 + side] = value[lower];
+		double lid = clamp_fap(g, upper, base->fap[upper] +
+							 closing * face->upper_lid_lowered);
+		lid += (face->upper_lid_closed - lid) * in->closed;
+		value[upper] = clamp_fap(g, upper, lid);
+		value[lower] = clamp_fap(g, lower, base->fap[lower] +
+							   raise * face->lower_lid_raised);
+	}
+	value[FAP_JAW] = clamp_fap(g, FAP_JAW, in->jaw);
+
+	double x = in->x, y = in->y;
+	frame->gaze_x_deg = x;
+	frame->gaze_y_deg = y;
+	frame->vergence_deg = 0.0;
+	double to_degrees = 1e-5 * 180.0 / GAZE_PI;
+	frame->head_pitch_deg = value[FAP_HEAD_PITCH] * to_degrees;
+	frame->head_yaw_deg = value[FAP_HEAD_YAW] * to_degrees;
+	frame->head_roll_deg = value[FAP_HEAD_ROLL] * to_degrees;
+	frame->blink = in->closed;
+	frame->look_x_deg = x - frame->head_yaw_deg;
+	frame->look_y_deg = y - frame->head_pitch_deg;
+	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
+	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
+	frame->expression_head_roll_deg = frame->head_roll_deg;
+	round_faps(&g->rounding, frame, value, x, y);
 }
 
 /* Composes the frame at time t from the state after every event up to t. */
@@ -1368,62 +1486,49 @@ static void compose(struct generator *g, long long index, double t,
 		compose_calibrated(g, index, t, frame);
 		return;
 	}
-	const struct gdl_face *face = &g->face;
 	struct face_values blended;
 	const struct face_values *base = face_at(g, t, &blended);
 	double x, y;
 	gaze_at(g, t, &x, &y);
-	x = quantize_degrees(x);
-	y = quantize_degrees(y);
-	double value[69];
-	clamp_written_faps(g, base, value);
-	double expression_pitch = value[FAP_HEAD_PITCH];
-	double expression_yaw = value[FAP_HEAD_YAW];
-
-	value[FAP_HEAD_PITCH] = clamp_fap(g, FAP_HEAD_PITCH,
-					  base->fap[FAP_HEAD_PITCH] +
-						  head_value(&g->head_pitch, t) *
-							  face->head_pitch);
-	value[FAP_HEAD_YAW] = clamp_fap(g, FAP_HEAD_YAW,
-					base->fap[FAP_HEAD_YAW] +
-						head_value(&g->head_yaw, t) *
-							face->head_yaw);
-
-	double closing, raise, closed = blink_at(g, t);
-	face_lid_coupling(x, y, &closing, &raise);
-	for (int side = 0; side < 2; side++) {
-		int upper = FAP_UPPER_LID_LEFT + side;
-		int lower = FAP_LOWER_LID_LEFT + side;
-		frame->expression_lids[side] = value[upper];
-		frame->expression_lids[2 + side] = value[lower];
-		double lid = clamp_fap(g, upper, base->fap[upper] +
-							 closing * face->upper_lid_lowered);
-		lid += (face->upper_lid_closed - lid) * closed;
-		value[upper] = clamp_fap(g, upper, lid);
-		value[lower] = clamp_fap(g, lower, base->fap[lower] +
-							   raise * face->lower_lid_raised);
+	struct still_gaze *still = &g->still;
+	if (!still->known || x != still->from_x || y != still->from_y) {
+		still->known = true;
+		still->from_x = x;
+		still->from_y = y;
+		still->x = quantize_degrees(x);
+		still->y = quantize_degrees(y);
+		face_lid_coupling(still->x, still->y, &still->closing,
+				  &still->raise);
 	}
-	value[FAP_JAW] = clamp_fap(g, FAP_JAW, jaw_at(g, base, t));
-
+	struct thesis_inputs in = {
+		.face_since = g->blend_start,
+		.x = still->x,
+		.y = still->y,
+		.head_pitch = head_value(&g->head_pitch, t),
+		.head_yaw = head_value(&g->head_yaw, t),
+		.closed = blink_at(g, t),
+		.jaw = jaw_at(g, base, t),
+	};
+	/* The action's own face with the inputs of the last such frame
+	 * (bit for bit) makes that frame's face again. */
+	struct still_face *last = &g->still_face;
+	if (base != &g->face_to) { /* blending: no frame is the same */
+		last->known = false;
+		thesis_face(g, base, &in, still->closing, still->raise, frame);
+	} else {
+		if (!last->known || memcmp(&in, &last->inputs, sizeof in) != 0) {
+			thesis_face(g, base, &in, still->closing, still->raise,
+				    &last->frame);
+			last->known = true;
+			last->inputs = in;
+		}
+		*frame = last->frame;
+	}
 	frame->index = index;
 	frame->time_s = t;
 	frame->action = g->first->name;
 	frame->behaviour = gdl_behaviour_name(g->plan.active);
-	frame->gaze_x_deg = x;
-	frame->gaze_y_deg = y;
-	frame->vergence_deg = 0.0;
-	double to_degrees = 1e-5 * 180.0 / GAZE_PI;
-	frame->head_pitch_deg = value[FAP_HEAD_PITCH] * to_degrees;
-	frame->head_yaw_deg = value[FAP_HEAD_YAW] * to_degrees;
-	frame->head_roll_deg = value[FAP_HEAD_ROLL] * to_degrees;
-	frame->blink = closed;
 	frame->target = g->gaze_target;
-	frame->look_x_deg = x - frame->head_yaw_deg;
-	frame->look_y_deg = y - frame->head_pitch_deg;
-	frame->expression_head_pitch_deg = expression_pitch * to_degrees;
-	frame->expression_head_yaw_deg = expression_yaw * to_degrees;
-	frame->expression_head_roll_deg = frame->head_roll_deg;
-	round_faps(frame, value, x, y);
 }
 
 long long generator_frame_count(const struct generator *g)

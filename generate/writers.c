@@ -177,9 +177,37 @@ void fap_write_header(FILE *stream, const char *name, int fps,
  * time. */
 #define FAP_WRITER_BUFFER (64 * 1024)
 
+/* The FAP values whose texts a writer keeps: |value| < FAP_TEXT_LIMIT,
+ * nearly every value of a frame (35 degrees of an eye are 61,087 angle
+ * units; the lids, brows and mouth are far smaller). */
+#define FAP_TEXT_LIMIT 100000
+/* A kept text: a space and the digits (" -99999" at most) in the first
+ * seven bytes, their count in the eighth; 0 there: not made yet. */
+#define FAP_TEXT_BYTES 8
+
+/* The decimal digits of a frame number, most significant first. */
+#define FAP_INDEX_DIGITS 24
+
 struct fap_writer {
 	FILE *stream;                   /* not owned */
 	size_t used;                    /* bytes of buffer holding frames */
+	/* The text of each value met so far, by value + FAP_TEXT_LIMIT (the
+	 * same values come back frame after frame), copied eight bytes at
+	 * a time; made the first time a value is written. Allocated zeroed,
+	 * so the system gives pages only to the values met. */
+	char (*texts)[FAP_TEXT_BYTES];
+	/* The last frame's values and the end of its line after the frame
+	 * number (the values' texts and the newline), copied whole when the
+	 * next frame's values are the same (in a still face, most frames). */
+	bool has_last;
+	int last_values[GENERATOR_FAP_COUNT];
+	char values_line[GENERATOR_FAP_COUNT * 12 + 1];
+	size_t values_length;
+	/* The last frame's number and its digits, which the next number
+	 * counts up from. */
+	long long last_index;
+	char index_digits[FAP_INDEX_DIGITS];
+	int index_length;
 	char buffer[FAP_WRITER_BUFFER];
 };
 
@@ -212,10 +240,54 @@ struct fap_writer *fap_writer_create(FILE *stream, const char *name, int fps,
 {
 	struct fap_writer *writer = xmalloc(sizeof *writer);
 	writer->stream = stream;
+	writer->texts = xcalloc(2 * FAP_TEXT_LIMIT, sizeof *writer->texts);
+	writer->has_last = false;
+	writer->last_index = -1; /* no number yet */
 	writer->used = (size_t)(format_header(writer->buffer, name, fps,
 					      frame_count) -
 				writer->buffer);
 	return writer;
+}
+
+/* Makes writer's index digits those of index: counted up by one from the
+ * last frame's when index follows it (a carry at a time, from the
+ * right), written anew otherwise. */
+static void set_index_digits(struct fap_writer *writer, long long index)
+{
+	char *digits = writer->index_digits;
+	if (writer->last_index >= 0 && index == writer->last_index + 1) {
+		int i = writer->index_length - 1;
+		while (i >= 0 && digits[i] == '9')
+			digits[i--] = '0';
+		if (i >= 0) {
+			digits[i]++;
+		} else { /* 99...9 + 1: one more digit */
+			memmove(digits + 1, digits, (size_t)writer->index_length);
+			digits[0] = '1';
+			writer->index_length++;
+		}
+	} else {
+		writer->index_length = (int)(format_integer(digits, index) - digits);
+	}
+	writer->last_index = index;
+}
+
+/* Writes " value" at p, from texts (a writer's, indexed from its centre:
+ * texts[value] for |value| < FAP_TEXT_LIMIT, made there the first time);
+ * returns the end. */
+static char *put_fap_value(char (*texts)[FAP_TEXT_BYTES], int value, char *p)
+{
+	if (value <= -FAP_TEXT_LIMIT || value >= FAP_TEXT_LIMIT) {
+		*p = ' ';
+		return format_fap_value(p + 1, value);
+	}
+	char *text = texts[value];
+	if (text[FAP_TEXT_BYTES - 1] == 0) {
+		text[0] = ' ';
+		text[FAP_TEXT_BYTES - 1] = (char)(format_fap_value(text + 1, value) - text);
+	}
+	memcpy(p, text, FAP_TEXT_BYTES);
+	return p + text[FAP_TEXT_BYTES - 1];
 }
 
 void fap_writer_frame(struct fap_writer *writer,
@@ -225,12 +297,25 @@ void fap_writer_frame(struct fap_writer *writer,
 		fap_writer_flush(writer);
 	char *start = writer->buffer + writer->used;
 	memcpy(start, fap_mask_line, sizeof fap_mask_line - 1);
-	char *p = format_integer(start + sizeof fap_mask_line - 1, frame->index);
-	for (int i = 0; i < GENERATOR_FAP_COUNT; i++) {
-		*p++ = ' ';
-		p = format_fap_value(p, frame->faps[i]);
+	char *p = start + sizeof fap_mask_line - 1;
+	set_index_digits(writer, frame->index);
+	memcpy(p, writer->index_digits, FAP_INDEX_DIGITS); /* within the room */
+	p += writer->index_length;
+	if (writer->has_last &&
+	    memcmp(frame->faps, writer->last_values, sizeof frame->faps) == 0) {
+		memcpy(p, writer->values_line, writer->values_length);
+		p += writer->values_length;
+	} else {
+		char *values = p;
+		char (*texts)[FAP_TEXT_BYTES] = writer->texts + FAP_TEXT_LIMIT;
+		for (int i = 0; i < GENERATOR_FAP_COUNT; i++)
+			p = put_fap_value(texts, frame->faps[i], p);
+		*p++ = '\n';
+		writer->values_length = (size_t)(p - values);
+		memcpy(writer->values_line, values, writer->values_length);
+		memcpy(writer->last_values, frame->faps, sizeof frame->faps);
+		writer->has_last = true;
 	}
-	*p++ = '\n';
 	writer->used += (size_t)(p - start);
 }
 
@@ -243,6 +328,9 @@ void fap_writer_flush(struct fap_writer *writer)
 
 void fap_writer_free(struct fap_writer *writer)
 {
+	if (writer == NULL)
+		return;
+	free(writer->texts);
 	free(writer);
 }
 
