@@ -678,7 +678,8 @@ void db_study_free(struct db_study *study);
 int db_study_get(struct db *db, const char *name, struct db_study *study,
 		 bool *found, struct olhar_error *err);
 
-/* Appends the names of the studies, comma-separated. */
+/* Appends the names of the studies, comma-separated, each as a terminal
+ * should show it (strbuf_append_printable). */
 int db_study_names(struct db *db, struct strbuf *names, struct olhar_error *err);
 
 /* Records the study (its name, fingerprint, source, plan, sessions), in

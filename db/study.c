@@ -102,9 +102,15 @@ int db_study_names(struct db *db, struct strbuf *names, struct olhar_error *err)
 	if (db_prepare(db, "SELECT name FROM study ORDER BY name", &statement, err))
 		return err->status;
 	int result, count = 0;
-	while ((result = sqlite3_step(statement)) == SQLITE_ROW)
-		strbuf_printf(names, "%s%s", count++ ? ", " : "",
-			      (const char *)sqlite3_column_text(statement, 0));
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		/* A database from elsewhere may name a study with anything:
+		 * shown as a terminal should show it. */
+		const char *name = (const char *)sqlite3_column_text(statement, 0);
+		if (count++)
+			strbuf_append(names, ", ");
+		strbuf_append_printable(names, name ? name : "",
+					name ? strlen(name) : 0);
+	}
 	int status = result == SQLITE_DONE ? OLHAR_OK
 					   : db_fail(db, "reading the studies", err);
 	sqlite3_finalize(statement);

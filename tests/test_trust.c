@@ -827,6 +827,30 @@ static void test_an_answers_file_cannot_drive_the_terminal(void **state)
 		      study);
 	assert_string_equal(run.err, expected.data);
 	run_result_free(&run);
+	/* A database from elsewhere may name its studies with anything: the
+	 * names it holds are listed as a terminal should show them. */
+	sqlite3 *handle;
+	assert_int_equal(sqlite3_open(project->db, &handle), SQLITE_OK);
+	assert_int_equal(sqlite3_exec(handle,
+				      "INSERT INTO study (name, fingerprint, source, "
+				      "plan, sessions, made_at) VALUES ('evil' || "
+				      "char(27) || '[2J', printf('%064d', 0), '', '', 1, "
+				      "'2026-01-01T00:00:00Z')",
+				      NULL, NULL, NULL),
+			 SQLITE_OK);
+	sqlite3_close(handle);
+	assert_int_equal(run_olhar_on(&run, project->db, NULL, "study", "import", study,
+				      NULL),
+			 1);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected,
+		      "olhar: %s: study: the database holds no study "
+		      "\"\\u{202e}thesis\\x1b[2J\" (it holds evil\\x1b[2J); make it "
+		      "there with olhar study make; nothing was imported\n",
+		      study);
+	assert_string_equal(run.err, expected.data);
+	assert_null(strchr(run.err, 0x1b));
+	run_result_free(&run);
 	strbuf_free(&expected);
 	free(study);
 	free(format);
