@@ -15,6 +15,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <strings.h>
 
 #include "annotate/annotate.h"
@@ -46,6 +47,8 @@ struct form {
 	struct db_observation current; /* the scene and the observation */
 	bool set[ANNOTATE_COLUMN_COUNT]; /* given by KEY=VALUE, not asked */
 	bool previous;               /* the values are the last observation's */
+	bool answered;               /* an answer was read for the scene or
+	                                observation under way */
 	int saved;
 	/* --openface: the file, and what it suggests for the scene. */
 	const char *openface;
@@ -74,6 +77,7 @@ static bool ask(struct form *form, const char *question)
 						 strerror(errno)) != OLHAR_OK;
 		return false;
 	}
+	form->answered = true;
 	form->line = form->answer.data;
 	size_t length = form->answer.length;
 	while (length > 0 && strchr("\r\n \t", form->line[length - 1]))
@@ -765,12 +769,14 @@ static void form_loop(struct form *form)
 	enum form_next next = NEXT_SCENE;
 	while (!form->failed && next != NEXT_QUIT) {
 		form->previous = next == NEXT_OBSERVATION;
+		form->answered = false;
 		if (next == NEXT_SCENE && !ask_scene(form))
 			return;
 		if (next == NEXT_SCENE)
 			suggest_for_scene(form);
 		if (!ask_observation(form) || !confirm_and_save(form))
 			return;
+		form->answered = false; /* saved or discarded */
 		next = ask_next(form);
 	}
 }
@@ -823,12 +829,25 @@ int annotate_form_run(struct db *db, FILE *in, FILE *out,
 	}
 	if (status == OLHAR_OK && form.failed)
 		status = err->status;
+	/* Answers that ended before their observation was confirmed are not
+	 * saved: a person at a terminal who ends the input is told so; a
+	 * script whose answers end early fails, so that it knows. */
+	bool unconfirmed = status == OLHAR_OK && form.ended && form.answered;
+	bool typed = isatty(fileno(in));
 	if (status == OLHAR_OK) {
 		if (form.ended)
 			fputs("\n", out);
+		if (unconfirmed && typed)
+			fputs("the observation under way was not saved\n", out);
 		fprintf(out, "%d observation%s saved\n", form.saved,
 			form.saved == 1 ? "" : "s");
 	}
+	if (unconfirmed && !typed)
+		status = error_set(err, OLHAR_INVALID,
+				   "standard input: it ended before the observation "
+				   "under way was confirmed; its answers were not "
+				   "saved (end an observation's answers with 'y' to "
+				   "save it)");
 	fflush(out);
 	*saved = form.saved;
 	db_observation_free(&form.current);

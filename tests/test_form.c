@@ -37,6 +37,14 @@ struct key_answers {
 };
 
 /* A database with one film, Ice Age at 24 fps. */
+
+/* What a script whose answers end before an observation is confirmed is
+ * told. */
+#define UNCONFIRMED                                                          \
+	"olhar: standard input: it ended before the observation under way "  \
+	"was confirmed; its answers were not saved (end an observation's "   \
+	"answers with 'y' to save it)\n"
+
 static int setup(void **state)
 {
 	scratch_project_setup(state);
@@ -176,9 +184,12 @@ static void test_key_value_answers_and_sides(void **state)
 		"emotion=anger eyes.direction=upleft\n"
 		"emotion=anger\n\n"
 		"u\nd\n";
+	/* The answers end before the observation is confirmed: nothing of
+	 * it is saved, and a script is told so. */
 	assert_int_equal(run_olhar(&result, input, "--db", fixture->db, "annotate",
 				   "form", "--annotator", "rui", "--sides", NULL),
-			 0);
+			 1);
+	assert_string_equal(result.err, UNCONFIRMED);
 	assert_non_null(strstr(result.out, "  unknown emotion 'anger "
 					   "eyes.direction=up'"));
 	assert_non_null(strstr(result.out, "  eyes.direction: unknown value "
@@ -203,7 +214,8 @@ static void test_the_end_of_input_saves_nothing_half_entered(void **state)
 	strbuf_append(&input, "o\nshame\n0.3\nup\ndown\n");
 	assert_int_equal(run_olhar(&result, input.data, "--db", fixture->db,
 				   "annotate", "form", "--annotator", "rui", NULL),
-			 0);
+			 1);
+	assert_string_equal(result.err, UNCONFIRMED);
 	strbuf_free(&input);
 	assert_non_null(strstr(result.out, "saved observation 1\n"));
 	/* It ends on the question of brows.outer, not answered. */
@@ -433,7 +445,8 @@ static void test_ctrl_d_on_a_terminal_ends_the_form(void **state)
 	pty_expect(&session, "intensity (");
 	/* Ctrl-D at the start of a line: the end of the input. */
 	assert_int_equal(write(session.fd, "\x04", 1), 1);
-	pty_expect(&session, "0 observations saved");
+	pty_expect(&session, "the observation under way was not saved\r\n"
+			     "0 observations saved");
 	assert_int_equal(pty_finish(&session), 0);
 	expect_sql(fixture, "SELECT count(*) FROM observation", "0\n");
 }
