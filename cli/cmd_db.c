@@ -11,6 +11,7 @@
 #include "cli/cli.h"
 #include "compile/compile.h"
 #include "db/db.h"
+#include "gdl/gdl.h"
 
 /* Tells what an upgrade merged, one line each, on standard error. */
 static void print_notice(const char *message, void *data)
@@ -345,6 +346,21 @@ static int parse_resolutions(const struct cli_context *context,
 	return OLHAR_OK;
 }
 
+/* db merge's check of another database's authored expression: one GDL
+ * expression, valid as gdl import requires (run in GDL's sandbox). */
+static int check_merged_expression(const char *state, const char *gdl,
+				   struct olhar_error *err)
+{
+	struct strbuf canonical = { 0 };
+	struct gdl_problems problems = { 0 };
+	int status = gdl_format(state, gdl, strlen(gdl),
+				1u << GDL_DOCUMENT_EXPRESSION, &canonical, &problems,
+				err);
+	strbuf_free(&canonical);
+	gdl_problems_free(&problems);
+	return status;
+}
+
 static int db_merge_exec(struct cli_context *context, struct olhar_error *err)
 {
 	const char *other = context->operands[0];
@@ -372,6 +388,7 @@ static int db_merge_exec(struct cli_context *context, struct olhar_error *err)
 		annotate_records_new(DIFFERENCE_COLUMN_COUNT, difference_columns);
 	options.visit = add_difference;
 	options.data = list;
+	options.check_expression = check_merged_expression;
 	struct db_merge_result result;
 	if (status == OLHAR_OK) {
 		status = db_merge(db, other, &options, &result, err);

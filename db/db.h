@@ -781,6 +781,11 @@ struct db_merge_options {
 	 * not); may be NULL. */
 	void (*visit)(const struct db_merge_item *item, void *data);
 	void *data;
+	/* Checks the text of an authored expression of state before it is
+	 * brought in (the database module reads no GDL): OLHAR_OK, or a
+	 * status with err set, which fails the merge; NULL takes any text. */
+	int (*check_expression)(const char *state, const char *gdl,
+				struct olhar_error *err);
 };
 
 /* What db_merge did (or, dry, would do). */

@@ -1736,6 +1736,17 @@ static int merge_expressions(struct merge *m, struct olhar_error *err)
 		sqlite3_finalize(ours);
 		if (!take)
 			continue;
+		/* A database from elsewhere brings its text: it must be an
+		 * expression, as gdl import would take it. */
+		if (m->write && m->options && m->options->check_expression &&
+		    m->options->check_expression(name, gdl, err) != OLHAR_OK) {
+			char shown[QUOTED_SIZE];
+			status = error_prefix(err, "%s: the authored expression of %s "
+					      "is not one gdl import would take; "
+					      "nothing was merged",
+					      m->other_path, text_quoted(name, shown));
+			break;
+		}
 		m->result.other_rows++;
 		if (!m->write)
 			continue;

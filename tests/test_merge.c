@@ -518,6 +518,58 @@ static void test_names_with_control_characters_are_refused(void **state)
 	copies_free(&copies);
 }
 
+/* An authored expression from the other database is read as gdl import
+ * would read it: a text that is no valid expression is refused and
+ * nothing is merged; a valid one comes in as it is. */
+static void test_authored_expressions_are_checked(void **state)
+{
+	(void)state;
+	struct copies copies;
+	make_copies(&copies);
+	execute(copies.b, "INSERT INTO expression (emotion_id, source, gdl, "
+			  "updated_at) SELECT id, 'authored', 'Animation = { eyebrows "
+			  "= { inner = { { \"l\", \"sideways\", 0.5 } } } }', "
+			  "'2026-02-01T00:00:00Z' FROM emotion WHERE name = 'anger'");
+	char *before = dump(copies.a);
+	struct run_result run;
+	assert_int_equal(run_olhar_on(&run, copies.a, NULL, "db", "merge", copies.b, NULL),
+			 1);
+	assert_string_equal(run.out, "");
+	struct strbuf prefix = { 0 };
+	strbuf_printf(&prefix,
+		      "olhar: %s: the authored expression of 'anger' is not one gdl "
+		      "import would take; nothing was merged: anger:",
+		      copies.b);
+	if (strncmp(run.err, prefix.data, prefix.length) != 0)
+		fail_msg("stderr: %s", run.err);
+	assert_non_null(strstr(run.err, "sideways"));
+	run_result_free(&run);
+	char *after = dump(copies.a);
+	assert_string_equal(after, before);
+	free(after);
+	/* A valid expression is taken. */
+	const char *valid = "Animation = {\n  eyebrows = {\n    inner = {\n"
+			    "      { \"l\", \"down\", 0.7 },\n    },\n  },\n}\n";
+	char sql[512];
+	snprintf(sql, sizeof sql,
+		 "UPDATE expression SET gdl = '%s' WHERE source = 'authored'", valid);
+	execute(copies.b, sql);
+	assert_int_equal(run_olhar_on(&run, copies.a, NULL, "db", "merge", copies.b, NULL),
+			 0);
+	run_result_free(&run);
+	char *stored = rows(copies.a, "SELECT x.gdl FROM expression x JOIN emotion e "
+				      "ON e.id = x.emotion_id WHERE e.name = 'anger' "
+				      "AND x.source = 'authored'");
+	struct strbuf expected = { 0 };
+	strbuf_printf(&expected, "%s\n", valid);
+	assert_string_equal(stored, expected.data);
+	free(stored);
+	strbuf_free(&expected);
+	free(before);
+	strbuf_free(&prefix);
+	copies_free(&copies);
+}
+
 /* An ELAN document exported before a merge does not undo, with --update,
  * what the merge brought: a merge keeps a version's own time, so the
  * merge record says it came in after the document. */
@@ -987,6 +1039,7 @@ int main(void)
 		cmocka_unit_test(test_merge_killed_at_every_write),
 		cmocka_unit_test(test_refusals_and_older_schema),
 		cmocka_unit_test(test_names_with_control_characters_are_refused),
+		cmocka_unit_test(test_authored_expressions_are_checked),
 		cmocka_unit_test(test_update_does_not_undo_a_merge),
 		cmocka_unit_test(test_dry_run_and_diff),
 		cmocka_unit_test(test_compiled_expressions_become_stale),
