@@ -446,8 +446,9 @@ const struct cmd_entry cmd_db_merge_entry = {
 		"  --dry-run          do everything, list it, then change nothing\n"
 		"  --prefer P         settle every conflict with ours, theirs or newer\n"
 		"                     (the side whose version is later)\n"
-		"  --resolve KEY=S    settle the conflicts of one row (KEY as listed)\n"
-		"                     with ours or theirs; repeatable, before --prefer\n"
+		"  --resolve KEY=S    settle the conflicts of one row (KEY as listed,\n"
+		"                     or KIND:KEY) with ours or theirs; repeatable,\n"
+		"                     before --prefer\n"
 		"  --format F         table (the default), csv or json\n",
 	.exec = db_merge_exec,
 };

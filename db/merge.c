@@ -100,6 +100,10 @@ struct merge {
 	int64_t record;          /* the db_merge row, 0 before it is written */
 	sqlite3_stmt *record_change; /* inserts a db_merge_change row */
 	bool *resolution_used;   /* one per options->resolutions */
+	/* the kind of row each resolution first settled, and whether one
+	 * without a kind met rows of two kinds */
+	const char **resolution_kind;
+	bool *resolution_ambiguous;
 	struct db_merge_result result;
 };
 
@@ -350,10 +354,23 @@ static const char *change_name(const bool *changed, size_t deleted_field,
 	return "edited";
 }
 
-/* The side that settles the conflicts of the row key: true for theirs,
- * false for ours; *settled false when nothing says. */
-static bool conflict_side(struct merge *m, const char *key, const char *ours_at,
-			  const char *theirs_at, bool *settled)
+/* True when resolution names the row key of kind: KEY, or KIND:KEY. */
+static bool resolution_names(const char *resolution, const char *kind,
+			     const char *key, bool *qualified)
+{
+	size_t length = strlen(kind);
+	*qualified = strncmp(resolution, kind, length) == 0 &&
+		     resolution[length] == ':' &&
+		     strcmp(resolution + length + 1, key) == 0;
+	return *qualified || strcmp(resolution, key) == 0;
+}
+
+/* The side that settles the conflicts of the row key of kind: true for
+ * theirs, false for ours; *settled false when nothing says. A --resolve
+ * KEY without its kind that meets rows of two kinds is marked ambiguous
+ * (db_merge then refuses it). */
+static bool conflict_side(struct merge *m, const char *kind, const char *key,
+			  const char *ours_at, const char *theirs_at, bool *settled)
 {
 	*settled = true;
 	const struct db_merge_options *options = m->options;
@@ -361,11 +378,19 @@ static bool conflict_side(struct merge *m, const char *key, const char *ours_at,
 		*settled = false;
 		return false;
 	}
-	for (size_t i = 0; i < options->resolution_count; i++)
-		if (strcmp(options->resolutions[i].key, key) == 0) {
-			m->resolution_used[i] = true;
-			return options->resolutions[i].theirs;
-		}
+	for (size_t i = 0; i < options->resolution_count; i++) {
+		bool qualified;
+		if (!resolution_names(options->resolutions[i].key, kind, key,
+				      &qualified))
+			continue;
+		if (!qualified && m->resolution_kind[i] &&
+		    strcmp(m->resolution_kind[i], kind) != 0)
+			m->resolution_ambiguous[i] = true;
+		if (m->resolution_kind[i] == NULL)
+			m->resolution_kind[i] = kind;
+		m->resolution_used[i] = true;
+		return options->resolutions[i].theirs;
+	}
 	switch (options->prefer) {
 	case DB_MERGE_PREFER_OURS:
 		return false;
@@ -452,6 +477,8 @@ static void merge_free(struct merge *m)
 	}
 	free(m->other_source);
 	free(m->resolution_used);
+	free(m->resolution_kind);
+	free(m->resolution_ambiguous);
 	id_map_free(&m->films);
 	id_map_free(&m->characters);
 	id_map_free(&m->annotators);
@@ -898,7 +925,7 @@ static bool merged_fields(struct merge *m, const char *kind, const char *key,
 			continue;
 		}
 		bool settled;
-		bool take_theirs = conflict_side(m, key, o->at, t->at, &settled);
+		bool take_theirs = conflict_side(m, kind, key, o->at, t->at, &settled);
 		m->result.conflicts++;
 		if (!settled) {
 			m->result.unresolved++;
@@ -1717,7 +1744,7 @@ static int merge_expressions(struct merge *m, struct olhar_error *err)
 		if (found && strcmp((const char *)sqlite3_column_text(ours, 1), gdl) != 0) {
 			const char *our_at = (const char *)sqlite3_column_text(ours, 2);
 			bool settled;
-			take = conflict_side(m, name, our_at, at, &settled);
+			take = conflict_side(m, "expression", name, our_at, at, &settled);
 			m->result.conflicts++;
 			if (!settled) {
 				m->result.unresolved++;
@@ -1866,7 +1893,7 @@ static int merge_sessions(struct merge *m, const char *name, int64_t their_study
 		if (found && strcmp((const char *)sqlite3_column_text(ours, 1),
 				    (const char *)sqlite3_column_text(sessions, 5)) != 0) {
 			bool settled;
-			take = conflict_side(m, key.data,
+			take = conflict_side(m, "session", key.data,
 					     (const char *)sqlite3_column_text(ours, 4),
 					     (const char *)sqlite3_column_text(sessions, 7),
 					     &settled);
@@ -1958,7 +1985,7 @@ static int merge_studies(struct merge *m, struct olhar_error *err)
 			study = sqlite3_column_int64(ours, 0);
 		if (found && !same) {
 			bool settled;
-			bool take = conflict_side(m, name,
+			bool take = conflict_side(m, "study", name,
 						  (const char *)sqlite3_column_text(ours, 2),
 						  (const char *)sqlite3_column_text(theirs, 6),
 						  &settled);
@@ -2185,6 +2212,8 @@ int db_merge(struct db *db, const char *other_path,
 	m.visit = options->visit;
 	m.data = options->data;
 	m.resolution_used = xcalloc(options->resolution_count + 1, sizeof(bool));
+	m.resolution_kind = xcalloc(options->resolution_count + 1, sizeof(const char *));
+	m.resolution_ambiguous = xcalloc(options->resolution_count + 1, sizeof(bool));
 	int status = other_open(&m, db, other_path, err);
 	if (status == OLHAR_OK && db->read_only)
 		status = error_set(err, OLHAR_IO,
@@ -2205,6 +2234,15 @@ int db_merge(struct db *db, const char *other_path,
 					   "--resolve %s: no conflict has this key; "
 					   "'olhar db diff %s' lists the conflicts",
 					   options->resolutions[i].key, other_path);
+		else if (m.resolution_ambiguous[i])
+			status = error_set(err, OLHAR_USAGE,
+					   "--resolve %s: rows of more than one kind have "
+					   "this key; give the kind too, as KIND:KEY (%s:%s, "
+					   "the kind as 'olhar db diff %s' lists it); "
+					   "nothing was merged",
+					   options->resolutions[i].key,
+					   m.resolution_kind[i], options->resolutions[i].key,
+					   other_path);
 	if (status == OLHAR_OK && m.result.unresolved > 0)
 		status = error_set(err, OLHAR_INVALID,
 				   "%lld conflict%s: both databases changed the same "

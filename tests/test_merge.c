@@ -570,6 +570,76 @@ static void test_authored_expressions_are_checked(void **state)
 	copies_free(&copies);
 }
 
+/* An expression whose inner brows are lowered by amount (a string). */
+#define BROWS_DOWN(amount)                                                    \
+	"Animation = {\n  eyebrows = {\n    inner = {\n      { \"l\", \"down\", " \
+	amount " },\n    },\n  },\n}\n"
+
+/* Puts an authored expression of state, with its text, into db. */
+static void put_expression(const char *db, const char *state, const char *gdl)
+{
+	char sql[512];
+	snprintf(sql, sizeof sql,
+		 "INSERT INTO expression (emotion_id, source, gdl, updated_at) "
+		 "SELECT id, 'authored', '%s', '2026-02-01T00:00:00Z' FROM emotion "
+		 "WHERE name = '%s'",
+		 gdl, state);
+	execute(db, sql);
+}
+
+/* --resolve KEY settles the rows of every kind with that key; when rows
+ * of two kinds (an expression and a study both called anger) conflict,
+ * it is refused and KIND:KEY settles each. */
+static void test_resolve_names_the_kind(void **state)
+{
+	(void)state;
+	struct copies copies;
+	make_copies(&copies);
+	put_expression(copies.a, "anger", BROWS_DOWN("0.7"));
+	put_expression(copies.b, "anger", BROWS_DOWN("0.5"));
+	for (int side = 0; side < 2; side++) {
+		char sql[512];
+		snprintf(sql, sizeof sql,
+			 "INSERT INTO study (name, fingerprint, source, plan, sessions, "
+			 "made_at) VALUES ('anger', printf('%%064d', %d), 'Study = {}', "
+			 "'{}', 1, '2026-01-0%dT09:00:00Z')",
+			 side, side + 1);
+		execute(side ? copies.b : copies.a, sql);
+	}
+	char *before = dump(copies.a);
+	struct run_result run;
+	assert_int_equal(run_olhar_on(&run, copies.a, NULL, "db", "merge", copies.b,
+				      "--resolve", "anger=ours", NULL),
+			 2);
+	struct strbuf message = { 0 };
+	strbuf_printf(&message,
+		      "olhar: --resolve anger: rows of more than one kind have this "
+		      "key; give the kind too, as KIND:KEY (expression:anger, the kind "
+		      "as 'olhar db diff %s' lists it); nothing was merged\n",
+		      copies.b);
+	assert_string_equal(run.err, message.data);
+	run_result_free(&run);
+	char *after = dump(copies.a);
+	assert_string_equal(after, before);
+	free(after);
+	assert_int_equal(run_olhar_on(&run, copies.a, NULL, "db", "merge", copies.b,
+				      "--resolve", "expression:anger=theirs",
+				      "--resolve", "study:anger=ours", NULL),
+			 0);
+	run_result_free(&run);
+	char *stored = rows(copies.a, "SELECT x.gdl FROM expression x JOIN emotion e "
+				      "ON e.id = x.emotion_id WHERE e.name = 'anger'");
+	assert_string_equal(stored, BROWS_DOWN("0.5") "\n");
+	free(stored);
+	stored = rows(copies.a, "SELECT substr(fingerprint, 64) FROM study WHERE "
+				"name = 'anger'");
+	assert_string_equal(stored, "0\n");
+	free(stored);
+	free(before);
+	strbuf_free(&message);
+	copies_free(&copies);
+}
+
 /* An ELAN document exported before a merge does not undo, with --update,
  * what the merge brought: a merge keeps a version's own time, so the
  * merge record says it came in after the document. */
@@ -1040,6 +1110,7 @@ int main(void)
 		cmocka_unit_test(test_refusals_and_older_schema),
 		cmocka_unit_test(test_names_with_control_characters_are_refused),
 		cmocka_unit_test(test_authored_expressions_are_checked),
+		cmocka_unit_test(test_resolve_names_the_kind),
 		cmocka_unit_test(test_update_does_not_undo_a_merge),
 		cmocka_unit_test(test_dry_run_and_diff),
 		cmocka_unit_test(test_compiled_expressions_become_stale),
