@@ -23,6 +23,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <sqlite3.h>
+
 #include "base/base.h"
 #include "schema/schema.h"
 #include "tests/harness.h"
@@ -152,15 +154,16 @@ static char *upgrade_notice(const char *db)
 	return strbuf_take(&line);
 }
 
-/* The migrations are 001 to 009 here; only 002 to 004 and 006 to 009
- * may be skipped by a reader of a read-only database (005 adds the
+/* The migrations are 001 to 009 and 011 here; only 002 to 004 and 006
+ * on may be skipped by a reader of a read-only database (005 adds the
  * folded names olhar reads; olhar reads 006's media columns and 008's
  * film aliases only where they exist; 007 only widens a CHECK; 009's
- * merge record is looked for before it is read). */
+ * merge record is looked for before it is read; 011 only rewrites a
+ * CHECK). */
 static void test_migrations_marked(void **state)
 {
 	(void)state;
-	assert_int_equal(schema_migration_count, 9);
+	assert_int_equal(schema_migration_count, 10);
 	assert_string_equal(schema_migrations[0].name, "001_init.sql");
 	assert_false(schema_migrations[0].read_compatible);
 	assert_string_equal(schema_migrations[1].name, "002_equality_checks.sql");
@@ -179,6 +182,8 @@ static void test_migrations_marked(void **state)
 	assert_true(schema_migrations[7].read_compatible);
 	assert_string_equal(schema_migrations[8].name, "009_merges.sql");
 	assert_true(schema_migrations[8].read_compatible);
+	assert_string_equal(schema_migrations[9].name, "011_uuid_check.sql");
+	assert_true(schema_migrations[9].read_compatible);
 }
 
 /* From every older version the sqlite3 shell can make (005 on need
@@ -900,6 +905,291 @@ static void test_upgrade_folds_the_names(void **state)
 	free(db);
 }
 
+/* The uuid's CHECK before schema/011_uuid_check.sql, as 001 to 009 wrote it. */
+#define OLD_UUID_CHECK "CHECK (length(uuid) = 36 AND uuid NOT GLOB '*[^0-9a-f-]*')"
+
+/* Opens db with the SQLite library itself, foreign keys off as in the
+ * sqlite3 shell (the schema's triggers guard the references then). */
+static sqlite3 *open_raw(const char *db)
+{
+	sqlite3 *handle = NULL;
+	assert_int_equal(sqlite3_open(db, &handle), SQLITE_OK);
+	return handle;
+}
+
+/* Runs sql on handle and asserts it succeeds. */
+static void exec_raw(sqlite3 *handle, const char *sql)
+{
+	char *message = NULL;
+	if (sqlite3_exec(handle, sql, NULL, NULL, &message) != SQLITE_OK)
+		fail_msg("%s: %s", sql, message);
+}
+
+/* Makes db as the olhar before schema/011_uuid_check.sql left it: a fresh
+ * database whose observation table has the old uuid CHECK again (the
+ * only difference 011 makes) and the version before 011, then the rows of
+ * tests/fixtures/old/uuids.sql, written by the sqlite3 shell under that
+ * schema. */
+static void make_database_before_uuid_check(const char *db)
+{
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "init", NULL), 0);
+	run_result_free(&run);
+	sqlite3 *handle = open_raw(db);
+	sqlite3_stmt *statement;
+	assert_int_equal(sqlite3_prepare_v2(handle, "SELECT sql FROM sqlite_schema "
+						    "WHERE name = 'observation'",
+					    -1, &statement, NULL),
+			 SQLITE_OK);
+	assert_int_equal(sqlite3_step(statement), SQLITE_ROW);
+	const char *sql = (const char *)sqlite3_column_text(statement, 0);
+	const char *check = strstr(sql, "uuid TEXT NOT NULL UNIQUE CHECK (");
+	assert_non_null(check);
+	check += strlen("uuid TEXT NOT NULL UNIQUE ");
+	const char *after = strstr(check, ",\n\tscene_id");
+	assert_non_null(after);
+	struct strbuf old = {0};
+	strbuf_append_bytes(&old, sql, (size_t)(check - sql));
+	strbuf_append(&old, OLD_UUID_CHECK);
+	strbuf_append(&old, after);
+	sqlite3_finalize(statement);
+	exec_raw(handle, "PRAGMA writable_schema = ON");
+	assert_int_equal(sqlite3_prepare_v2(handle, "UPDATE sqlite_schema SET sql = ?1 "
+						    "WHERE name = 'observation'",
+					    -1, &statement, NULL),
+			 SQLITE_OK);
+	sqlite3_bind_text(statement, 1, old.data, -1, SQLITE_STATIC);
+	assert_int_equal(sqlite3_step(statement), SQLITE_DONE);
+	sqlite3_finalize(statement);
+	strbuf_free(&old);
+	struct strbuf version = {0};
+	strbuf_printf(&version, "PRAGMA writable_schema = OFF; PRAGMA user_version = %d",
+		      schema_migration_count - 1);
+	exec_raw(handle, version.data);
+	strbuf_free(&version);
+	sqlite3_close(handle);
+	char *source = source_path(".");
+	assert_int_equal(shell(NULL, "sqlite3 -bail '%s' \"PRAGMA foreign_keys = ON\" "
+				     "\".read '%s/tests/fixtures/old/uuids.sql'\" "
+				     "\"PRAGMA wal_checkpoint(TRUNCATE)\" >/dev/null",
+			       db, source),
+			 0);
+	free(source);
+	char *schema = query(db, "SELECT sql FROM sqlite_schema WHERE name = 'observation'");
+	assert_non_null(strstr(schema, OLD_UUID_CHECK));
+	free(schema);
+}
+
+/* What an INSERT of an observation with uuid (bytes bytes) does to the
+ * database behind handle, undone at once: "ok", or SQLite's message
+ * (caller frees). */
+static char *insert_uuid(sqlite3 *handle, const char *uuid, int bytes)
+{
+	exec_raw(handle, "SAVEPOINT probe");
+	sqlite3_stmt *statement;
+	assert_int_equal(sqlite3_prepare_v2(handle,
+					    "INSERT INTO observation (uuid, scene_id, "
+					    "annotator_id, emotion_id, created_at, "
+					    "updated_at) VALUES (?1, 1, 1, 1, "
+					    "'2026-01-03T00:00:00.000Z', "
+					    "'2026-01-03T00:00:00.000Z')",
+					    -1, &statement, NULL),
+			 SQLITE_OK);
+	sqlite3_bind_text(statement, 1, uuid, bytes, SQLITE_STATIC);
+	int result = sqlite3_step(statement);
+	char *answer = xstrdup(result == SQLITE_DONE ? "ok" : sqlite3_errmsg(handle));
+	sqlite3_finalize(statement);
+	exec_raw(handle, "ROLLBACK TO probe; RELEASE probe");
+	return answer;
+}
+
+/* The message SQLite gives for sql on handle, or "ok"; undone at once
+ * (caller frees). */
+static char *refusal(sqlite3 *handle, const char *sql)
+{
+	exec_raw(handle, "SAVEPOINT probe");
+	char *message = NULL;
+	int result = sqlite3_exec(handle, sql, NULL, NULL, &message);
+	char *answer = xstrdup(result == SQLITE_OK ? "ok" : message);
+	sqlite3_free(message);
+	exec_raw(handle, "ROLLBACK TO probe; RELEASE probe");
+	return answer;
+}
+
+/* splitmix64, for the same random texts on every run. */
+static uint64_t next_random(uint64_t *state)
+{
+	uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+	return z ^ (z >> 31);
+}
+
+/* Asserts the uuid CHECKs of old (before 011) and upgraded answer uuid
+ * alike; returns whether they took it. The messages differ only in the
+ * CHECK they name. */
+static bool assert_uuid_alike(sqlite3 *old, sqlite3 *upgraded, const char *uuid,
+			      int bytes)
+{
+	char *before = insert_uuid(old, uuid, bytes);
+	char *after = insert_uuid(upgraded, uuid, bytes);
+	bool taken = strcmp(before, "ok") == 0;
+	if (taken != (strcmp(after, "ok") == 0) ||
+	    (!taken && strncmp(before, "CHECK constraint failed: ", 25) != 0 &&
+	     strcmp(before, after) != 0) ||
+	    (!taken && strncmp(before, "CHECK constraint failed: ", 25) == 0 &&
+	     strncmp(after, "CHECK constraint failed: uuid GLOB ", 35) != 0))
+		fail_msg("uuid '%.*s' (%d bytes): before %s, after %s", bytes, uuid,
+			 bytes, before, after);
+	free(before);
+	free(after);
+	return taken;
+}
+
+/* schema/011_uuid_check.sql: an old database upgrades with every row (the
+ * uuids of every shape the old CHECK allowed, their history) and gives
+ * the schema of a fresh one; the new uuid CHECK takes and refuses exactly
+ * what the old one did, over chosen and 20,000 random texts; every other
+ * refusal of the observation table is the same, message for message. */
+static void test_upgrade_keeps_uuid_check(void **state)
+{
+	const char *dir = *state;
+	char *db = path_join(dir, "uuids.db"), *pristine = path_join(dir, "pristine.db");
+	char *fresh = path_join(dir, "fresh.db");
+	assert_non_null(strstr(schema_migrations[6].sql, OLD_UUID_CHECK));
+	make_database_before_uuid_check(db);
+	make_database_before_uuid_check(pristine);
+	struct run_result run;
+	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "init", NULL), 0);
+	struct strbuf notice = {0};
+	strbuf_printf(&notice, "olhar: %s: upgraded the database from schema version "
+			       "%d to %d\n",
+		      db, schema_migration_count - 1, schema_migration_count);
+	assert_string_equal(run.err, notice.data);
+	strbuf_free(&notice);
+	run_result_free(&run);
+	assert_int_equal(version_of(db), schema_migration_count);
+	assert_same_rows(db, pristine);
+	char *uuids = query(db, "SELECT id, uuid, deleted FROM observation ORDER BY id; "
+				"SELECT count(*) FROM observation_history");
+	assert_string_equal(uuids, "1|9a8b7c6d-5e4f-4a3b-9c2d-1e0f9a8b7c6d|0\n"
+				   "2|019b4f2e-8a10-7c3d-9e5f-0a1b2c3d4e5f|0\n"
+				   "3|0123456789abcdef0123456789abcdef0123|0\n"
+				   "4|------------------------------------|1\n"
+				   "5|-9a8b7c6d5e4f-4a3b-9c2d-1e0f9a8b7c6-|0\n"
+				   "2\n");
+	free(uuids);
+	assert_check_healthy(db, "4 observations, 1 deleted");
+	assert_int_equal(run_olhar(&run, NULL, "--db", fresh, "db", "init", NULL), 0);
+	run_result_free(&run);
+	char *upgraded_schema = schema_of(db), *fresh_schema = schema_of(fresh);
+	assert_null(strstr(upgraded_schema, OLD_UUID_CHECK));
+	assert_string_equal(upgraded_schema, fresh_schema);
+	free(upgraded_schema);
+	free(fresh_schema);
+
+	sqlite3 *old = open_raw(pristine), *upgraded = open_raw(db);
+	/* Chosen texts: the shapes above, the edges of each rule, a NUL (both
+	 * CHECKs read up to it), bytes that are not UTF-8. */
+	static const struct {
+		const char *text;
+		int bytes;
+	} chosen[] = {
+		{ "123e4567-e89b-42d3-a456-426614174000", 36 },
+		{ "ffffffff-ffff-ffff-ffff-ffffffffffff", 36 },
+		{ "000000000000000000000000000000000000", 36 },
+		{ "------------------------------------", 36 },
+		{ "abcdef-0123456789-abcdef-0123456789-", 36 },
+		{ "9a8b7c6d-5e4f-4a3b-9c2d-1e0f9a8b7c6d", 36 }, /* taken: UNIQUE */
+		{ "", 0 },
+		{ "123e4567-e89b-42d3-a456-42661417400", 35 },
+		{ "123e4567-e89b-42d3-a456-4266141740000", 37 },
+		{ "123E4567-E89B-42D3-A456-426614174000", 36 },
+		{ "123e4567-e89b-42d3-a456-42661417400g", 36 },
+		{ "123e4567 e89b-42d3-a456-426614174000", 36 },
+		{ "123e4567_e89b-42d3-a456-426614174000", 36 },
+		{ "{23e4567-e89b-42d3-a456-426614174000", 36 },
+		{ "123e4567-e89b-42d3-a456-42661417400\xc3\xa9", 37 },
+		{ "123e4567-e89b-42d3-a456-4266141740\xc3\xa9", 36 },
+		{ "123e4567-e89b-42d3-a456-426614174000\0zz", 39 },
+		{ "123e4567-e89b-42d3\0a456-426614174000", 36 },
+		{ "123e4567-e89b-42d3-a456-42661417400\x80", 36 },
+		{ "123e4567-e89b-42d3-a456-4266141740\x80" "0", 36 },
+		{ "123e4567-e89b-42d3-a456-42661417400\xff", 36 },
+		{ "123e4567-e89b-42d3-a456-4266141740\xc3", 35 },
+	};
+	int taken = 0;
+	for (size_t i = 0; i < sizeof chosen / sizeof chosen[0]; i++)
+		taken += assert_uuid_alike(old, upgraded, chosen[i].text,
+					   chosen[i].bytes);
+	assert_int_equal(taken, 5);
+	/* Random texts of 34 to 38 bytes, mostly of the allowed characters,
+	 * half of them first laid out as olhar writes uuids (8-4-4-4-12),
+	 * then up to two bytes replaced by others (a hyphen among them). */
+	static const char allowed[] = "0123456789abcdef-";
+	static const char other[] = "-gzAF_.:/ {`\x7f\x80\xc3\xa9\xff";
+	uint64_t seed = 27;
+	int random_taken = 0, random_refused = 0;
+	for (int i = 0; i < 20000; i++) {
+		char text[40];
+		bool shaped = next_random(&seed) % 2 == 0;
+		int bytes = shaped || next_random(&seed) % 2 == 0
+				    ? 36
+				    : 34 + (int)(next_random(&seed) % 5);
+		int odd_ones = (int)(next_random(&seed) % 3);
+		for (int at = 0; at < bytes; at++) {
+			bool hyphen = at == 8 || at == 13 || at == 18 || at == 23;
+			text[at] = shaped && hyphen ? '-'
+				   : shaped	    ? allowed[next_random(&seed) % 16]
+						    : allowed[next_random(&seed) %
+							      (sizeof allowed - 1)];
+		}
+		for (int k = 0; k < odd_ones; k++)
+			text[next_random(&seed) % (uint64_t)bytes] =
+				other[next_random(&seed) % (sizeof other - 1)];
+		if (assert_uuid_alike(old, upgraded, text, bytes))
+			random_taken++;
+		else
+			random_refused++;
+	}
+	assert_true(random_taken > 2000);
+	assert_true(random_refused > 2000);
+	/* Every other refusal, word for word. */
+	static const char *const refused[] = {
+		"UPDATE observation SET eyes_direction = 'sideways' WHERE id = 1",
+		"UPDATE observation SET role = 'shouting' WHERE id = 1",
+		"UPDATE observation SET intensity = 1.5 WHERE id = 1",
+		"UPDATE observation SET deleted = 2 WHERE id = 1",
+		"UPDATE observation SET brows_inner_l = 'Up' WHERE id = 1",
+		"UPDATE observation SET uuid = '123e4567-e89b-42d3-a456-426614174000' "
+		"WHERE id = 1",
+		"UPDATE observation SET scene_id = 99 WHERE id = 1",
+		"UPDATE observation SET id = 99 WHERE id = 1",
+		"UPDATE observation SET created_at = NULL WHERE id = 1",
+		"UPDATE observation SET notes = x'00' WHERE id = 1",
+		"DELETE FROM observation WHERE id = 2",
+		"INSERT INTO observation (uuid, scene_id, annotator_id, emotion_id, "
+		"created_at, updated_at) VALUES ('123e4567-e89b-42d3-a456-426614174000', "
+		"99, 1, 1, 'x', 'x')",
+		"INSERT INTO observation (uuid, scene_id, annotator_id, emotion_id, "
+		"created_at, updated_at) VALUES ('9a8b7c6d-5e4f-4a3b-9c2d-1e0f9a8b7c6d', "
+		"1, 1, 1, 'x', 'x')",
+	};
+	for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+		char *before = refusal(old, refused[i]), *after = refusal(upgraded, refused[i]);
+		if (strcmp(before, "ok") == 0 || strcmp(after, before) != 0)
+			fail_msg("%s: before %s, after %s", refused[i], before, after);
+		free(before);
+		free(after);
+	}
+	sqlite3_close(old);
+	sqlite3_close(upgraded);
+	assert_same_rows(db, pristine);
+	free(db);
+	free(pristine);
+	free(fresh);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -927,6 +1217,8 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_upgrade_with_split_names,
 						scratch_setup, scratch_teardown),
 		cmocka_unit_test_setup_teardown(test_upgrade_folds_the_names,
+						scratch_setup, scratch_teardown),
+		cmocka_unit_test_setup_teardown(test_upgrade_keeps_uuid_check,
 						scratch_setup, scratch_teardown),
 	};
 	return cmocka_run_group_tests_name("upgrade", tests, NULL, NULL);
