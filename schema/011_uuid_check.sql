@@ -7,12 +7,15 @@
 -- 11,000 instructions an insert, an eighth of an import's (docs/
 -- performance.md). The new CHECK first matches the shape olhar writes,
 -- 8-4-4-4-12 hex digits (one class per character, the hyphens as themselves),
--- and otherwise the 36 characters one class each: a text matches a pattern
--- of 36 one-character classes exactly when it has 36 characters, each of
--- the class, which is what the old CHECK said (both read the text up to a
--- first NUL, as length() counts it), and the first pattern only accepts
--- texts the second does. tests/test_upgrade.c checks the two CHECKs agree
--- on valid and invalid uuids. Nothing else changes: the table is rebuilt as
+-- and otherwise the 36 characters one class each, for 6,800 instructions
+-- (ltrim(uuid, '0123456789abcdef-') = '' costs 10,400 and reads past a
+-- NUL, which length() and GLOB do not, so it is not the same rule). A
+-- text matches a pattern of 36 one-character classes exactly when it has
+-- 36 characters, each of the class, which is what the old CHECK said (both
+-- read the text up to a first NUL, as length() counts it), and the first
+-- pattern only accepts texts the second does. tests/test_upgrade.c checks
+-- that the two CHECKs agree on valid and invalid uuids, chosen and random.
+-- Nothing else changes: the table is rebuilt as
 -- 007_partner_direction.sql rebuilt it, every row copied with its id, and
 -- its indexes and triggers made again as they were.
 -- olhar: read-compatible
