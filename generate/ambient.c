@@ -12,8 +12,8 @@
 
 /* The s.d. of the postures drawn, degrees, [mode][axis]: yaw, pitch, roll
  * (olhar's own; speakers move their heads more than listeners, Hadar et
- * al. 1983). A smooth step between independent postures shows about 0.84
- * of that s.d. */
+ * al. 1983). A smooth step between independent postures shows about 0.86
+ * of that s.d. (the root of 26/35). */
 static const double ambient_spread[2][AMBIENT_AXES] = {
 	[GDL_MODE_TALKING] = { 2.2, 1.8, 1.2 },
 	[GDL_MODE_LISTENING] = { 1.6, 1.4, 0.9 },

@@ -408,8 +408,10 @@ static double head_within_neck(double value, double range_deg)
 }
 
 /* The head's FAP 48 and 49 values at t: the expression's part plus the
- * coupling (an intensity of the profile's range in the thesis model,
- * degrees in the calibrated one), clamped to the profile's range. */
+ * coupling. The thesis model: the coupling an intensity of the profile's
+ * range, the sum clamped to that range. The calibrated model: the
+ * expression's part clamped to the profile's range, plus the movement
+ * and the ambient motion in degrees, the sum within the neck's range. */
 static void head_faps(const struct generator *g, double t,
 		      const struct face_values *base, double *pitch, double *yaw)
 {
@@ -635,6 +637,14 @@ static double calibrated_gaze_duration(const struct generator *g, double t,
 	double still_yaw = clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) *
 				   DEGREES_PER_AU + ambient[AMBIENT_YAW];
 	double limit = CALIBRATED_EYE_RANGE * CALIBRATED_EYE_RANGE;
+	/* Where the eye ends once the head has arrived: when even that is
+	 * out of its range (the expression's head, or a head that does not
+	 * follow), no waiting helps, and the law's duration stands. */
+	double settled = fmax(t + law_s, g->head_due + g->head_due_duration);
+	double end_x = to_x + head_motion_value(&yaw, settled) + still_yaw;
+	double end_y = to_y + head_motion_value(&pitch, settled) + still_pitch;
+	if (end_x * end_x + end_y * end_y > limit + 1e-9)
+		return law_s;
 	for (double duration = law_s; duration < law_s + GAZE_LONGEST_STRETCH_S;
 	     duration += 0.001) {
 		double skew = calibrated_skew(duration);
@@ -676,6 +686,49 @@ static void move_line_of_sight(struct generator *g, double t, double from_x,
 	};
 }
 
+/* Where a calibrated saccade from (from_x, from_y) for choice aims: the
+ * choice's point, at mutual a face point of the partner's (fixational.c);
+ * kept as the generator's aim, and the head sent towards its share. */
+static void aim_calibrated(struct generator *g, double t,
+			   const struct saccade_choice *choice, double from_x,
+			   double from_y, double *aim_x, double *aim_y)
+{
+	double land_x, land_y;
+	fixational_land(&g->fixational,
+			choice->target == GAZE_TARGET_MUTUAL && scans_face(g), from_x,
+			from_y, &land_x, &land_y);
+	*aim_x = quantize_degrees(*aim_x + land_x);
+	*aim_y = quantize_degrees(*aim_y + land_y);
+	g->aim_x = *aim_x;
+	g->aim_y = *aim_y;
+	couple_head(g, t, from_x, from_y, *aim_x, *aim_y, true);
+}
+
+/* Starts a calibrated saccade from (from_x, from_y) aimed at (aim_x,
+ * aim_y): it lands at the drawn gain (landing.c) at (*to_x, *to_y), over
+ * the law's duration or longer while the head catches up (*duration_ms,
+ * *lengthened), and a corrective saccade is due when it misses by
+ * enough. */
+static void land_calibrated(struct generator *g, double t, double from_x,
+			    double from_y, double aim_x, double aim_y,
+			    double *to_x, double *to_y, double *duration_ms,
+			    bool *lengthened)
+{
+	double gain = landing_gain(&g->landing, hypot(aim_x - from_x, aim_y - from_y));
+	*to_x = quantize_degrees(from_x + (aim_x - from_x) * gain);
+	*to_y = quantize_degrees(from_y + (aim_y - from_y) * gain);
+	double law_ms = lee_duration_ms(hypot(*to_x - from_x, *to_y - from_y));
+	double duration_s = calibrated_gaze_duration(g, t, from_x, from_y, *to_x,
+						     *to_y, law_ms / 1000.0);
+	*lengthened = duration_s > law_ms / 1000.0;
+	*duration_ms = *lengthened ? duration_s * 1000.0 : law_ms;
+	move_line_of_sight(g, t, from_x, from_y, *to_x, *to_y, duration_s);
+	g->corrective_due = HUGE_VAL;
+	if (landing_needs_correction(hypot(aim_x - *to_x, aim_y - *to_y)))
+		g->corrective_due = t + duration_s +
+				    landing_corrective_latency(&g->landing);
+}
+
 /*
  * Starts the saccade `choice` at time t: the eye moves from where it is,
  * over the duration the law gives its actual rotation, and the head takes
@@ -700,33 +753,9 @@ static void start_saccade(struct generator *g, double t,
 	double aim_x = to_x, aim_y = to_y, duration_ms;
 	bool lengthened = false;
 	if (calibrated) {
-		double land_x, land_y;
-		fixational_land(&g->fixational,
-				choice->target == GAZE_TARGET_MUTUAL &&
-					scans_face(g),
-				from_x, from_y, &land_x, &land_y);
-		aim_x = quantize_degrees(to_x + land_x);
-		aim_y = quantize_degrees(to_y + land_y);
-		g->aim_x = aim_x;
-		g->aim_y = aim_y;
-		double gain = landing_gain(&g->landing,
-					   hypot(aim_x - from_x, aim_y - from_y));
-		to_x = quantize_degrees(from_x + (aim_x - from_x) * gain);
-		to_y = quantize_degrees(from_y + (aim_y - from_y) * gain);
-		couple_head(g, t, from_x, from_y, aim_x, aim_y, true);
-		double law_s = lee_duration_ms(hypot(to_x - from_x, to_y - from_y)) /
-			       1000.0;
-		double duration_s = calibrated_gaze_duration(g, t, from_x, from_y,
-							     to_x, to_y, law_s);
-		lengthened = duration_s > law_s;
-		duration_ms = lengthened ? duration_s * 1000.0
-					 : lee_duration_ms(hypot(to_x - from_x,
-								 to_y - from_y));
-		move_line_of_sight(g, t, from_x, from_y, to_x, to_y, duration_s);
-		g->corrective_due = HUGE_VAL;
-		if (landing_needs_correction(hypot(aim_x - to_x, aim_y - to_y)))
-			g->corrective_due = t + duration_s +
-					    landing_corrective_latency(&g->landing);
+		aim_calibrated(g, t, choice, from_x, from_y, &aim_x, &aim_y);
+		land_calibrated(g, t, from_x, from_y, aim_x, aim_y, &to_x, &to_y,
+				&duration_ms, &lengthened);
 	} else {
 		double delta = sqrt((to_x - from_x) * (to_x - from_x) +
 				    (to_y - from_y) * (to_y - from_y));
@@ -785,10 +814,11 @@ static void start_saccade(struct generator *g, double t,
 static void corrective_saccade(struct generator *g, double t)
 {
 	g->corrective_due = HUGE_VAL;
-	/* A face shift since the landing has moved on: nothing to correct. */
+	/* Smooth noise has taken the eyes over, or a face shift since the
+	 * landing has moved on: nothing to correct. */
 	double held_x, held_y;
 	fixational_held(&g->fixational, &held_x, &held_y);
-	if (held_x != 0.0 || held_y != 0.0)
+	if (g->noise_on || held_x != 0.0 || held_y != 0.0)
 		return;
 	double from_x, from_y;
 	calibrated_look(g, t, &from_x, &from_y);
@@ -798,6 +828,11 @@ static void corrective_saccade(struct generator *g, double t)
 		return;
 	double duration_ms = lee_duration_ms(hypot(g->aim_x - from_x,
 						   g->aim_y - from_y));
+	/* The next saccade, or the action's end, comes too soon after it. */
+	double rest = g->next_decision < g->action_end ? g->next_decision
+						       : g->action_end;
+	if (!landing_corrective_fits(t, duration_ms / 1000.0, rest))
+		return;
 	move_line_of_sight(g, t, from_x, from_y, g->aim_x, g->aim_y,
 			   duration_ms / 1000.0);
 	struct generator_event event = g->corrective;
@@ -810,11 +845,7 @@ static void corrective_saccade(struct generator *g, double t)
 	event.duration_ms = duration_ms;
 	event.lengthened = false;
 	event.corrective = true;
-	double rest = g->next_decision < g->action_end ? g->next_decision
-						       : g->action_end;
 	event.fixation_s = rest - (t + duration_ms / 1000.0);
-	if (event.fixation_s < 0.0)
-		event.fixation_s = 0.0;
 	if (g->on_event)
 		g->on_event(&event, g->event_data);
 }
@@ -1283,19 +1314,11 @@ static void advance(struct generator *g, double t, bool inclusive)
 		case NEXT_SYLLABLE:
 			next_syllable(g, when);
 			break;
-		case NEXT_HEAD:
-			if (g->model == GENERATOR_MODEL_CALIBRATED) {
-				head_motion_start(&g->head_move_pitch, when,
-						  g->head_due_pitch,
-						  g->head_due_duration);
-				head_motion_start(&g->head_move_yaw, when,
-						  g->head_due_yaw,
-						  g->head_due_duration);
-			} else {
-				head_retarget(&g->head_pitch, when,
-					      g->head_due_pitch);
-				head_retarget(&g->head_yaw, when, g->head_due_yaw);
-			}
+		case NEXT_HEAD: /* the calibrated head's (the thesis' retargets at once) */
+			head_motion_start(&g->head_move_pitch, when, g->head_due_pitch,
+					  g->head_due_duration);
+			head_motion_start(&g->head_move_yaw, when, g->head_due_yaw,
+					  g->head_due_duration);
 			g->head_due = HUGE_VAL;
 			break;
 		case NEXT_FIXATIONAL:

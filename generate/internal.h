@@ -398,6 +398,10 @@ void head_motion_start(struct head_motion *motion, double t, double target,
 #define LANDING_CORRECTIVE_SMALLEST_DEG 0.5
 #define LANDING_CORRECTIVE_EARLIEST_S 0.100
 #define LANDING_CORRECTIVE_LATEST_S 0.200
+/* A corrective saccade is dropped unless this much fixation is left after
+ * it before the next saccade (olhar's own: no saccade starts as another
+ * lands). */
+#define LANDING_CORRECTIVE_LEAST_FIXATION_S 0.050
 
 /* Draws the gain of a saccade aimed amplitude_deg away. */
 double landing_gain(struct gaze_random *random, double amplitude_deg);
@@ -407,6 +411,11 @@ bool landing_needs_correction(double error_deg);
 
 /* Draws how long after landing the corrective saccade starts. */
 double landing_corrective_latency(struct gaze_random *random);
+
+/* True when a corrective saccade starting at start for duration_s leaves
+ * LANDING_CORRECTIVE_LEAST_FIXATION_S before next (the next saccade or
+ * the action's end). */
+bool landing_corrective_fits(double start, double duration_s, double next);
 
 /* ---- ambient.c ---- */
 
@@ -452,6 +461,10 @@ bool vergence_distance_valid(double distance_m);
 double vergence_half_angle(enum generator_model model, double distance_m);
 
 /* ---- model_check.c and living_check.c ---- */
+
+/* A look must be within a degree of its target by Lee's duration plus
+ * this (the corrective saccade's time), seconds. */
+#define MODEL_CHECK_LATE_S 0.25
 
 /* Adds a row to a model check's report (a failed one fails it). */
 void model_check_add_row(struct model_check_report *report,

@@ -36,3 +36,8 @@ double landing_corrective_latency(struct gaze_random *random)
 	       (LANDING_CORRECTIVE_LATEST_S - LANDING_CORRECTIVE_EARLIEST_S) *
 		       gaze_random_uniform(random);
 }
+
+bool landing_corrective_fits(double start, double duration_s, double next)
+{
+	return start + duration_s + LANDING_CORRECTIVE_LEAST_FIXATION_S <= next;
+}

@@ -261,7 +261,7 @@ static void read_kinematic_probe(struct generator *generator,
 {
 	const double slot = 2.0; /* seconds: a look and a rest */
 	/* The law's duration, then the corrective saccade's time. */
-	double arrival = lee_duration_ms(35.0) / 1000.0 + 0.25;
+	double arrival = lee_duration_ms(35.0) / 1000.0 + MODEL_CHECK_LATE_S;
 	double first_35 = MODEL_CHECK_VELOCITY_PROBES * slot;
 	double starts[2] = { first_35, first_35 + 4.0 };
 	double targets[2][2] = { { 35.0, 0.0 }, { 0.0, 35.0 } };

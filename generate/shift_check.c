@@ -18,8 +18,14 @@
 #define SHIFT_PROBE_FRAMES 502 /* its frames, and one to spare */
 /* The head has settled this long after a wide look starts (s). */
 #define SHIFT_SETTLED_S 1.5
-/* Lee's duration + this is when a wide look must be within 1 degree. */
-#define SHIFT_LATE_S 0.25
+/* The shifts the rows take: the landing gain's from this size on, the
+ * corrective saccades' over this, small saccades under this, the head's
+ * share in this band (degrees). */
+#define SHIFT_GAIN_SMALLEST_DEG 10.0
+#define SHIFT_CORRECTED_OVER_DEG 15.0
+#define SHIFT_SMALL_UNDER_DEG 5.0
+#define SHIFT_SHARE_SMALLEST_DEG 30.0
+#define SHIFT_SHARE_LARGEST_DEG 40.0
 /* The head's duration counts the frames above this share of its peak
  * velocity. */
 #define SHIFT_DURATION_SHARE 0.1
@@ -37,9 +43,9 @@ void shift_check_collect(struct shift_sample *sample, int mode,
 	double realised = hypot(event->to_x_deg - event->from_x_deg,
 				event->to_y_deg - event->from_y_deg);
 	sample->realised[mode]++;
-	sample->realised_small[mode] += realised < 5.0;
+	sample->realised_small[mode] += realised < SHIFT_SMALL_UNDER_DEG;
 	if (event->corrective) {
-		if (sample->have_last && sample->last_size > 15.0) {
+		if (sample->have_last && sample->last_size > SHIFT_CORRECTED_OVER_DEG) {
 			double latency = event->time_s - sample->last_landing;
 			sample->corrected += latency >= LANDING_CORRECTIVE_EARLIEST_S - 1e-9 &&
 					     latency <= LANDING_CORRECTIVE_LATEST_S + 1e-9;
@@ -47,7 +53,7 @@ void shift_check_collect(struct shift_sample *sample, int mode,
 		sample->have_last = false;
 		return;
 	}
-	if (size >= 10.0) {
+	if (size >= SHIFT_GAIN_SMALLEST_DEG) {
 		double gain = ((event->to_x_deg - event->from_x_deg) * aim_x +
 			       (event->to_y_deg - event->from_y_deg) * aim_y) /
 			      (size * size);
@@ -55,11 +61,12 @@ void shift_check_collect(struct shift_sample *sample, int mode,
 		sample->gain_sum += gain;
 		sample->gain_square_sum += gain * gain;
 	}
-	sample->wide += size > 15.0;
+	sample->wide += size > SHIFT_CORRECTED_OVER_DEG;
 	sample->last_landing = event->time_s + event->duration_ms / 1000.0;
 	sample->last_size = size;
 	sample->have_last = true;
-	if (sample->have_head[mode] && size >= 30.0 && size <= 40.0) {
+	if (sample->have_head[mode] && size >= SHIFT_SHARE_SMALLEST_DEG &&
+	    size <= SHIFT_SHARE_LARGEST_DEG) {
 		/* The head's move in the line of sight's axes (yaw > 0 turns
 		 * left, pitch > 0 down), along the shift. */
 		double head_x = -(event->head_yaw_deg - sample->last_head_yaw[mode]);
@@ -162,7 +169,7 @@ static int draw_wide_looks(uint64_t seed, struct shift_sample *sample,
 			   struct olhar_error *err)
 {
 	double wide = probe_amplitudes[SHIFT_CHECK_PROBES - 1];
-	double late = lee_duration_ms(wide) / 1000.0 + SHIFT_LATE_S;
+	double late = lee_duration_ms(wide) / 1000.0 + MODEL_CHECK_LATE_S;
 	double miss_sum = 0.0;
 	for (int look = 0; look < SHIFT_CHECK_WIDE_LOOKS; look++) {
 		struct probe_shift shift = { 0 };
@@ -295,7 +302,7 @@ void shift_check_evaluate(const struct shift_sample *sample,
 		snprintf(name, sizeof name, "head share 30-40 deg shifts %s",
 			 modes[mode]);
 		model_check_add_row(report, name, share, ">= 0.25",
-			       "Freedman & Sparks", share >= 0.25);
+			       "the events' head", share >= 0.25);
 	}
 	bool growing = true;
 	for (int i = 0; i < SHIFT_CHECK_PROBES; i++) {

@@ -176,17 +176,20 @@ static void test_wide_look_is_one_movement(void **state)
 	struct generator_frame frame;
 	double last_yaw = 0.0, last_speed = 0.0, peak = 0.0, jerk = 0.0;
 	double late = (25.0 + 2.4 * 60.0) / 1000.0 + 0.25;
-	bool have_last = false;
+	bool have_last = false, on_time = false;
 	while (generator_next_frame(generator, &frame)) {
 		double speed = (frame.head_yaw_deg - last_yaw) * 250.0;
 		if (have_last) {
 			peak = fmax(peak, fabs(speed));
 			jerk = fmax(jerk, fabs(speed - last_speed));
 		}
-		if (frame.time_s >= late - 1e-9 &&
-		    hypot(frame.look_x_deg - 60.0, frame.look_y_deg) > 1.5)
+		/* Within 1 degree at Lee's duration + 250 ms; then the
+		 * fixational movements (under 1.5 degrees) only. */
+		double off = hypot(frame.look_x_deg - 60.0, frame.look_y_deg);
+		if (frame.time_s >= late - 1e-9 && off > (on_time ? 1.5 : 1.0))
 			fail_msg("%.3f s: the line of sight is at %g, %g", frame.time_s,
 				 frame.look_x_deg, frame.look_y_deg);
+		on_time = on_time || frame.time_s >= late - 1e-9;
 		if (frame.time_s >= 1.5 - 1e-9)
 			assert_true(hypot(frame.gaze_x_deg, frame.gaze_y_deg) <= 20.0);
 		last_speed = speed;
@@ -234,6 +237,70 @@ static void test_ambient_head_motion(void **state)
 			fail_msg("axis %d: s.d. %g", axis, sd);
 	}
 	assert_true(look < 1.5);
+}
+
+/* A corrective saccade never starts so late that the next saccade
+ * follows it within 50 ms, and never outlives its action: over half an
+ * hour each of talking and listening, each corrective saccade lands at
+ * least 50 ms before the next saccade starts. */
+static void test_corrective_saccades_leave_a_fixation(void **state)
+{
+	(void)state;
+	static struct events events;
+	int correctives = 0;
+	for (int mode = 0; mode < 2; mode++) {
+		struct generator *generator = calibrated(1, 3 + (uint64_t)mode, &events);
+		struct generator_action action = { .name = "default", .frames = 25 * 1800 };
+		gdl_behaviour_defaults(GDL_BEHAVIOUR_DEFAULT, &action.behaviour);
+		action.behaviour.mode = mode ? GDL_MODE_LISTENING : GDL_MODE_TALKING;
+		struct olhar_error err;
+		assert_int_equal(generator_push(generator, &action, &err), OLHAR_OK);
+		play(generator);
+		generator_free(generator);
+		assert_true(events.count > 200);
+		for (int i = 0; i + 1 < events.count; i++) {
+			const struct generator_event *event = &events.list[i];
+			if (!event->corrective)
+				continue;
+			correctives++;
+			double landed = event->time_s + event->duration_ms / 1000.0;
+			if (events.list[i + 1].time_s < landed + 0.05 - 1e-9)
+				fail_msg("the saccade at %.3f s starts %.0f ms after a "
+					 "corrective one lands",
+					 events.list[i + 1].time_s,
+					 (events.list[i + 1].time_s - landed) * 1000.0);
+			assert_true(event->fixation_s >= 0.05 - 1e-9);
+		}
+	}
+	assert_true(correctives > 100);
+}
+
+/* Smooth noise after a look away, in the calibrated model: the saccade
+ * back lands short, and its corrective saccade must not stop the noise,
+ * which keeps moving the eyes to the action's end. */
+static void test_noise_goes_on_after_a_landing(void **state)
+{
+	(void)state;
+	for (uint64_t seed = 1; seed <= 6; seed++) {
+		struct generator *generator = calibrated(25, seed, NULL);
+		test_push_look(generator, GDL_DIRECTION_LEFT, 15.0, 25);
+		struct generator_action noise = { .name = "perlin", .frames = 200 };
+		gdl_behaviour_defaults(GDL_BEHAVIOUR_PERLIN, &noise.behaviour);
+		noise.behaviour.amplitude = 5.0;
+		struct olhar_error err;
+		assert_int_equal(generator_push(generator, &noise, &err), OLHAR_OK);
+		struct generator_frame frame;
+		double largest = 0.0;
+		while (generator_next_frame(generator, &frame))
+			if (frame.time_s > 1.5)
+				largest = fmax(largest, hypot(frame.look_x_deg,
+							      frame.look_y_deg));
+		generator_free(generator);
+		/* The fixational movements and the face alone stay under 4.5. */
+		if (largest < 4.5)
+			fail_msg("seed %llu: the noise stopped (%.2f degrees at most)",
+				 (unsigned long long)seed, largest);
+	}
 }
 
 /* The thesis model has none of it: no corrective saccade, the aim is
@@ -397,6 +464,8 @@ int main(void)
 		cmocka_unit_test(test_head_turns_by_shift_and_eye_start),
 		cmocka_unit_test(test_wide_look_is_one_movement),
 		cmocka_unit_test(test_ambient_head_motion),
+		cmocka_unit_test(test_corrective_saccades_leave_a_fixation),
+		cmocka_unit_test(test_noise_goes_on_after_a_landing),
 		cmocka_unit_test(test_thesis_model_lands_on_its_aim),
 		cmocka_unit_test(test_events_and_bml_files),
 		cmocka_unit_test(test_model_check_rows_of_gaze_shifts),
