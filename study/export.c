@@ -131,15 +131,11 @@ int study_export(const char *database_path, const char *name,
 {
 	*rows = 0;
 	struct db *db;
-	int status = study_open_database(database_path, false, true, &db, notice, err);
+	struct db_study row;
+	int status = study_open_recorded(database_path, name, &db, &row, notice,
+					 err);
 	if (status != OLHAR_OK)
 		return status;
-	struct db_study row;
-	status = study_find_recorded(db, database_path, name, &row, err);
-	if (status != OLHAR_OK) {
-		db_close(db);
-		return status;
-	}
 	struct export_run run = { .format = format, .out = out };
 	strbuf_append(out, format == STUDY_EXPORT_CSV ? csv_header : "[");
 	status = db_study_response_each(db, row.id, export_row, &run, err);

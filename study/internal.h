@@ -40,6 +40,13 @@ int study_find_recorded(struct db *db, const char *database_path,
 			const char *name, struct db_study *row,
 			struct olhar_error *err);
 
+/* Opens the database read-only and finds the study called name (NULL:
+ * the only one) as study_find_recorded does; on success the caller
+ * closes *db and frees *row (db_study_free) and *notice. */
+int study_open_recorded(const char *database_path, const char *name,
+			struct db **db, struct db_study *row, char **notice,
+			struct olhar_error *err);
+
 /*
  * A scene's clip as the study file writes it (study/clip.c): returns the
  * real path of the file (a new string) and sets *extension to its copy's

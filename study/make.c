@@ -53,6 +53,21 @@ int study_find_recorded(struct db *db, const char *database_path,
 	return status;
 }
 
+int study_open_recorded(const char *database_path, const char *name,
+			struct db **db, struct db_study *row, char **notice,
+			struct olhar_error *err)
+{
+	int status = study_open_database(database_path, false, true, db, notice, err);
+	if (status != OLHAR_OK)
+		return status;
+	status = study_find_recorded(*db, database_path, name, row, err);
+	if (status != OLHAR_OK) {
+		db_close(*db);
+		*db = NULL;
+	}
+	return status;
+}
+
 /* ---- playing the animations ---- */
 
 /* Resolves a state for one condition: its expressions folder first, then

@@ -990,15 +990,11 @@ int study_report(const char *database_path, const char *name,
 		 struct strbuf *chart, char **notice, struct olhar_error *err)
 {
 	struct db *db;
-	int status = study_open_database(database_path, false, true, &db, notice, err);
+	struct db_study row;
+	int status = study_open_recorded(database_path, name, &db, &row, notice,
+					 err);
 	if (status != OLHAR_OK)
 		return status;
-	struct db_study row;
-	status = study_find_recorded(db, database_path, name, &row, err);
-	if (status != OLHAR_OK) {
-		db_close(db);
-		return status;
-	}
 	struct study study;
 	status = study_load_source(row.name, row.source, &study, err);
 	struct results results = { .spec = study.spec, .last_session = 0 };
