@@ -407,36 +407,25 @@ static double head_within_neck(double value, double range_deg)
 	return value > limit ? limit : value < -limit ? -limit : value;
 }
 
-/* The head's FAP 48 and 49 values at t: the expression's part plus the
- * coupling. The thesis model: the coupling an intensity of the profile's
- * range, the sum clamped to that range. The calibrated model: the
- * expression's part clamped to the profile's range, plus the movement
- * and the ambient motion in degrees, the sum within the neck's range. */
+/* The calibrated head's FAP 48 and 49 values at t: the expression's part
+ * clamped to the profile's range, plus the movement and the ambient motion
+ * at t (ambient, ambient_offset's) in degrees, the sum within the neck's
+ * range. (The thesis model's head is composed with its frame.) */
 static void head_faps(const struct generator *g, double t,
-		      const struct face_values *base, double *pitch, double *yaw)
+		      const struct face_values *base, const double *ambient,
+		      double *pitch, double *yaw)
 {
-	if (g->model == GENERATOR_MODEL_CALIBRATED) {
-		double ambient[AMBIENT_AXES];
-		ambient_offset(&g->ambient, t, ambient);
-		double coupling_pitch = head_motion_value(&g->head_move_pitch, t) +
-					ambient[AMBIENT_PITCH];
-		double coupling_yaw = head_motion_value(&g->head_move_yaw, t) +
-				      ambient[AMBIENT_YAW];
-		*pitch = head_within_neck(clamp_fap(g, FAP_HEAD_PITCH,
-						    base->fap[FAP_HEAD_PITCH]) +
-						  coupling_pitch / DEGREES_PER_AU,
-					  HEAD_NECK_PITCH_DEG);
-		*yaw = head_within_neck(clamp_fap(g, FAP_HEAD_YAW,
-						  base->fap[FAP_HEAD_YAW]) +
-						coupling_yaw / DEGREES_PER_AU,
-					HEAD_NECK_YAW_DEG);
-		return;
-	}
-	double coupling_pitch = head_value(&g->head_pitch, t) * g->face.head_pitch;
-	double coupling_yaw = head_value(&g->head_yaw, t) * g->face.head_yaw;
-	*pitch = clamp_fap(g, FAP_HEAD_PITCH,
-			   base->fap[FAP_HEAD_PITCH] + coupling_pitch);
-	*yaw = clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW] + coupling_yaw);
+	double coupling_pitch = head_motion_value(&g->head_move_pitch, t) +
+				ambient[AMBIENT_PITCH];
+	double coupling_yaw = head_motion_value(&g->head_move_yaw, t) +
+			      ambient[AMBIENT_YAW];
+	*pitch = head_within_neck(clamp_fap(g, FAP_HEAD_PITCH,
+					    base->fap[FAP_HEAD_PITCH]) +
+					  coupling_pitch / DEGREES_PER_AU,
+				  HEAD_NECK_PITCH_DEG);
+	*yaw = head_within_neck(clamp_fap(g, FAP_HEAD_YAW, base->fap[FAP_HEAD_YAW]) +
+					coupling_yaw / DEGREES_PER_AU,
+				HEAD_NECK_YAW_DEG);
 }
 
 static void gaze_at(const struct generator *g, double t, double *x, double *y);
@@ -447,11 +436,13 @@ static const struct face_values *face_at(const struct generator *g, double t,
  * The calibrated eye at t: the planned line of sight less the head (so
  * the eye counter-rotates as the head turns), within the eye's range;
  * and the line of sight it gives, eye and head together. Fills the head's
- * FAP values too. Signs: look x = eye x - head yaw (yaw > 0 turns left),
- * look y = eye y - head pitch (pitch > 0 is down).
+ * FAP values too, from the head's ambient motion at t (ambient_offset's).
+ * Signs: look x = eye x - head yaw (yaw > 0 turns left), look y = eye y -
+ * head pitch (pitch > 0 is down).
  */
 static void calibrated_gaze(const struct generator *g, double t,
-			    const struct face_values *base, double *eye_x,
+			    const struct face_values *base,
+			    const double ambient[AMBIENT_AXES], double *eye_x,
 			    double *eye_y, double *look_x, double *look_y,
 			    double *pitch_au, double *yaw_au)
 {
@@ -460,7 +451,7 @@ static void calibrated_gaze(const struct generator *g, double t,
 	fixational_offset(&g->fixational, t, &offset_x, &offset_y);
 	plan_x += offset_x;
 	plan_y += offset_y;
-	head_faps(g, t, base, pitch_au, yaw_au);
+	head_faps(g, t, base, ambient, pitch_au, yaw_au);
 	double head_pitch = *pitch_au * DEGREES_PER_AU;
 	double head_yaw = *yaw_au * DEGREES_PER_AU;
 	double x = plan_x + head_yaw, y = plan_y + head_pitch;
@@ -482,8 +473,10 @@ static void calibrated_look(const struct generator *g, double t, double *x,
 {
 	struct face_values blended;
 	const struct face_values *base = face_at(g, t, &blended);
+	double ambient[AMBIENT_AXES];
+	ambient_offset(&g->ambient, t, ambient);
 	double eye_x, eye_y, pitch, yaw;
-	calibrated_gaze(g, t, base, &eye_x, &eye_y, x, y, &pitch, &yaw);
+	calibrated_gaze(g, t, base, ambient, &eye_x, &eye_y, x, y, &pitch, &yaw);
 }
 
 /*
@@ -1409,14 +1402,14 @@ static void compose_calibrated(struct generator *g, long long index, double t,
 {
 	struct face_values blended;
 	const struct face_values *base = face_at(g, t, &blended);
+	double ambient[AMBIENT_AXES];
+	ambient_offset(&g->ambient, t, ambient);
 	double x, y, look_x, look_y, pitch, yaw;
-	calibrated_gaze(g, t, base, &x, &y, &look_x, &look_y, &pitch, &yaw);
+	calibrated_gaze(g, t, base, ambient, &x, &y, &look_x, &look_y, &pitch, &yaw);
 	double value[69];
 	clamp_written_faps(g, base, value);
 	value[FAP_HEAD_PITCH] = pitch;
 	value[FAP_HEAD_YAW] = yaw;
-	double ambient[AMBIENT_AXES];
-	ambient_offset(&g->ambient, t, ambient);
 	value[FAP_HEAD_ROLL] = head_within_neck(value[FAP_HEAD_ROLL] +
 							ambient[AMBIENT_ROLL] /
 								DEGREES_PER_AU,
