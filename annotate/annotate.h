@@ -257,11 +257,6 @@ int annotate_fields_apply(struct annotate_lookup *lookup,
 			  annotate_problem_fn *problem, void *data,
 			  struct olhar_error *err);
 
-/* True when a and b hold the same values in every column a user sets
- * (film, character, times, annotator, emotion, role, intensity, keys,
- * notes). */
-bool annotate_observation_same(const struct db_observation *a,
-			       const struct db_observation *b);
 
 /* Reports each required column (film, start, end, emotion) that is
  * missing or empty in fields; returns how many were. */

@@ -498,17 +498,3 @@ int annotate_fields_require(const struct annotate_fields *fields,
 	return missing;
 }
 
-bool annotate_observation_same(const struct db_observation *a,
-			       const struct db_observation *b)
-{
-	if (strcmp(a->film, b->film) != 0 ||
-	    strcmp(a->character, b->character) != 0 ||
-	    a->start_ms != b->start_ms || a->end_ms != b->end_ms ||
-	    strcmp(a->annotator, b->annotator) != 0 ||
-	    strcmp(a->emotion, b->emotion) != 0 || a->role != b->role ||
-	    a->has_intensity != b->has_intensity ||
-	    (a->has_intensity && a->intensity != b->intensity) ||
-	    strcmp(a->notes, b->notes) != 0)
-		return false;
-	return memcmp(a->values, b->values, sizeof a->values) == 0;
-}

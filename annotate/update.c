@@ -108,18 +108,23 @@ int annotate_update_apply(struct db *db, struct annotate_lookup *lookup,
 						       data, err);
 		}
 	}
-	if (status == OLHAR_OK && !annotate_observation_same(&before, &after)) {
-		status = db_observation_update(db, &after, err);
-		if (status == OLHAR_OK) {
-			strbuf_printf(changes, "observation %lld (uuid %s): ",
-				      (long long)id, before.uuid);
-			struct strbuf what = {0};
-			annotate_update_describe(&before, &after, &what);
-			strbuf_append(changes, what.data ? what.data : "");
-			strbuf_free(&what);
-		}
-	}
+	bool changed = false;
+	if (status == OLHAR_OK)
+		status = db_observation_update(db, &after, &changed, err);
 	db_observation_free(&after);
+	/* What changed is told from the row as stored, whose names are the
+	 * database's, not as the document wrote them. */
+	if (status == OLHAR_OK && changed)
+		status = db_observation_get(db, id, &after, err);
+	if (status == OLHAR_OK && changed) {
+		strbuf_printf(changes, "observation %lld (uuid %s): ",
+			      (long long)id, before.uuid);
+		struct strbuf what = {0};
+		annotate_update_describe(&before, &after, &what);
+		strbuf_append(changes, what.data ? what.data : "");
+		strbuf_free(&what);
+		db_observation_free(&after);
+	}
 	db_observation_free(&before);
 	return status;
 }

@@ -294,15 +294,15 @@ static int edit_observation(struct db *db, int64_t id,
 				   (long long)id, (long long)id);
 	if (status == OLHAR_OK)
 		status = apply_fields(db, false, fields, &after, err);
-	if (status == OLHAR_OK && annotate_observation_same(&before, &after)) {
+	bool changed = false;
+	if (status == OLHAR_OK)
+		status = db_observation_update(db, &after, &changed, err);
+	if (status == OLHAR_OK && changed)
+		cli_notice_printf("observation %lld changed (see 'olhar annotate "
+				  "history %lld')",
+				  (long long)id, (long long)id);
+	else if (status == OLHAR_OK)
 		cli_notice_printf("observation %lld unchanged", (long long)id);
-	} else if (status == OLHAR_OK) {
-		status = db_observation_update(db, &after, err);
-		if (status == OLHAR_OK)
-			cli_notice_printf("observation %lld changed (see 'olhar "
-					  "annotate history %lld')",
-					  (long long)id, (long long)id);
-	}
 	db_observation_free(&after);
 	db_observation_free(&before);
 	return status;

@@ -494,10 +494,14 @@ int db_observation_get(struct db *db, int64_t id,
 		       struct olhar_error *err);
 
 /* Replaces the stored fields of observation->id (the history keeps the old
- * row); the same rules as insert. */
+ * row); the same rules as insert. When its names resolve to the rows the
+ * observation already refers to (a character or annotator written in
+ * another case, an alias of its emotion, a name merged into its own) and
+ * every value is the stored one, nothing is written, no version is added
+ * to the history and *changed is false; else *changed is true. */
 int db_observation_update(struct db *db,
 			  const struct db_observation *observation,
-			  struct olhar_error *err);
+			  bool *changed, struct olhar_error *err);
 
 /* Soft-deletes or restores an observation (kept in the history). */
 int db_observation_set_deleted(struct db *db, int64_t id, bool deleted,

@@ -657,17 +657,41 @@ int db_observation_get(struct db *db, int64_t id,
 }
 
 /* The body of db_observation_update, inside a transaction. */
+/* True when storing observation, its names resolved to ids, would leave
+ * the stored row current as it is. */
+static bool stored_unchanged(const struct db_observation *current,
+			     const struct resolved *ids,
+			     const struct db_observation *observation)
+{
+	return current->scene_id == ids->scene &&
+	       current->annotator_id == ids->annotator &&
+	       current->emotion_id == ids->emotion &&
+	       current->role == observation->role &&
+	       current->has_intensity == observation->has_intensity &&
+	       (!current->has_intensity ||
+		current->intensity == observation->intensity) &&
+	       memcmp(current->values, observation->values,
+		      sizeof current->values) == 0 &&
+	       strcmp(current->notes, observation->notes) == 0;
+}
+
 static int observation_update(struct db *db,
 			      const struct db_observation *observation,
-			      struct olhar_error *err)
+			      bool *changed, struct olhar_error *err)
 {
 	struct db_observation current;
 	if (db_observation_get(db, observation->id, &current, err))
 		return err->status;
-	db_observation_free(&current);
 	struct resolved ids;
-	if (observation_resolve(db, observation, false, &ids, err))
-		return err->status;
+	int status = observation_resolve(db, observation, false, &ids, err);
+	bool unchanged = status == OLHAR_OK &&
+			 stored_unchanged(&current, &ids, observation);
+	db_observation_free(&current);
+	if (status != OLHAR_OK)
+		return status;
+	*changed = !unchanged;
+	if (unchanged)
+		return OLHAR_OK;
 	char now[40];
 	db_now(now);
 	sqlite3_stmt *statement;
@@ -699,12 +723,15 @@ static int observation_update(struct db *db,
 
 int db_observation_update(struct db *db,
 			  const struct db_observation *observation,
-			  struct olhar_error *err)
+			  bool *changed, struct olhar_error *err)
 {
+	*changed = false;
 	bool own = !db_in_transaction(db);
 	if (own && db_begin(db, err))
 		return err->status;
-	int status = observation_update(db, observation, err);
+	int status = observation_update(db, observation, changed, err);
+	if (status != OLHAR_OK)
+		*changed = false;
 	return db_change_finish(db, own, status, err);
 }
 

@@ -784,6 +784,20 @@ static void test_edit_keeps_history(void **state)
 	assert_string_equal(result.err, "olhar: observation 1 unchanged\n");
 	run_result_free(&result);
 	expect_sql(fixture, "SELECT count(*) FROM observation_history", "1\n");
+	/* So do names that find the rows it refers to: the annotator in
+	 * another case, the emotion by an alias, the film by its folded
+	 * title; the time of its last change stays. */
+	char *updated_at = NULL;
+	assert_int_equal(shell(&updated_at, "sqlite3 '%s' 'SELECT updated_at FROM "
+					    "observation'", fixture->db), 0);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "annotate", "edit", "1",
+				      "annotator=ANA", "emotion=Vergonha",
+				      "film=the incredibles", NULL), 0);
+	assert_string_equal(result.err, "olhar: observation 1 unchanged\n");
+	run_result_free(&result);
+	expect_sql(fixture, "SELECT count(*) FROM observation_history", "1\n");
+	expect_sql(fixture, "SELECT updated_at FROM observation", updated_at);
+	free(updated_at);
 	/* A scene change: another film and times. */
 	olhar_ok(fixture->db, "annotate", "edit", "1", "film=Ice Age",
 		      "start=00:13:05:05", "end=00:13:07", NULL);

@@ -257,6 +257,13 @@ static void test_merged_names_name_what_they_were_merged_into(void **state)
 		assert_non_null(strstr(out, "\nannotator: ana\n"));
 		free(out);
 	}
+	/* An edit naming the merged character, or the annotator in another
+	 * case, changes nothing and adds no version to the history. */
+	expect_run(fixture, 0, "", "olhar: observation 8 unchanged\n", "annotate",
+		   "edit", "8", "character=Kaonashi", "annotator=BIA", NULL);
+	char *versions = olhar_output(fixture->db, "annotate", "history", "8", NULL);
+	assert_null(strstr(versions, " update\n"));
+	free(versions);
 	char *out;
 	/* Along a later merge: Kaonashi -> No-Face -> Sen. */
 	olhar_ok(fixture->db, "character", "merge", "No-Face", "Sen", "--film",

@@ -258,7 +258,31 @@ static void test_observation_lifecycle(void **state)
 	stored.values[DB_KEY_EYES_DIRECTION] = 3; /* up */
 	free(stored.emotion);
 	stored.emotion = xstrdup("anger");
-	assert_int_equal(db_observation_update(fixture->db, &stored, &err), OLHAR_OK);
+	bool changed = false;
+	assert_int_equal(db_observation_update(fixture->db, &stored, &changed, &err),
+			 OLHAR_OK);
+	assert_true(changed);
+	db_observation_free(&stored);
+
+	/* Names that resolve to the rows it refers to change nothing: no
+	 * version in the history, the time of the last change kept. */
+	assert_int_equal(db_observation_get(fixture->db, id, &stored, &err), OLHAR_OK);
+	char *updated_at = xstrdup(stored.updated_at);
+	free(stored.character);
+	stored.character = xstrdup("SCRAT");
+	free(stored.annotator);
+	stored.annotator = xstrdup("Ana");
+	free(stored.emotion);
+	stored.emotion = xstrdup("Raiva");
+	changed = true;
+	assert_int_equal(db_observation_update(fixture->db, &stored, &changed, &err),
+			 OLHAR_OK);
+	assert_false(changed);
+	db_observation_free(&stored);
+	assert_int_equal(db_observation_get(fixture->db, id, &stored, &err), OLHAR_OK);
+	assert_string_equal(stored.updated_at, updated_at);
+	assert_string_equal(stored.character, "Scrat");
+	free(updated_at);
 	db_observation_free(&stored);
 	assert_int_equal(db_observation_set_deleted(fixture->db, id, true, &err),
 			 OLHAR_OK);

@@ -520,7 +520,7 @@ static void test_many_films_through_the_bounded_cache(void **state)
 		}
 }
 
-static void test_observations_compare_by_their_values(void **state)
+static void test_applied_values_take_their_stored_forms(void **state)
 {
 	struct fixture *fixture = *state;
 	struct db_observation a, b;
@@ -528,12 +528,11 @@ static void test_observations_compare_by_their_values(void **state)
 			       "eyes.pupil", "dilated", NULL), OLHAR_OK);
 	assert_int_equal(apply(fixture, &b, "film", "ice age", "emotion", "Raiva",
 			       "eyes.pupil", "DILATED", NULL), OLHAR_OK);
-	assert_true(annotate_observation_same(&a, &b));
-	b.values[DB_KEY_HEAD_YAW] = 1;
-	assert_false(annotate_observation_same(&a, &b));
-	b.values[DB_KEY_HEAD_YAW] = 0;
-	b.has_intensity = true;
-	assert_false(annotate_observation_same(&a, &b));
+	assert_string_equal(b.film, "Ice Age");
+	assert_string_equal(b.emotion, "anger");
+	assert_int_equal(b.values[DB_KEY_EYES_PUPIL], 1);
+	assert_memory_equal(a.values, b.values, sizeof a.values);
+	assert_false(b.has_intensity);
 	db_observation_free(&a);
 	db_observation_free(&b);
 }
@@ -561,7 +560,7 @@ int main(void)
 			test_many_films_through_the_bounded_cache, fixture_setup,
 			fixture_teardown),
 		cmocka_unit_test_setup_teardown(
-			test_observations_compare_by_their_values, fixture_setup,
+			test_applied_values_take_their_stored_forms, fixture_setup,
 			fixture_teardown),
 	};
 	return cmocka_run_group_tests_name("vocabulary", tests, NULL, NULL);
