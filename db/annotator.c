@@ -86,10 +86,62 @@ static int annotator_find(struct db *db, const char *name,
 	return OLHAR_OK;
 }
 
-/* The error for an unknown annotator, with the nearest name. */
+/* The annotator a merged annotator's name means, through later merges:
+ * *into its id (0 when no annotator merged into another is named so) and
+ * its name into target[size]. */
+static int merged_target(struct db *db, const char *name, int64_t *into,
+			 char *target, size_t size, struct olhar_error *err)
+{
+	*into = 0;
+	target[0] = '\0';
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT 1 FROM annotator WHERE folded = ?1 AND merged_into "
+		       "IS NOT NULL",
+		       &statement, err))
+		return err->status;
+	char *folded = name_fold(name);
+	db_bind_text(statement, 1, folded);
+	int result = sqlite3_step(statement);
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW) {
+		free(folded);
+		return result == SQLITE_DONE ? OLHAR_OK
+					     : db_fail(db, "looking the annotator up", err);
+	}
+	sqlite3_stmt *find;
+	int status = db_statement(db, STATEMENT_ANNOTATOR_FIND, &find, err);
+	if (status == OLHAR_OK) {
+		db_bind_text(find, 1, folded);
+		if (sqlite3_step(find) == SQLITE_ROW)
+			*into = sqlite3_column_int64(find, 0);
+		sqlite3_reset(find);
+		sqlite3_clear_bindings(find);
+	}
+	free(folded);
+	if (status == OLHAR_OK && *into != 0)
+		status = db_query_text_of(db, "SELECT name FROM annotator WHERE id = ?1",
+					  *into, target, size, err);
+	return status;
+}
+
+/* The error for an unknown annotator: the one it was merged into, or
+ * else the nearest name. */
 static int unknown_annotator(struct db *db, const char *name,
 			     struct olhar_error *err)
 {
+	int64_t into;
+	char target[256];
+	if (merged_target(db, name, &into, target, sizeof target, err))
+		return err->status;
+	char shown[QUOTED_SIZE], other[QUOTED_SIZE];
+	if (into != 0)
+		return error_set(err, OLHAR_INVALID,
+				 "%s is the name of an annotator merged into %s (id "
+				 "%lld): its observations are that one's now (see "
+				 "'olhar annotator list')",
+				 text_quoted(name, shown), text_quoted(target, other),
+				 (long long)into);
 	return db_unknown_name(db, "annotator", name, "",
 			       "SELECT name FROM annotator WHERE merged_into IS "
 			       "NULL AND name <> '' ORDER BY folded",
@@ -151,22 +203,9 @@ static int merged_name_kept(struct db *db, const char *new_name,
 		return OLHAR_OK;
 	if (result != SQLITE_ROW)
 		return db_fail(db, "looking the annotator up", err);
-	char *folded = name_fold(new_name);
-	sqlite3_stmt *find;
-	int64_t into = 0;
-	if (db_statement(db, STATEMENT_ANNOTATOR_FIND, &find, err)) {
-		free(folded);
-		return err->status;
-	}
-	db_bind_text(find, 1, folded);
-	if (sqlite3_step(find) == SQLITE_ROW)
-		into = sqlite3_column_int64(find, 0);
-	sqlite3_reset(find);
-	sqlite3_clear_bindings(find);
-	free(folded);
+	int64_t into;
 	char name[256];
-	if (db_query_text_of(db, "SELECT name FROM annotator WHERE id = ?1", into,
-			     name, sizeof name, err))
+	if (merged_target(db, new_name, &into, name, sizeof name, err))
 		return err->status;
 	char shown[QUOTED_SIZE], target[QUOTED_SIZE];
 	return error_set(err, OLHAR_INVALID,

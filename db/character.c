@@ -97,11 +97,64 @@ static int character_find(struct db *db, int64_t film_id, const char *name,
 	return OLHAR_OK;
 }
 
-/* The error for a character not found: the nearest name of the film (or
- * of every film). */
+/* The film (film_id's, or the first by title) where a character merged
+ * into another is named name: *film its id (0 when there is none) and its
+ * title into title[size]. */
+static int merged_film(struct db *db, int64_t film_id, const char *folded,
+		       int64_t *film, char *title, size_t size,
+		       struct olhar_error *err)
+{
+	*film = 0;
+	title[0] = '\0';
+	sqlite3_stmt *statement;
+	if (db_prepare(db,
+		       "SELECT f.id, f.title FROM character c JOIN film f ON f.id = "
+		       "c.film_id WHERE c.folded = ?1 AND c.merged_into IS NOT NULL "
+		       "AND f.deleted = 0 AND f.merged_into IS NULL AND (?2 = 0 OR "
+		       "f.id = ?2) ORDER BY f.folded LIMIT 1",
+		       &statement, err))
+		return err->status;
+	db_bind_text(statement, 1, folded);
+	sqlite3_bind_int64(statement, 2, film_id);
+	int result = sqlite3_step(statement);
+	if (result == SQLITE_ROW) {
+		*film = sqlite3_column_int64(statement, 0);
+		const unsigned char *stored = sqlite3_column_text(statement, 1);
+		snprintf(title, size, "%s", stored ? (const char *)stored : "");
+	}
+	sqlite3_finalize(statement);
+	if (result != SQLITE_ROW && result != SQLITE_DONE)
+		return db_fail(db, "looking the character up", err);
+	return OLHAR_OK;
+}
+
+/* The error for a character not found: the one a character so named was
+ * merged into, or else the nearest name of the film (or of every film). */
 static int unknown_character(struct db *db, int64_t film_id, const char *name,
 			     struct olhar_error *err)
 {
+	char *folded = name_fold(name);
+	int64_t film, into = 0;
+	char title[256], target[256];
+	int status = merged_film(db, film_id, folded, &film, title, sizeof title,
+				 err);
+	if (status == OLHAR_OK && film != 0)
+		status = db_character_named(db, film, folded, &into, err);
+	free(folded);
+	if (status == OLHAR_OK && into != 0)
+		status = db_query_text_of(db, "SELECT name FROM character WHERE id = ?1",
+					  into, target, sizeof target, err);
+	if (status != OLHAR_OK)
+		return status;
+	char shown[QUOTED_SIZE], other[QUOTED_SIZE], quoted_title[QUOTED_SIZE];
+	if (into != 0)
+		return error_set(err, OLHAR_INVALID,
+				 "in film %s, %s is the name of a character merged "
+				 "into %s (id %lld): its observations are that one's "
+				 "now (see 'olhar character list')",
+				 text_quoted(title, quoted_title),
+				 text_quoted(name, shown), text_quoted(target, other),
+				 (long long)into);
 	return db_unknown_name(db, "character", name, film_id ? " in that film" : "",
 			       "SELECT DISTINCT c.name FROM character c JOIN film f "
 			       "ON f.id = c.film_id WHERE c.merged_into IS NULL AND "

@@ -143,8 +143,9 @@ static void test_merge_and_list_by_character(void **state)
 					"No-Face\nnow: deleted\n"));
 	free(history);
 	expect_run(fixture, 1, "",
-		   "olhar: --character: unknown character 'Kaonashi' (see 'olhar "
-		   "character list')\n",
+		   "olhar: --character: in film 'Spirited Away', 'Kaonashi' is the "
+		   "name of a character merged into 'No-Face' (id 2): its "
+		   "observations are that one's now (see 'olhar character list')\n",
 		   "annotate", "list", "--character", "Kaonashi", NULL);
 	expect_run(fixture, 1, "",
 		   "olhar: --character: unknown character 'Miguel' in that film "
@@ -264,6 +265,17 @@ static void test_merged_names_name_what_they_were_merged_into(void **state)
 	char *versions = olhar_output(fixture->db, "annotate", "history", "8", NULL);
 	assert_null(strstr(versions, " update\n"));
 	free(versions);
+	/* A list by a merged name says whose observations they are now. */
+	expect_run(fixture, 1, "",
+		   "olhar: --character: in film 'Spirited Away', 'kaonashi' is the "
+		   "name of a character merged into 'No-Face' (id 2): its "
+		   "observations are that one's now (see 'olhar character list')\n",
+		   "annotate", "list", "--character", "kaonashi", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: --annotator: 'BIA' is the name of an annotator merged "
+		   "into 'ana' (id 2): its observations are that one's now (see "
+		   "'olhar annotator list')\n",
+		   "annotate", "list", "--annotator", "BIA", NULL);
 	char *out;
 	/* Along a later merge: Kaonashi -> No-Face -> Sen. */
 	olhar_ok(fixture->db, "character", "merge", "No-Face", "Sen", "--film",
