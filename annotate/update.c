@@ -24,6 +24,8 @@ void annotate_update_describe(const struct db_observation *before,
 			      struct strbuf *text)
 {
 	char from[ANNOTATE_TIMECODE_SIZE], to[ANNOTATE_TIMECODE_SIZE];
+	if (strcmp(before->film, after->film) != 0)
+		change_append(text, "film", before->film, after->film);
 	if (strcmp(before->character, after->character) != 0)
 		change_append(text, "character", before->character, after->character);
 	if (before->start_ms != after->start_ms) {

@@ -656,9 +656,9 @@ int db_observation_get(struct db *db, int64_t id,
 	return status;
 }
 
-/* The body of db_observation_update, inside a transaction. */
 /* True when storing observation, its names resolved to ids, would leave
- * the stored row current as it is. */
+ * the stored row current as it is (no notes are empty notes, as
+ * bind_values stores them). */
 static bool stored_unchanged(const struct db_observation *current,
 			     const struct resolved *ids,
 			     const struct db_observation *observation)
@@ -672,9 +672,11 @@ static bool stored_unchanged(const struct db_observation *current,
 		current->intensity == observation->intensity) &&
 	       memcmp(current->values, observation->values,
 		      sizeof current->values) == 0 &&
-	       strcmp(current->notes, observation->notes) == 0;
+	       strcmp(current->notes,
+		      observation->notes ? observation->notes : "") == 0;
 }
 
+/* The body of db_observation_update, inside a transaction. */
 static int observation_update(struct db *db,
 			      const struct db_observation *observation,
 			      bool *changed, struct olhar_error *err)

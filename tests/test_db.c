@@ -313,6 +313,88 @@ static void test_observation_lifecycle(void **state)
 			    "no observation with id 42 (see 'olhar annotate list')");
 }
 
+/* Changes the stored observation id by edit, stores it and checks that
+ * the update says it changed; the same update again changes nothing. */
+static void update_changes(struct db *db, int64_t id,
+			   void (*edit)(struct db_observation *observation))
+{
+	struct olhar_error err = {0};
+	struct db_observation stored;
+	assert_int_equal(db_observation_get(db, id, &stored, &err), OLHAR_OK);
+	edit(&stored);
+	bool changed = false;
+	assert_int_equal(db_observation_update(db, &stored, &changed, &err), OLHAR_OK);
+	assert_true(changed);
+	changed = true;
+	assert_int_equal(db_observation_update(db, &stored, &changed, &err), OLHAR_OK);
+	assert_false(changed);
+	db_observation_free(&stored);
+}
+
+static void edit_role(struct db_observation *o) { o->role = 2; }
+static void edit_intensity(struct db_observation *o)
+{
+	o->has_intensity = true;
+	o->intensity = 0.5;
+}
+static void edit_intensity_value(struct db_observation *o) { o->intensity = 0.25; }
+static void edit_no_intensity(struct db_observation *o) { o->has_intensity = false; }
+static void edit_annotator(struct db_observation *o)
+{
+	free(o->annotator);
+	o->annotator = xstrdup("bob");
+}
+static void edit_emotion(struct db_observation *o)
+{
+	free(o->emotion);
+	o->emotion = xstrdup("fear");
+}
+static void edit_key(struct db_observation *o) { o->values[DB_KEY_HEAD_YAW] = 1; }
+static void edit_notes(struct db_observation *o)
+{
+	free(o->notes);
+	o->notes = xstrdup("looked away");
+}
+static void edit_times(struct db_observation *o) { o->end_ms += 500; }
+
+/* Every field a user sets is a change of its own, kept in the history. */
+static void test_observation_update_tells_each_change(void **state)
+{
+	struct fixture *fixture = *state;
+	add_film(fixture->db, "Ice Age");
+	struct olhar_error err = {0};
+	struct db_observation observation = sample("anger", 1000);
+	assert_int_equal(db_observation_insert(fixture->db, &observation, false, &err),
+			 OLHAR_OK);
+	void (*const edits[])(struct db_observation *) = {
+		edit_role, edit_intensity, edit_intensity_value, edit_no_intensity,
+		edit_annotator, edit_emotion, edit_key, edit_notes, edit_times,
+	};
+	for (size_t i = 0; i < sizeof edits / sizeof edits[0]; i++)
+		update_changes(fixture->db, observation.id, edits[i]);
+	char *out = NULL;
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT role || ':' || "
+				     "ifnull(intensity, '-') || ':' || head_yaw || "
+				     "':' || notes FROM observation_history ORDER BY "
+				     "id; SELECT a.name, e.name, o.role, s.end_ms "
+				     "FROM observation o JOIN annotator a ON a.id = "
+				     "o.annotator_id JOIN emotion e ON e.id = "
+				     "o.emotion_id JOIN scene s ON s.id = o.scene_id\"",
+			       fixture->path),
+			 0);
+	assert_string_equal(out, "unknown:-:default:\n"
+				 "listening:-:default:\n"
+				 "listening:0.5:default:\n"
+				 "listening:0.25:default:\n"
+				 "listening:-:default:\n"
+				 "listening:-:default:\n"
+				 "listening:-:default:\n"
+				 "listening:-:left:\n"
+				 "listening:-:left:looked away\n"
+				 "bob|fear|listening|3500\n");
+	free(out);
+}
+
 /* Bad observations are refused with a message and leave nothing. */
 static void test_observation_refused(void **state)
 {
@@ -725,6 +807,8 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_emotion_resolve, fixture_setup,
 						fixture_teardown),
 		cmocka_unit_test_setup_teardown(test_emotion_add_and_alias,
+						fixture_setup, fixture_teardown),
+		cmocka_unit_test_setup_teardown(test_observation_update_tells_each_change,
 						fixture_setup, fixture_teardown),
 		cmocka_unit_test_setup_teardown(test_observation_lifecycle,
 						fixture_setup, fixture_teardown),

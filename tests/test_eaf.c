@@ -1014,6 +1014,18 @@ static void test_update_from_elan(void **state)
 					"--update applies a document olhar exported, "
 					"edited in ELAN\n");
 	run_result_free(&result);
+	/* A document given as another film's moves its observations there,
+	 * and says so. */
+	olhar_ok(db, "film", "add", "Up", NULL);
+	olhar_ok(db, "annotate", "export", "-o", path, NULL);
+	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
+				   path, "--film", "Up", "--update", NULL),
+			 0);
+	strbuf_free(&wanted);
+	strbuf_printf(&wanted, "observation 1 (uuid %s): film 'Ice Age' -> 'Up'\n",
+		      uuid);
+	assert_non_null(strstr(result.out, wanted.data));
+	run_result_free(&result);
 	char *csv = path_join(dir, "update.csv");
 	file_write(csv, "film,start,end,emotion\nIce Age,0:01,0:02,joy\n");
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
