@@ -113,10 +113,13 @@ static int merged_target(struct db *db, const char *name, int64_t *into,
 	int status = db_statement(db, STATEMENT_ANNOTATOR_FIND, &find, err);
 	if (status == OLHAR_OK) {
 		db_bind_text(find, 1, folded);
-		if (sqlite3_step(find) == SQLITE_ROW)
+		result = sqlite3_step(find);
+		if (result == SQLITE_ROW)
 			*into = sqlite3_column_int64(find, 0);
 		sqlite3_reset(find);
 		sqlite3_clear_bindings(find);
+		if (result != SQLITE_ROW && result != SQLITE_DONE)
+			status = db_fail(db, "looking the annotator up", err);
 	}
 	free(folded);
 	if (status == OLHAR_OK && *into != 0)
@@ -184,29 +187,18 @@ int db_annotator_observations_move(struct db *db, int64_t from, int64_t to,
 	return OLHAR_OK;
 }
 
-/* Refuses new_name when an annotator merged into another still bears it
- * (imports that name it find the one it was merged into): OLHAR_INVALID
- * naming that one, or OLHAR_OK. */
+/* Refuses new_name when it is, in any case and without accents, the name
+ * of an annotator merged into another one (imports that name it find that
+ * one): OLHAR_INVALID naming that one, or OLHAR_OK. */
 static int merged_name_kept(struct db *db, const char *new_name,
 			    struct olhar_error *err)
 {
-	sqlite3_stmt *statement;
-	if (db_prepare(db,
-		       "SELECT 1 FROM annotator WHERE name = ?1 AND merged_into IS "
-		       "NOT NULL",
-		       &statement, err))
-		return err->status;
-	db_bind_text(statement, 1, new_name);
-	int result = sqlite3_step(statement);
-	sqlite3_finalize(statement);
-	if (result == SQLITE_DONE)
-		return OLHAR_OK;
-	if (result != SQLITE_ROW)
-		return db_fail(db, "looking the annotator up", err);
 	int64_t into;
 	char name[256];
 	if (merged_target(db, new_name, &into, name, sizeof name, err))
 		return err->status;
+	if (into == 0)
+		return OLHAR_OK;
 	char shown[QUOTED_SIZE], target[QUOTED_SIZE];
 	return error_set(err, OLHAR_INVALID,
 			 "%s is the name of an annotator merged into %s (id %lld), "

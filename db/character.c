@@ -97,56 +97,86 @@ static int character_find(struct db *db, int64_t film_id, const char *name,
 	return OLHAR_OK;
 }
 
-/* The film (film_id's, or the first by title) where a character merged
- * into another is named name: *film its id (0 when there is none) and its
- * title into title[size]. */
-static int merged_film(struct db *db, int64_t film_id, const char *folded,
-		       int64_t *film, char *title, size_t size,
-		       struct olhar_error *err)
+/* The films (film_id's, or every film) where a character merged into
+ * another is named so: *films how many, *film the first by title (0 when
+ * none) and its title into title[size]. */
+static int merged_films(struct db *db, int64_t film_id, const char *folded,
+			int64_t *films, int64_t *film, char *title, size_t size,
+			struct olhar_error *err)
 {
-	*film = 0;
+	*films = *film = 0;
 	title[0] = '\0';
 	sqlite3_stmt *statement;
 	if (db_prepare(db,
-		       "SELECT f.id, f.title FROM character c JOIN film f ON f.id = "
-		       "c.film_id WHERE c.folded = ?1 AND c.merged_into IS NOT NULL "
-		       "AND f.deleted = 0 AND f.merged_into IS NULL AND (?2 = 0 OR "
-		       "f.id = ?2) ORDER BY f.folded LIMIT 1",
+		       "SELECT DISTINCT f.id, f.title FROM character c JOIN film f "
+		       "ON f.id = c.film_id WHERE c.folded = ?1 AND c.merged_into IS "
+		       "NOT NULL AND f.deleted = 0 AND f.merged_into IS NULL AND (?2 "
+		       "= 0 OR f.id = ?2) ORDER BY f.folded",
 		       &statement, err))
 		return err->status;
 	db_bind_text(statement, 1, folded);
 	sqlite3_bind_int64(statement, 2, film_id);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW) {
+	int result;
+	while ((result = sqlite3_step(statement)) == SQLITE_ROW) {
+		if ((*films)++ > 0)
+			continue;
 		*film = sqlite3_column_int64(statement, 0);
 		const unsigned char *stored = sqlite3_column_text(statement, 1);
 		snprintf(title, size, "%s", stored ? (const char *)stored : "");
 	}
 	sqlite3_finalize(statement);
-	if (result != SQLITE_ROW && result != SQLITE_DONE)
+	if (result != SQLITE_DONE)
 		return db_fail(db, "looking the character up", err);
 	return OLHAR_OK;
 }
 
-/* The error for a character not found: the one a character so named was
- * merged into, or else the nearest name of the film (or of every film). */
+/* The live character the name of a character of film merged into another
+ * means (along later merges): *into its id, 0 when no character of the
+ * film merged into another is so named, and its name into target[size]. */
+static int merged_target(struct db *db, int64_t film, const char *folded,
+			 int64_t *into, char *target, size_t size,
+			 struct olhar_error *err)
+{
+	*into = 0;
+	target[0] = '\0';
+	int64_t films, found;
+	char title[256];
+	if (merged_films(db, film, folded, &films, &found, title, sizeof title, err))
+		return err->status;
+	if (films == 0)
+		return OLHAR_OK;
+	if (db_character_named(db, film, folded, into, err))
+		return err->status;
+	if (*into == 0)
+		return OLHAR_OK;
+	return db_query_text_of(db, "SELECT name FROM character WHERE id = ?1",
+				*into, target, size, err);
+}
+
+/* The error for a character not found, in film_id (0: in every film):
+ * the one a character so named was merged into, or else the nearest name
+ * of the film (or of every film). */
 static int unknown_character(struct db *db, int64_t film_id, const char *name,
 			     struct olhar_error *err)
 {
 	char *folded = name_fold(name);
-	int64_t film, into = 0;
+	int64_t films, film, into = 0;
 	char title[256], target[256];
-	int status = merged_film(db, film_id, folded, &film, title, sizeof title,
-				 err);
-	if (status == OLHAR_OK && film != 0)
-		status = db_character_named(db, film, folded, &into, err);
+	int status = merged_films(db, film_id, folded, &films, &film, title,
+				  sizeof title, err);
+	if (status == OLHAR_OK && films == 1)
+		status = merged_target(db, film, folded, &into, target,
+				       sizeof target, err);
 	free(folded);
-	if (status == OLHAR_OK && into != 0)
-		status = db_query_text_of(db, "SELECT name FROM character WHERE id = ?1",
-					  into, target, sizeof target, err);
 	if (status != OLHAR_OK)
 		return status;
 	char shown[QUOTED_SIZE], other[QUOTED_SIZE], quoted_title[QUOTED_SIZE];
+	if (films > 1)
+		return error_set(err, OLHAR_INVALID,
+				 "%s is the name of characters merged into others "
+				 "in %lld films; say which with --film (see 'olhar "
+				 "character list')",
+				 text_quoted(name, shown), (long long)films);
 	if (into != 0)
 		return error_set(err, OLHAR_INVALID,
 				 "in film %s, %s is the name of a character merged "
@@ -155,12 +185,22 @@ static int unknown_character(struct db *db, int64_t film_id, const char *name,
 				 text_quoted(title, quoted_title),
 				 text_quoted(name, shown), text_quoted(target, other),
 				 (long long)into);
-	return db_unknown_name(db, "character", name, film_id ? " in that film" : "",
-			       "SELECT DISTINCT c.name FROM character c JOIN film f "
-			       "ON f.id = c.film_id WHERE c.merged_into IS NULL AND "
-			       "c.name <> '' AND f.deleted = 0 AND f.merged_into IS "
-			       "NULL AND (?1 = 0 OR f.id = ?1) ORDER BY c.folded",
-			       film_id, err);
+	struct strbuf where = {0};
+	if (film_id != 0) {
+		status = db_query_text_of(db, "SELECT title FROM film WHERE id = ?1",
+					  film_id, title, sizeof title, err);
+		if (status != OLHAR_OK)
+			return status;
+		strbuf_printf(&where, " in film %s", text_quoted(title, quoted_title));
+	}
+	status = db_unknown_name(db, "character", name, where.data ? where.data : "",
+				 "SELECT DISTINCT c.name FROM character c JOIN film f "
+				 "ON f.id = c.film_id WHERE c.merged_into IS NULL AND "
+				 "c.name <> '' AND f.deleted = 0 AND f.merged_into IS "
+				 "NULL AND (?1 = 0 OR f.id = ?1) ORDER BY c.folded",
+				 film_id, err);
+	strbuf_free(&where);
+	return status;
 }
 
 int db_character_find(struct db *db, int64_t film_id, const char *name,
@@ -227,36 +267,20 @@ static int move_observations(struct db *db, int64_t film, int64_t from,
 	return status;
 }
 
-/* Refuses new_name when a character of the film merged into another
- * still bears it (imports that name it find the one it was merged into):
- * OLHAR_INVALID naming that one, or OLHAR_OK. */
+/* Refuses new_name when it is, in any case and without accents, the name
+ * of a character of the film merged into another one (imports that name
+ * it find that one): OLHAR_INVALID naming that one, or OLHAR_OK. */
 static int merged_name_kept(struct db *db, int64_t film_id, const char *film,
 			    const char *new_name, struct olhar_error *err)
 {
-	sqlite3_stmt *statement;
-	if (db_prepare(db,
-		       "SELECT 1 FROM character WHERE film_id = ?1 AND name = ?2 "
-		       "AND merged_into IS NOT NULL",
-		       &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, film_id);
-	db_bind_text(statement, 2, new_name);
-	int result = sqlite3_step(statement);
-	sqlite3_finalize(statement);
-	if (result == SQLITE_DONE)
-		return OLHAR_OK;
-	if (result != SQLITE_ROW)
-		return db_fail(db, "looking the character up", err);
 	char *folded = name_fold(new_name);
-	int64_t into = 0;
-	int status = db_character_named(db, film_id, folded, &into, err);
-	free(folded);
-	if (status != OLHAR_OK)
-		return status;
+	int64_t into;
 	char name[256];
-	if (db_query_text_of(db, "SELECT name FROM character WHERE id = ?1", into,
-			     name, sizeof name, err))
-		return err->status;
+	int status = merged_target(db, film_id, folded, &into, name, sizeof name,
+				   err);
+	free(folded);
+	if (status != OLHAR_OK || into == 0)
+		return status;
 	char shown[QUOTED_SIZE], other[QUOTED_SIZE], target[QUOTED_SIZE];
 	return error_set(err, OLHAR_INVALID,
 			 "in film %s, %s is the name of a character merged into "

@@ -148,8 +148,8 @@ static void test_merge_and_list_by_character(void **state)
 		   "observations are that one's now (see 'olhar character list')\n",
 		   "annotate", "list", "--character", "Kaonashi", NULL);
 	expect_run(fixture, 1, "",
-		   "olhar: --character: unknown character 'Miguel' in that film "
-		   "(see 'olhar character list')\n",
+		   "olhar: --character: unknown character 'Miguel' in film 'Spirited "
+		   "Away' (see 'olhar character list')\n",
 		   "annotate", "list", "--character", "Miguel", "--film",
 		   "Spirited Away", NULL);
 	expect_run(fixture, 1, "",
@@ -323,6 +323,37 @@ static void test_merged_names_name_what_they_were_merged_into(void **state)
 	out = olhar_output(fixture->db, "character", "list", NULL);
 	assert_null(strstr(out, "Kaonashi"));
 	free(out);
+	/* A merged name may not be taken in any other case either. */
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Coco", "--start", "0:30",
+		 "--end", "0:31", "--emotion", "joy", "--annotator", "carl", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: 'Bia' is the name of an annotator merged into 'ana' (id "
+		   "2), and stays so that imports naming it find that one; choose "
+		   "another name\n",
+		   "annotator", "rename", "carl", "Bia", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: in film 'Spirited Away', 'KAONASHI' is the name of a "
+		   "character merged into 'Sen' (id 5), and stays so that imports "
+		   "naming it find that one; choose another name\n",
+		   "character", "rename", "Sen", "KAONASHI", "--film",
+		   "Spirited Away", NULL);
+	/* The same name merged in two films: which one is asked. */
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Coco", "--start", "0:40",
+		 "--end", "0:41", "--emotion", "joy", "--character", "Kaonashi",
+		 NULL);
+	olhar_ok(fixture->db, "character", "merge", "Kaonashi", "Miguel", "--film",
+		 "Coco", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: --character: 'Kaonashi' is the name of characters merged "
+		   "into others in 2 films; say which with --film (see 'olhar "
+		   "character list')\n",
+		   "annotate", "list", "--character", "Kaonashi", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: --character: in film 'Coco', 'Kaonashi' is the name of a "
+		   "character merged into 'Miguel' (id 3): its observations are that "
+		   "one's now (see 'olhar character list')\n",
+		   "annotate", "list", "--character", "Kaonashi", "--film", "Coco",
+		   NULL);
 }
 
 int main(void)
