@@ -26,6 +26,7 @@ struct checked_file {
 	char checksum[SHA256_HEX_SIZE];
 	size_t count;
 	struct db_study_response *responses;
+	bool unreadable;                /* the file could not be read */
 };
 
 /* What import checks the files against, and what it found. */
@@ -36,15 +37,17 @@ struct import_run {
 	bool have_study;
 	size_t problems;
 	char **messages;                /* every problem, in order */
+	struct olhar_error unreadable;  /* the first file that could not be read */
 };
 
-/* Reports "FILE: message". */
+/* Reports "FILE: message" ("message" when path is NULL). */
 static void problem(struct import_run *run, const char *path, const char *format, ...)
 	__attribute__((format(printf, 3, 4)));
 static void problem(struct import_run *run, const char *path, const char *format, ...)
 {
 	struct strbuf message = { 0 };
-	strbuf_printf(&message, "%s: ", path);
+	if (path)
+		strbuf_printf(&message, "%s: ", path);
 	va_list args;
 	va_start(args, format);
 	strbuf_vprintf(&message, format, args);
@@ -456,7 +459,14 @@ static void check_file(struct import_run *run, const char *path, struct checked_
 	size_t length;
 	struct olhar_error err = { 0 };
 	if (file_read_all(path, STUDY_ANSWERS_LIMIT, &text, &length, &err)) {
-		problem(run, path, "%s", err.message);
+		/* The message names the file. A file that cannot be read is
+		 * the system's failure, not the file's: the first one ends
+		 * the import as one (exit 3). */
+		if (err.status != OLHAR_IO)
+			problem(run, NULL, "%s", err.message);
+		else if (run->unreadable.status == OLHAR_OK)
+			run->unreadable = err;
+		file->unreadable = true;
 		return;
 	}
 	size_t before = run->problems;
@@ -574,7 +584,7 @@ int study_import(const char *database_path, char *const *paths, size_t count,
 	for (size_t i = 0; i < count; i++) {
 		size_t before = run.problems;
 		check_file(&run, paths[i], &files[i]);
-		if (run.problems > before)
+		if (run.problems > before || files[i].unreadable)
 			continue;
 		for (size_t k = 0; k < i; k++)
 			if (files[k].session == files[i].session) {
@@ -602,7 +612,10 @@ int study_import(const char *database_path, char *const *paths, size_t count,
 		free(file);
 		free(when);
 	}
-	if (run.problems > 0) {
+	if (run.unreadable.status != OLHAR_OK) {
+		status = error_set(err, run.unreadable.status, "%s; nothing was imported",
+				   run.unreadable.message);
+	} else if (run.problems > 0) {
 		if (run.problems == 1) {
 			status = error_set(err, OLHAR_INVALID, "%s; nothing was imported",
 					   run.messages[0]);

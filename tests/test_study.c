@@ -430,6 +430,19 @@ static void test_import_refusals(void **state)
 	assert_non_null(strstr(run.err, "olhar: 2 problems in the answers files; nothing "
 					"was imported\n"));
 	run_result_free(&run);
+	/* A file that cannot be read is a failure of its own (exit 3), named
+	 * once, before any problem of the others. */
+	char *absent = path_join(f->dir, "absent-session.json");
+	assert_int_equal(run_olhar(&run, NULL, "--db", f->db, "study", "import", broken,
+				   absent, NULL),
+			 3);
+	strbuf_reset(&expected);
+	strbuf_printf(&expected, "olhar: %s: cannot open: No such file or directory; "
+				 "nothing was imported\n",
+		      absent);
+	assert_string_equal(run.err, expected.data);
+	run_result_free(&run);
+	free(absent);
 	/* Imported once, a session is refused the second time. */
 	assert_int_equal(run_olhar(&run, NULL, "--db", f->db, "study", "import", good, NULL),
 			 0);
