@@ -19,17 +19,25 @@ struct problem_report {
 	struct strbuf last;
 };
 
-/* annotate_problem_fn: prints the previous problem, keeps this one. */
-static void report_problem(enum annotate_column column, const char *message,
-			   void *data)
+/* Prints the previous problem of report and keeps message, the last one
+ * so far. */
+static void report_message(struct problem_report *report, const char *message)
 {
-	struct problem_report *report = data;
 	if (report->count > 0)
 		cli_notice(report->last.data);
 	strbuf_reset(&report->last);
-	strbuf_printf(&report->last, "%s: %s", annotate_column_name(column),
-		      message);
+	strbuf_append(&report->last, message);
 	report->count++;
+}
+
+/* annotate_problem_fn: report_message, with the column's name. */
+static void report_problem(enum annotate_column column, const char *message,
+			   void *data)
+{
+	struct strbuf text = {0};
+	strbuf_printf(&text, "%s: %s", annotate_column_name(column), message);
+	report_message(data, text.data);
+	strbuf_free(&text);
 }
 
 /* Turns the problems into the command's error: the only one, or (after
@@ -68,31 +76,34 @@ static int id_and_database(struct cli_context *context, bool read_only,
 	return cli_open_database(context, false, read_only, db, err);
 }
 
-/* Applies the KEY=VALUE operands from index first on to fields. */
-static int apply_assignments(const struct cli_context *context, int first,
-			     struct annotate_fields *fields,
-			     struct olhar_error *err)
+/* Applies the KEY=VALUE operands from index first on to fields; each
+ * that is no assignment of a known key goes to report, and the others
+ * are still applied, so that every problem is told at once. */
+static void apply_assignments(const struct cli_context *context, int first,
+			      struct annotate_fields *fields,
+			      struct problem_report *report)
 {
-	for (int i = first; i < context->operand_count; i++)
-		if (annotate_assignment_apply(fields, context->operands[i], err))
-			return err->status;
-	return OLHAR_OK;
+	for (int i = first; i < context->operand_count; i++) {
+		struct olhar_error local;
+		if (annotate_assignment_apply(fields, context->operands[i], &local))
+			report_message(report, local.message);
+	}
 }
 
-/* Checks fields and sets them on observation; INVALID with the problems. */
+/* Checks fields and sets them on observation; INVALID with the problems,
+ * those already in report (the assignments') first. */
 static int apply_fields(struct db *db, bool create_film,
 			const struct annotate_fields *fields,
 			struct db_observation *observation,
-			struct olhar_error *err)
+			struct problem_report *report, struct olhar_error *err)
 {
 	struct annotate_lookup *lookup = annotate_lookup_new(db, create_film);
-	struct problem_report report = { 0, { 0 } };
 	int status = annotate_fields_apply(lookup, fields, observation,
-					   report_problem, &report, err);
+					   report_problem, report, err);
 	annotate_lookup_free(lookup);
-	if (status == OLHAR_INVALID)
-		return report_finish(&report, err);
-	strbuf_free(&report.last);
+	if (status == OLHAR_INVALID || (status == OLHAR_OK && report->count > 0))
+		return report_finish(report, err);
+	strbuf_free(&report->last);
 	return status;
 }
 
@@ -131,10 +142,11 @@ static enum annotate_column add_option_column(int option)
 	return columns[option - ADD_FILM];
 }
 
-/* Reads annotate add's options and KEY=VALUE words into fields. */
-static int add_arguments(const struct cli_context *context,
-			 struct annotate_fields *fields, bool *create_film,
-			 struct olhar_error *err)
+/* Reads annotate add's options and KEY=VALUE words into fields, the
+ * words' problems into report. */
+static void add_arguments(const struct cli_context *context,
+			  struct annotate_fields *fields, bool *create_film,
+			  struct problem_report *report)
 {
 	for (size_t i = 0; i < context->option_count; i++) {
 		const struct cli_option_given *given = &context->options[i];
@@ -145,7 +157,7 @@ static int add_arguments(const struct cli_context *context,
 		else
 			fields->values[add_option_column(given->code)] = given->value;
 	}
-	return apply_assignments(context, 0, fields, err);
+	apply_assignments(context, 0, fields, report);
 }
 
 /*
@@ -199,20 +211,24 @@ static int annotate_add_exec(struct cli_context *context,
 {
 	struct annotate_fields fields = { { NULL }, false };
 	bool create_film = false;
-	if (add_arguments(context, &fields, &create_film, err))
-		return err->status;
+	struct problem_report report = { 0, { 0 } };
+	add_arguments(context, &fields, &create_film, &report);
 	struct db *db;
-	if (cli_open_database(context, false, false, &db, err))
+	if (cli_open_database(context, false, false, &db, err)) {
+		strbuf_free(&report.last);
 		return err->status;
+	}
 	const char *openface = cli_option_value(context, ADD_FROM_OPENFACE);
 	char *notes = NULL;
 	if (openface && openface_fill(db, openface, &fields, &notes, err)) {
+		strbuf_free(&report.last);
 		db_close(db);
 		return err->status;
 	}
 	struct db_observation observation;
 	annotate_observation_init(&observation);
-	int status = apply_fields(db, create_film, &fields, &observation, err);
+	int status = apply_fields(db, create_film, &fields, &observation, &report,
+				  err);
 	if (status == OLHAR_OK)
 		status = db_observation_insert(db, &observation, create_film, err);
 	if (status == OLHAR_OK)
@@ -281,11 +297,13 @@ const struct cmd_entry cmd_annotate_add_entry = {
 /* Applies the assignments to observation id and stores the result. */
 static int edit_observation(struct db *db, int64_t id,
 			    const struct annotate_fields *fields,
-			    struct olhar_error *err)
+			    struct problem_report *report, struct olhar_error *err)
 {
 	struct db_observation before, after;
-	if (db_observation_get(db, id, &before, err))
+	if (db_observation_get(db, id, &before, err)) {
+		strbuf_free(&report->last);
 		return err->status;
+	}
 	int status = db_observation_get(db, id, &after, err);
 	if (status == OLHAR_OK && before.deleted)
 		status = error_set(err, OLHAR_INVALID,
@@ -293,7 +311,9 @@ static int edit_observation(struct db *db, int64_t id,
 				   "first with 'olhar annotate restore %lld'",
 				   (long long)id, (long long)id);
 	if (status == OLHAR_OK)
-		status = apply_fields(db, false, fields, &after, err);
+		status = apply_fields(db, false, fields, &after, report, err);
+	else
+		strbuf_free(&report->last);
 	bool changed = false;
 	if (status == OLHAR_OK)
 		status = db_observation_update(db, &after, &changed, err);
@@ -314,13 +334,16 @@ static int annotate_edit_exec(struct cli_context *context,
 {
 	int64_t id = 0;
 	struct annotate_fields fields = { { NULL }, false };
-	if (parse_id(context->operands[0], &id, err) ||
-	    apply_assignments(context, 1, &fields, err))
+	if (parse_id(context->operands[0], &id, err))
 		return err->status;
+	struct problem_report report = { 0, { 0 } };
+	apply_assignments(context, 1, &fields, &report);
 	struct db *db;
-	if (cli_open_database(context, false, false, &db, err))
+	if (cli_open_database(context, false, false, &db, err)) {
+		strbuf_free(&report.last);
 		return err->status;
-	int status = edit_observation(db, id, &fields, err);
+	}
+	int status = edit_observation(db, id, &fields, &report, err);
 	db_close(db);
 	return status;
 }

@@ -612,6 +612,19 @@ static void test_add_refuses_bad_input(void **state)
 		       "olhar: end: 00:00:30.000 is before the start "
 		       "00:01:00.000 (allowed: an end at or after the start)\n"
 		       "olhar: 4 problems; nothing was saved\n");
+	/* A misspelt key is one problem among the others, not the end of
+	 * the checking; so is a word that is no assignment, in an edit too. */
+	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--film", "Ice Age",
+		     "--start", "1:00", "--end", "1:02", "--emotion", "shamme",
+		     "eyes.directon=up", "brows.inner=upp", NULL);
+	expect_failure(&result, 1,
+		       "olhar: unknown key 'eyes.directon' in 'eyes.directon=up'; "
+		       "did you mean 'eyes.direction'?\n"
+		       "olhar: emotion: unknown emotion 'shamme'; did you mean "
+		       "'shame'? (see 'olhar emotion list')\n"
+		       "olhar: brows.inner.l: unknown value 'upp'; did you mean "
+		       "'up'? (allowed: center, up, down) (given for both sides)\n"
+		       "olhar: 3 problems; nothing was saved\n");
 	run_olhar_on(&result, fixture->db, NULL, "annotate", "add", "--flim", "Ice Age", NULL);
 	assert_int_equal(result.status, 2);
 	assert_int_equal(strncmp(result.err, "olhar: unknown option '--flim'; did "
