@@ -162,12 +162,31 @@ static void collect_candidates(struct play_lookup *lookup,
 }
 
 /* The error for a name found nowhere, with where it was looked for and
- * the nearest name that would have played. */
+ * the nearest name that would have played; for an affective state of
+ * the database that has no expression yet, how to make one. */
 static int unknown_state(struct play_lookup *lookup, const char *name,
 			 struct olhar_error *err)
 {
 	struct strbuf message = { 0 };
 	char shown[QUOTED_SIZE];
+	char *canonical = NULL;
+	struct olhar_error ignored;
+	if (lookup->db &&
+	    db_emotion_resolve(lookup->db, name, &canonical, &ignored) == OLHAR_OK) {
+		char state[QUOTED_SIZE];
+		strbuf_printf(&message, "the affective state %s has no expression",
+			      text_quoted(canonical, state));
+		if (lookup->gdl_dir)
+			strbuf_printf(&message, " in --gdl-dir %s or", lookup->gdl_dir);
+		strbuf_printf(&message, " in %s: compile it from its observations "
+					"('olhar compile'), or bring one in with 'olhar "
+					"gdl import FILE'",
+			      lookup->database_path);
+		free(canonical);
+		error_set(err, OLHAR_INVALID, "%s", message.data);
+		strbuf_free(&message);
+		return OLHAR_INVALID;
+	}
 	strbuf_printf(&message, "unknown state %s", text_quoted(name, shown));
 	struct candidates list = { 0 };
 	collect_candidates(lookup, &list);

@@ -314,7 +314,14 @@ static void test_unknown_states(void **state)
 	/* A state the vocabulary knows but nobody described. */
 	char *joy = write_in(dir, "joy.gdl", "Storyboard = { { \"joy\", 25 } }\n");
 	const char *joyless[] = { "--db", db, "generate", joy, "-o", out, NULL };
-	expect(1, "joy.gdl: Storyboard[1]: unknown state 'joy'", joyless);
+	struct strbuf wanted = {0};
+	strbuf_printf(&wanted, "joy.gdl: Storyboard[1]: the affective state 'joy' "
+			       "has no expression in %s: compile it from its "
+			       "observations ('olhar compile'), or bring one in with "
+			       "'olhar gdl import FILE'\n",
+		      db);
+	expect(1, wanted.data, joyless);
+	strbuf_free(&wanted);
 	free(joy);
 	free(out);
 	free(storyboard);
