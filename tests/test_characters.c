@@ -81,6 +81,15 @@ static void test_list(void **state)
 		   "olhar: --film: unknown film 'Cocoa'; did you mean 'Coco'? (add "
 		   "it with 'olhar film add', or see 'olhar film list')\n",
 		   "character", "list", "--film", "Cocoa", NULL);
+	/* An observation with no annotator is no annotator more, as db stats
+	 * counts them. */
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Coco", "--start", "0:05",
+		 "--end", "0:06", "--emotion", "joy", "--character", "Miguel", NULL);
+	expect_run(fixture, 0,
+		   "id,film,name,observations,scenes,annotators\n"
+		   "3,Coco,Miguel,2,2,1\n4,Coco,Sen,1,1,1\n",
+		   "", "character", "list", "--film", "Coco", "--format", "csv",
+		   NULL);
 }
 
 static void test_rename(void **state)
