@@ -257,7 +257,6 @@ int annotate_fields_apply(struct annotate_lookup *lookup,
 			  annotate_problem_fn *problem, void *data,
 			  struct olhar_error *err);
 
-
 /* Reports each required column (film, start, end, emotion) that is
  * missing or empty in fields; returns how many were. */
 int annotate_fields_require(const struct annotate_fields *fields,

@@ -587,7 +587,7 @@ int study_import(const char *database_path, char *const *paths, size_t count,
 		if (run.problems > before || files[i].unreadable)
 			continue;
 		for (size_t k = 0; k < i; k++)
-			if (files[k].session == files[i].session) {
+			if (!files[k].unreadable && files[k].session == files[i].session) {
 				problem(&run, paths[i], "session: session %d again (%s is "
 							"session %d too); each session is "
 							"one participant's",
