@@ -84,6 +84,12 @@ static int emotion_add_exec(struct cli_context *context,
 	int status = db_emotion_add(db, context->operands[0], group, valence,
 				    err);
 	db_close(db);
+	if (status == OLHAR_OK) {
+		char name[QUOTED_SIZE];
+		cli_notice_printf("added the affective state %s (%s, %s)",
+				  text_quoted(context->operands[0], name), group,
+				  valence);
+	}
 	return status;
 }
 
@@ -114,7 +120,17 @@ static int emotion_alias_exec(struct cli_context *context,
 		return err->status;
 	char **words = context->operands;
 	int status = db_emotion_alias(db, words[0], words[1], err);
+	char *canonical = NULL;
+	if (status == OLHAR_OK)
+		status = db_emotion_resolve(db, words[1], &canonical, err);
 	db_close(db);
+	if (status == OLHAR_OK) {
+		char alias[QUOTED_SIZE], name[QUOTED_SIZE];
+		cli_notice_printf("%s now names the affective state %s",
+				  text_quoted(words[0], alias),
+				  text_quoted(canonical, name));
+	}
+	free(canonical);
 	return status;
 }
 

@@ -458,9 +458,17 @@ static void test_emotions(void **state)
 	expect_failure(&result, 1, "olhar: --valence: unknown valence 'negativ'; "
 				   "did you mean 'negative'? (allowed: positive "
 				   "negative neutral)\n");
-	olhar_ok(fixture->db, "emotion", "add", "boredom", "--group", "observed",
-		      "--valence", "negative", NULL);
-	olhar_ok(fixture->db, "emotion", "alias", "Tédio", "boredom", NULL);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "emotion", "add",
+				      "boredom", "--group", "observed", "--valence",
+				      "negative", NULL), 0);
+	assert_string_equal(result.err, "olhar: added the affective state 'boredom' "
+					"(observed, negative)\n");
+	run_result_free(&result);
+	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "emotion", "alias",
+				      "Tédio", "BOREDOM", NULL), 0);
+	assert_string_equal(result.err, "olhar: 'Tédio' now names the affective state "
+					"'boredom'\n");
+	run_result_free(&result);
 	run_olhar_on(&result, fixture->db, NULL, "emotion", "alias", "Tedio", "boredom", NULL);
 	expect_failure(&result, 1, "olhar: 'Tedio' already names the emotion "
 				   "'boredom'\n");
