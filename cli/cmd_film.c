@@ -502,6 +502,25 @@ static void film_changes(const struct db_film *before, const struct db_film *aft
 	film_field_change("media", a.media, b.media);
 }
 
+/* Writes the "now:" line of a film's history: removed, in use, or the
+ * film it was merged into. */
+static int film_now_write(struct db *db, const struct db_film *film,
+			  struct olhar_error *err)
+{
+	if (!film->merged_into) {
+		printf("now: %s\n", film->deleted ? "removed" : "in use");
+		return OLHAR_OK;
+	}
+	struct db_film into;
+	if (db_film_get(db, film->merged_into, &into, err))
+		return err->status;
+	printf("now: merged into film %lld ('", (long long)into.id);
+	printable_write(stdout, into.title);
+	printf("')\n");
+	db_film_free(&into);
+	return OLHAR_OK;
+}
+
 /* olhar film history: every version of a film. */
 static int film_history_exec(struct cli_context *context, struct olhar_error *err)
 {
@@ -532,9 +551,7 @@ static int film_history_exec(struct cli_context *context, struct olhar_error *er
 			film_changes(&list.versions[i],
 				     i + 1 < list.count ? &list.versions[i + 1] : &film);
 		}
-		printf("now: %s\n", film.deleted ? "removed"
-				    : film.merged_into ? "merged into another film"
-						       : "in use");
+		status = film_now_write(db, &film, err);
 	}
 	for (size_t i = 0; i < list.count; i++) {
 		db_film_free(&list.versions[i]);

@@ -177,7 +177,7 @@ static void test_merge_undoes_a_split(void **state)
 					"alegria\n"));
 	free(history);
 	history = olhar_output(fixture->db, "film", "history", "3", NULL);
-	assert_non_null(strstr(history, " merge\nnow: merged into another film\n"));
+	assert_non_null(strstr(history, " merge\nnow: merged into film 1 ('Inside Out')\n"));
 	free(history);
 	char *films = olhar_output(fixture->db, "film", "list", "--format", "csv",
 				   NULL);

@@ -961,7 +961,7 @@ static void test_upgrade_with_split_names(void **state)
 				   "history", "2", NULL),
 			 0);
 	assert_non_null(strstr(run.out, "  title: up\n"));
-	assert_non_null(strstr(run.out, " merge\nnow: merged into another film\n"));
+	assert_non_null(strstr(run.out, " merge\nnow: merged into film 1 ('Up')\n"));
 	run_result_free(&run);
 	assert_int_equal(run_olhar(&run, NULL, "--db", db, "db", "check",
 				   NULL),
