@@ -24,8 +24,6 @@ void annotate_update_describe(const struct db_observation *before,
 			      struct strbuf *text)
 {
 	char from[ANNOTATE_TIMECODE_SIZE], to[ANNOTATE_TIMECODE_SIZE];
-	if (strcmp(before->film, after->film) != 0)
-		change_append(text, "film", before->film, after->film);
 	if (strcmp(before->character, after->character) != 0)
 		change_append(text, "character", before->character, after->character);
 	if (before->start_ms != after->start_ms) {
@@ -108,6 +106,20 @@ int annotate_update_apply(struct db *db, struct annotate_lookup *lookup,
 		} else if (status == OLHAR_OK) {
 			status = annotate_fields_apply(lookup, fields, &after, problem,
 						       data, err);
+		}
+		/* A document read as another film's would move the
+		 * observation there: a wrong --film, not an edit. */
+		if (status == OLHAR_OK && strcmp(before.film, after.film) != 0) {
+			char stored[QUOTED_SIZE], given[QUOTED_SIZE];
+			strbuf_printf(refusal, "observation %lld (uuid %s) is of film "
+				      "%s, and the document is read as film %s: "
+				      "--update edits observations in their own "
+				      "film (check --film; to move one, 'olhar "
+				      "annotate edit %lld film=TITLE')",
+				      (long long)id, before.uuid,
+				      text_quoted(before.film, stored),
+				      text_quoted(after.film, given), (long long)id);
+			status = OLHAR_INVALID;
 		}
 	}
 	bool changed = false;

@@ -1014,18 +1014,28 @@ static void test_update_from_elan(void **state)
 					"--update applies a document olhar exported, "
 					"edited in ELAN\n");
 	run_result_free(&result);
-	/* A document given as another film's moves its observations there,
-	 * and says so. */
+	/* A document read as another film's (a wrong --film) would move its
+	 * observations there: refused, naming each, and nothing moves. */
 	olhar_ok(db, "film", "add", "Up", NULL);
-	olhar_ok(db, "annotate", "export", "-o", path, NULL);
+	olhar_ok(db, "annotate", "export", "--film", "Ice Age", "--format", "eaf",
+		 "-o", path, NULL);
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
 				   path, "--film", "Up", "--update", NULL),
-			 0);
+			 1);
 	strbuf_free(&wanted);
-	strbuf_printf(&wanted, "observation 1 (uuid %s): film 'Ice Age' -> 'Up'\n",
+	strbuf_printf(&wanted, "observation 1 (uuid %s) is of film 'Ice Age', and "
+			       "the document is read as film 'Up': --update edits "
+			       "observations in their own film (check --film; to "
+			       "move one, 'olhar annotate edit 1 film=TITLE')",
 		      uuid);
-	assert_non_null(strstr(result.out, wanted.data));
+	assert_non_null(strstr(result.err, wanted.data));
 	run_result_free(&result);
+	assert_int_equal(shell(&out, "sqlite3 '%s' \"SELECT count(*) FROM observation "
+				     "o JOIN scene s ON s.id = o.scene_id JOIN film f ON "
+				     "f.id = s.film_id WHERE f.title = 'Up'\"", db),
+			 0);
+	assert_string_equal(out, "0\n");
+	free(out);
 	char *csv = path_join(dir, "update.csv");
 	file_write(csv, "film,start,end,emotion\nIce Age,0:01,0:02,joy\n");
 	assert_int_equal(run_olhar(&result, NULL, "--db", db, "annotate", "import",
