@@ -81,7 +81,7 @@ static void add_names(struct db *db, int64_t *emotions, int64_t *characters,
 	for (int i = 0; i < 6; i++) {
 		char name[32];
 		snprintf(name, sizeof name, "bench-state-%d", i + 1);
-		if (db_emotion_add(db, name, "observed", "neutral", &err))
+		if (db_emotion_add(db, name, "observed", "neutral", NULL, &err))
 			die("adding a state", err.message);
 	}
 	sqlite3 *handle = db_handle(db);

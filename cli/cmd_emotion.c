@@ -81,15 +81,17 @@ static int emotion_add_exec(struct cli_context *context,
 	struct db *db;
 	if (cli_open_database(context, false, false, &db, err))
 		return err->status;
+	char *stored = NULL;
 	int status = db_emotion_add(db, context->operands[0], group, valence,
-				    err);
+				    &stored, err);
 	db_close(db);
 	if (status == OLHAR_OK) {
-		char name[QUOTED_SIZE];
-		cli_notice_printf("added the affective state %s (%s, %s)",
-				  text_quoted(context->operands[0], name), group,
-				  valence);
+		char name[QUOTED_SIZE], shown_group[QUOTED_SIZE];
+		cli_notice_printf("added the affective state %s (group %s, %s)",
+				  text_quoted(stored, name),
+				  text_quoted(group, shown_group), valence);
 	}
+	free(stored);
 	return status;
 }
 

@@ -503,7 +503,8 @@ static void film_changes(const struct db_film *before, const struct db_film *aft
 }
 
 /* Writes the "now:" line of a film's history: removed, in use, or the
- * film it was merged into. */
+ * film it was merged into, and where that one went in turn (along later
+ * merges, as a title finds it). */
 static int film_now_write(struct db *db, const struct db_film *film,
 			  struct olhar_error *err)
 {
@@ -511,13 +512,21 @@ static int film_now_write(struct db *db, const struct db_film *film,
 		printf("now: %s\n", film->deleted ? "removed" : "in use");
 		return OLHAR_OK;
 	}
-	struct db_film into;
-	if (db_film_get(db, film->merged_into, &into, err))
-		return err->status;
-	printf("now: merged into film %lld ('", (long long)into.id);
-	printable_write(stdout, into.title);
-	printf("')\n");
-	db_film_free(&into);
+	char title[QUOTED_SIZE];
+	int64_t next = film->merged_into;
+	for (int hop = 0; next != 0 && hop < 64; hop++) {
+		struct db_film into;
+		if (db_film_get(db, next, &into, err))
+			return err->status;
+		printf(hop == 0 ? "now: merged into film %lld (%s)"
+				: ", itself merged into film %lld (%s)",
+		       (long long)into.id, text_quoted(into.title, title));
+		if (!into.merged_into && into.deleted)
+			printf(", since removed");
+		next = into.merged_into;
+		db_film_free(&into);
+	}
+	putchar('\n');
 	return OLHAR_OK;
 }
 

@@ -187,10 +187,12 @@ int db_annotator_observations_move(struct db *db, int64_t from, int64_t to,
 	return OLHAR_OK;
 }
 
-/* Refuses new_name when it is, in any case and without accents, the name
- * of an annotator merged into another one (imports that name it find that
- * one): OLHAR_INVALID naming that one, or OLHAR_OK. */
-static int merged_name_kept(struct db *db, const char *new_name,
+/* Refuses new_name for annotator self when it is, in any case and
+ * without accents, the name of an annotator merged into another one
+ * (imports that name it find that one), or exactly the name of one merged
+ * into self (names are unique): OLHAR_INVALID naming the one it finds, or
+ * OLHAR_OK. Another spelling of a name merged into self is self's own. */
+static int merged_name_kept(struct db *db, int64_t self, const char *new_name,
 			    struct olhar_error *err)
 {
 	int64_t into;
@@ -199,6 +201,21 @@ static int merged_name_kept(struct db *db, const char *new_name,
 		return err->status;
 	if (into == 0)
 		return OLHAR_OK;
+	if (into == self) {
+		sqlite3_stmt *statement;
+		if (db_prepare(db,
+			       "SELECT 1 FROM annotator WHERE name = ?1 AND "
+			       "merged_into IS NOT NULL",
+			       &statement, err))
+			return err->status;
+		db_bind_text(statement, 1, new_name);
+		int result = sqlite3_step(statement);
+		sqlite3_finalize(statement);
+		if (result == SQLITE_DONE)
+			return OLHAR_OK;
+		if (result != SQLITE_ROW)
+			return db_fail(db, "looking the annotator up", err);
+	}
 	char shown[QUOTED_SIZE], target[QUOTED_SIZE];
 	return error_set(err, OLHAR_INVALID,
 			 "%s is the name of an annotator merged into %s (id %lld), "
@@ -233,7 +250,7 @@ static int annotator_rename(struct db *db, const char *old, const char *new_name
 		result->unchanged = strcmp(from.name, new_name) == 0;
 		if (result->unchanged)
 			return OLHAR_OK;
-		if (merged_name_kept(db, new_name, err))
+		if (merged_name_kept(db, from.id, new_name, err))
 			return err->status;
 		return db_run_rename(db,
 				     "UPDATE annotator SET name = ?1, folded = ?2 "

@@ -176,8 +176,7 @@ static int unknown_character(struct db *db, int64_t film_id, const char *name,
 	if (films > 1)
 		return error_set(err, OLHAR_INVALID,
 				 "%s is the name of characters merged into others "
-				 "in %lld films; say which with --film (see 'olhar "
-				 "character list')",
+				 "in %lld films; say which with --film F",
 				 text_quoted(name, shown), (long long)films);
 	if (into != 0)
 		return error_set(err, OLHAR_INVALID,
@@ -269,11 +268,15 @@ static int move_observations(struct db *db, int64_t film, int64_t from,
 	return status;
 }
 
-/* Refuses new_name when it is, in any case and without accents, the name
- * of a character of the film merged into another one (imports that name
- * it find that one): OLHAR_INVALID naming that one, or OLHAR_OK. */
+/* Refuses new_name for character self of the film when it is, in any
+ * case and without accents, the name of a character of the film merged
+ * into another one (imports that name it find that one), or exactly the
+ * name of one merged into self (names are unique in a film):
+ * OLHAR_INVALID naming the one it finds, or OLHAR_OK. Another spelling of
+ * a name merged into self is self's own. */
 static int merged_name_kept(struct db *db, int64_t film_id, const char *film,
-			    const char *new_name, struct olhar_error *err)
+			    int64_t self, const char *new_name,
+			    struct olhar_error *err)
 {
 	char *folded = name_fold(new_name);
 	int64_t into;
@@ -283,6 +286,22 @@ static int merged_name_kept(struct db *db, int64_t film_id, const char *film,
 	free(folded);
 	if (status != OLHAR_OK || into == 0)
 		return status;
+	if (into == self) {
+		sqlite3_stmt *statement;
+		if (db_prepare(db,
+			       "SELECT 1 FROM character WHERE film_id = ?1 AND name "
+			       "= ?2 AND merged_into IS NOT NULL",
+			       &statement, err))
+			return err->status;
+		sqlite3_bind_int64(statement, 1, film_id);
+		db_bind_text(statement, 2, new_name);
+		int result = sqlite3_step(statement);
+		sqlite3_finalize(statement);
+		if (result == SQLITE_DONE)
+			return OLHAR_OK;
+		if (result != SQLITE_ROW)
+			return db_fail(db, "looking the character up", err);
+	}
 	char shown[QUOTED_SIZE], other[QUOTED_SIZE], target[QUOTED_SIZE];
 	return error_set(err, OLHAR_INVALID,
 			 "in film %s, %s is the name of a character merged into "
@@ -342,7 +361,7 @@ static int character_rename(struct db *db, int64_t film_id, const char *old,
 	result->unchanged = strcmp(from.name, new_name) == 0;
 	if (result->unchanged)
 		return OLHAR_OK;
-	if (merged_name_kept(db, from.film_id, from.film, new_name, err))
+	if (merged_name_kept(db, from.film_id, from.film, from.id, new_name, err))
 		return err->status;
 	return db_run_rename(db,
 			     "UPDATE character SET name = ?1, folded = ?2 WHERE id = ?3",

@@ -415,8 +415,11 @@ void db_emotion_free(struct db_emotion *emotion);
 int db_emotion_resolve(struct db *db, const char *name, char **canonical,
 		       struct olhar_error *err);
 
+/* Adds an affective state, its name made canonical (lower case, no
+ * accents, '-' between words); *stored, when stored is not NULL, is that
+ * name (a new string the caller frees; NULL on failure). */
 int db_emotion_add(struct db *db, const char *name, const char *group,
-		   const char *valence, struct olhar_error *err);
+		   const char *valence, char **stored, struct olhar_error *err);
 int db_emotion_alias(struct db *db, const char *alias, const char *name,
 		     struct olhar_error *err);
 

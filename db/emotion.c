@@ -116,8 +116,10 @@ static int name_unused(struct db *db, const char *name, const char *folded,
 }
 
 int db_emotion_add(struct db *db, const char *name, const char *group,
-		   const char *valence, struct olhar_error *err)
+		   const char *valence, char **stored, struct olhar_error *err)
 {
+	if (stored)
+		*stored = NULL;
 	static const char *const valences[] = { "positive", "negative", "neutral" };
 	bool valence_known = false;
 	for (int i = 0; i < 3; i++)
@@ -156,7 +158,10 @@ int db_emotion_add(struct db *db, const char *name, const char *group,
 			status = db_fail(db, "adding the emotion", err);
 	}
 	sqlite3_finalize(statement);
-	free(canonical);
+	if (status == OLHAR_OK && stored)
+		*stored = canonical;
+	else
+		free(canonical);
 	return status;
 }
 

@@ -174,8 +174,15 @@ static int unknown_state(struct play_lookup *lookup, const char *name,
 	if (lookup->db &&
 	    db_emotion_resolve(lookup->db, name, &canonical, &ignored) == OLHAR_OK) {
 		char state[QUOTED_SIZE];
-		strbuf_printf(&message, "the affective state %s has no expression",
-			      text_quoted(canonical, state));
+		if (strcmp(name, canonical) != 0)
+			strbuf_printf(&message, "%s (the affective state %s) has no "
+						"expression",
+				      text_quoted(name, shown),
+				      text_quoted(canonical, state));
+		else
+			strbuf_printf(&message, "the affective state %s has no "
+						"expression",
+				      text_quoted(canonical, state));
 		if (lookup->gdl_dir)
 			strbuf_printf(&message, " in --gdl-dir %s or", lookup->gdl_dir);
 		strbuf_printf(&message, " in %s: compile it from its observations "

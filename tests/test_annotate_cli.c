@@ -462,7 +462,7 @@ static void test_emotions(void **state)
 				      "boredom", "--group", "observed", "--valence",
 				      "negative", NULL), 0);
 	assert_string_equal(result.err, "olhar: added the affective state 'boredom' "
-					"(observed, negative)\n");
+					"(group 'observed', negative)\n");
 	run_result_free(&result);
 	assert_int_equal(run_olhar_on(&result, fixture->db, NULL, "emotion", "alias",
 				      "Tédio", "BOREDOM", NULL), 0);

@@ -340,12 +340,38 @@ static void test_merged_names_name_what_they_were_merged_into(void **state)
 		   "2), and stays so that imports naming it find that one; choose "
 		   "another name\n",
 		   "annotator", "rename", "carl", "Bia", NULL);
+	olhar_ok(fixture->db, "annotate", "add", "--film", "Spirited Away", "--start",
+		 "0:35", "--end", "0:36", "--emotion", "joy", "--character", "Haku",
+		 NULL);
 	expect_run(fixture, 1, "",
 		   "olhar: in film 'Spirited Away', 'KAONASHI' is the name of a "
 		   "character merged into 'Sen' (id 5), and stays so that imports "
 		   "naming it find that one; choose another name\n",
-		   "character", "rename", "Sen", "KAONASHI", "--film",
+		   "character", "rename", "Haku", "KAONASHI", "--film",
 		   "Spirited Away", NULL);
+	/* Twins an older database held (schema 005 merged them into one):
+	 * another spelling of a name merged into an annotator or character
+	 * is still its own to take; the merged twin's very name is not. */
+	char *raw = NULL;
+	assert_int_equal(shell(&raw, "sqlite3 '%s' \"INSERT INTO annotator (name, "
+				     "folded, merged_into) VALUES ('Ana', 'ana', 2); "
+				     "INSERT INTO character (film_id, name, folded, "
+				     "merged_into) VALUES (2, 'miguel', 'miguel', 3)\"",
+			       fixture->db),
+			 0);
+	free(raw);
+	expect_run(fixture, 0, "", "olhar: annotator 'ana' renamed 'ANA' (id 2)\n",
+		   "annotator", "rename", "ana", "ANA", NULL);
+	expect_run(fixture, 1, "",
+		   "olhar: 'Ana' is the name of an annotator merged into 'ANA' (id "
+		   "2), and stays so that imports naming it find that one; choose "
+		   "another name\n",
+		   "annotator", "rename", "ANA", "Ana", NULL);
+	expect_run(fixture, 0, "",
+		   "olhar: character 'Miguel' of 'Coco' renamed 'MIGUEL' (id 3)\n",
+		   "character", "rename", "Miguel", "MIGUEL", "--film", "Coco", NULL);
+	olhar_ok(fixture->db, "character", "rename", "MIGUEL", "Miguel", "--film",
+		 "Coco", NULL);
 	/* The same name merged in two films: which one is asked. */
 	olhar_ok(fixture->db, "annotate", "add", "--film", "Coco", "--start", "0:40",
 		 "--end", "0:41", "--emotion", "joy", "--character", "Kaonashi",
@@ -354,8 +380,7 @@ static void test_merged_names_name_what_they_were_merged_into(void **state)
 		 "Coco", NULL);
 	expect_run(fixture, 1, "",
 		   "olhar: --character: 'Kaonashi' is the name of characters merged "
-		   "into others in 2 films; say which with --film (see 'olhar "
-		   "character list')\n",
+		   "into others in 2 films; say which with --film F\n",
 		   "annotate", "list", "--character", "Kaonashi", NULL);
 	expect_run(fixture, 1, "",
 		   "olhar: --character: in film 'Coco', 'Kaonashi' is the name of a "

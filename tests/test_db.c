@@ -202,7 +202,7 @@ static void test_emotion_add_and_alias(void **state)
 	struct fixture *fixture = *state;
 	struct olhar_error err = {0};
 	assert_int_equal(db_emotion_add(fixture->db, "Saudade", "observed",
-					"negative", &err),
+					"negative", NULL, &err),
 			 OLHAR_OK);
 	assert_int_equal(db_emotion_alias(fixture->db, "longing", "saudade", &err),
 			 OLHAR_OK);
@@ -211,7 +211,8 @@ static void test_emotion_add_and_alias(void **state)
 			 OLHAR_OK);
 	assert_string_equal(canonical, "saudade");
 	free(canonical);
-	assert_int_equal(db_emotion_add(fixture->db, "shame", "x", "negative", &err),
+	assert_int_equal(db_emotion_add(fixture->db, "shame", "x", "negative", NULL,
+					&err),
 			 OLHAR_INVALID);
 	assert_string_equal(err.message, "'shame' already names the emotion 'shame'");
 	assert_int_equal(db_emotion_alias(fixture->db, "Vergonha", "anger", &err),
@@ -219,7 +220,7 @@ static void test_emotion_add_and_alias(void **state)
 	assert_string_equal(err.message,
 			    "'Vergonha' already names the emotion 'shame'");
 	assert_int_equal(db_emotion_add(fixture->db, "calm", "observed", "positve",
-					&err),
+					NULL, &err),
 			 OLHAR_INVALID);
 	assert_string_equal(err.message,
 			    "--valence: unknown valence 'positve'; did you mean "

@@ -195,6 +195,27 @@ static void test_merge_undoes_a_split(void **state)
 		   "olhar: 'Divertida Mente' and 'Inside Out' are the same film, "
 		   "'Inside Out' (id 1)\n",
 		   "film", "merge", "Divertida Mente", "Inside Out", NULL);
+	/* Along a later merge and a removal, the history says where the
+	 * film went. */
+	olhar_ok(fixture->db, "film", "add", "Joe's Film", NULL);
+	olhar_ok(fixture->db, "film", "add", "Emptied", NULL);
+	olhar_ok(fixture->db, "film", "merge", "Joe's Film", "Emptied", NULL);
+	olhar_ok(fixture->db, "film", "rm", "Emptied", NULL);
+	history = olhar_output(fixture->db, "film", "history", "4", NULL);
+	assert_non_null(strstr(history, " merge\nnow: merged into film 5 ('Emptied'), "
+					"since removed\n"));
+	free(history);
+	olhar_ok(fixture->db, "film", "add", "Third", NULL);
+	olhar_ok(fixture->db, "film", "merge", "Inside Out", "Third", NULL);
+	history = olhar_output(fixture->db, "film", "history", "3", NULL);
+	assert_non_null(strstr(history, "now: merged into film 1 ('Inside Out'), "
+					"itself merged into film 6 ('Third')\n"));
+	free(history);
+	olhar_ok(fixture->db, "film", "add", "Quoted's", NULL);
+	olhar_ok(fixture->db, "film", "merge", "Third", "Quoted's", NULL);
+	history = olhar_output(fixture->db, "film", "history", "6", NULL);
+	assert_non_null(strstr(history, "now: merged into film 7 ('Quoted\\'s')\n"));
+	free(history);
 }
 
 static void test_merge_across_frame_rates(void **state)

@@ -322,6 +322,13 @@ static void test_unknown_states(void **state)
 		      db);
 	expect(1, wanted.data, joyless);
 	strbuf_free(&wanted);
+	/* Named by an alias, it says which state the alias names. */
+	char *alegria = write_in(dir, "alegria.gdl",
+				 "Storyboard = { { \"Alegria\", 25 } }\n");
+	const char *cheerless[] = { "--db", db, "generate", alegria, "-o", out, NULL };
+	expect(1, "alegria.gdl: Storyboard[1]: 'Alegria' (the affective state 'joy') "
+		  "has no expression in ", cheerless);
+	free(alegria);
 	free(joy);
 	free(out);
 	free(storyboard);

@@ -431,7 +431,7 @@ static void test_import_refusals(void **state)
 					"was imported\n"));
 	run_result_free(&run);
 	/* A file that cannot be read is a failure of its own (exit 3), named
-	 * once, before any problem of the others. */
+	 * once; the other files' problems wait for a run that reads them. */
 	char *absent = path_join(f->dir, "absent-session.json");
 	assert_int_equal(run_olhar(&run, NULL, "--db", f->db, "study", "import", broken,
 				   absent, NULL),
