@@ -257,7 +257,7 @@ static int move_observations(struct db *db, int64_t film, int64_t from,
 		int64_t scene = sqlite3_column_int64(scenes, 0);
 		int64_t target = 0;
 		status = db_scene_in(db, film, into, sqlite3_column_int64(scenes, 1),
-				     sqlite3_column_int64(scenes, 2), &target, err);
+				     sqlite3_column_int64(scenes, 2), &target, NULL, err);
 		if (status == OLHAR_OK)
 			status = db_scene_observations_move(db, scene, target, now,
 							    moved, err);

@@ -356,7 +356,7 @@ static int move_scenes(struct db *db, const struct db_film *from,
 			result->characters_added++;
 		if (status == OLHAR_OK)
 			status = db_scene_in(db, into->id, target_character, start,
-					     end, &target, err);
+					     end, &target, NULL, err);
 		if (status == OLHAR_OK)
 			status = db_scene_observations_move(db, scene, target, now,
 							    &result->observations,

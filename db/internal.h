@@ -269,10 +269,16 @@ int db_names_merge_folding(struct db *db, const struct db_open_options *options,
 void db_film_from_row(sqlite3_stmt *statement, int first, struct db_film *film);
 
 /* The scene of film, character, start and end, added when there is
- * none, into *id (db/scene_move.c). */
+ * none, into *id; *created (when not NULL) says which (db/scene_move.c). */
 int db_scene_in(struct db *db, int64_t film, int64_t character,
-		int64_t start_ms, int64_t end_ms, int64_t *id,
+		int64_t start_ms, int64_t end_ms, int64_t *id, bool *created,
 		struct olhar_error *err);
+
+/* Adds the scene of film, character, start and end unless it is there
+ * (ON CONFLICT DO NOTHING), into *id, 0 when it was there. */
+int db_scene_new(struct db *db, int64_t film, int64_t character,
+		 int64_t start_ms, int64_t end_ms, int64_t *id,
+		 struct olhar_error *err);
 
 /* The live character the folded name means in film_id into *id (0: none):
  * the one so named, or the one a character so named was merged into

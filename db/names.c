@@ -220,41 +220,13 @@ static int scene_move(struct db *db, int64_t from, int64_t film,
 		      int64_t character, int64_t start, int64_t end,
 		      int64_t *moved, struct olhar_error *err)
 {
-	sqlite3_stmt *statement;
-	if (db_prepare(db,
-		       "INSERT INTO scene (film_id, character_id, start_ms, end_ms) "
-		       "VALUES (?1, ?2, ?3, ?4) ON CONFLICT DO NOTHING",
-		       &statement, err))
+	int64_t into;
+	if (db_scene_in(db, film, character, start, end, &into, NULL, err))
 		return err->status;
-	sqlite3_bind_int64(statement, 1, film);
-	sqlite3_bind_int64(statement, 2, character);
-	sqlite3_bind_int64(statement, 3, start);
-	sqlite3_bind_int64(statement, 4, end);
-	int result = sqlite3_step(statement);
-	sqlite3_finalize(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "merging names", err);
 	char now[40];
 	db_now(now);
 	db_last_scene_forget(db);  /* what it knew of a scene may change */
-	if (db_prepare(db,
-		       "UPDATE observation SET updated_at = ?1, scene_id = (SELECT "
-		       "id FROM scene WHERE film_id = ?2 AND character_id = ?3 AND "
-		       "start_ms = ?4 AND end_ms = ?5) WHERE scene_id = ?6",
-		       &statement, err))
-		return err->status;
-	sqlite3_bind_text(statement, 1, now, -1, SQLITE_TRANSIENT);
-	sqlite3_bind_int64(statement, 2, film);
-	sqlite3_bind_int64(statement, 3, character);
-	sqlite3_bind_int64(statement, 4, start);
-	sqlite3_bind_int64(statement, 5, end);
-	sqlite3_bind_int64(statement, 6, from);
-	result = sqlite3_step(statement);
-	sqlite3_finalize(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "merging names", err);
-	*moved += sqlite3_changes(db->handle);
-	return OLHAR_OK;
+	return db_scene_observations_move(db, from, into, now, moved, err);
 }
 
 /* Moves the observations of every scene of character to the same times

@@ -242,75 +242,28 @@ static int film_id(struct db *db, const char *title, bool create_film,
 	return OLHAR_OK;
 }
 
-/* In a bulk transaction whose last scene was new: adds the scene of film
- * and character over observation's times unless it is there, into *id
- * (0 when it was there, which is then looked for). */
-static int scene_insert_new(struct db *db, int64_t film, int64_t character,
-			    const struct db_observation *observation, int64_t *id,
-			    struct olhar_error *err)
-{
-	*id = 0;
-	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_SCENE_INSERT_NEW, &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, film);
-	sqlite3_bind_int64(statement, 2, character);
-	sqlite3_bind_int64(statement, 3, observation->start_ms);
-	sqlite3_bind_int64(statement, 4, observation->end_ms);
-	int result = sqlite3_step(statement);
-	sqlite3_reset(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "adding the scene", err);
-	if (sqlite3_changes(db->handle) == 1)
-		*id = sqlite3_last_insert_rowid(db->handle);
-	return OLHAR_OK;
-}
-
 /* Finds the scene of film and character over observation's times, or adds
- * it, into *id; *created says which. */
+ * it, into *id; *created says which. In a bulk transaction whose last
+ * scene was new, the scene is first added unless it is there, and looked
+ * for only when it was. */
 static int scene_id(struct db *db, int64_t film, int64_t character,
 		    const struct db_observation *observation, int64_t *id,
 		    bool *created, struct olhar_error *err)
 {
 	*created = false;
 	if (db->bulk && db->scene_insert_first) {
-		if (scene_insert_new(db, film, character, observation, id, err))
+		if (db_scene_new(db, film, character, observation->start_ms,
+				 observation->end_ms, id, err))
 			return err->status;
 		if (*id != 0) {
 			*created = true;
 			return OLHAR_OK;
 		}
 	}
-	db->scene_insert_first = false;
-	sqlite3_stmt *statement;
-	if (db_statement(db, STATEMENT_SCENE_FIND, &statement, err))
+	if (db_scene_in(db, film, character, observation->start_ms,
+			observation->end_ms, id, created, err))
 		return err->status;
-	sqlite3_bind_int64(statement, 1, film);
-	sqlite3_bind_int64(statement, 2, character);
-	sqlite3_bind_int64(statement, 3, observation->start_ms);
-	sqlite3_bind_int64(statement, 4, observation->end_ms);
-	int result = sqlite3_step(statement);
-	if (result == SQLITE_ROW) {
-		*id = sqlite3_column_int64(statement, 0);
-		sqlite3_reset(statement);
-		return OLHAR_OK;
-	}
-	sqlite3_reset(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "looking the scene up", err);
-	if (db_statement(db, STATEMENT_SCENE_INSERT, &statement, err))
-		return err->status;
-	sqlite3_bind_int64(statement, 1, film);
-	sqlite3_bind_int64(statement, 2, character);
-	sqlite3_bind_int64(statement, 3, observation->start_ms);
-	sqlite3_bind_int64(statement, 4, observation->end_ms);
-	result = sqlite3_step(statement);
-	sqlite3_reset(statement);
-	if (result != SQLITE_DONE)
-		return db_fail(db, "adding the scene", err);
-	*id = sqlite3_last_insert_rowid(db->handle);
-	*created = true;
-	db->scene_insert_first = db->bulk;
+	db->scene_insert_first = db->bulk && *created;
 	return OLHAR_OK;
 }
 

@@ -1,44 +1,68 @@
 /*
- * Moving observations to another scene, as character merge and film
- * merge do: the scene they land in (made when there is none), and the
- * move itself, which a new updated_at keeps in each observation's
- * history.
+ * Scenes found or made, and observations moved to another scene, as an
+ * observation's insert or update, character merge, film merge and the
+ * merge of names that fold alike do: the scene (made when there is none,
+ * through the connection's cached statements), and the move itself,
+ * which a new updated_at keeps in each observation's history.
  */
 #include "db/internal.h"
 
+/* Binds film, character, start and end to ?1..?4 of a scene statement. */
+static void scene_bind(sqlite3_stmt *statement, int64_t film, int64_t character,
+		       int64_t start_ms, int64_t end_ms)
+{
+	sqlite3_bind_int64(statement, 1, film);
+	sqlite3_bind_int64(statement, 2, character);
+	sqlite3_bind_int64(statement, 3, start_ms);
+	sqlite3_bind_int64(statement, 4, end_ms);
+}
+
+int db_scene_new(struct db *db, int64_t film, int64_t character,
+		 int64_t start_ms, int64_t end_ms, int64_t *id,
+		 struct olhar_error *err)
+{
+	*id = 0;
+	sqlite3_stmt *statement;
+	if (db_statement(db, STATEMENT_SCENE_INSERT_NEW, &statement, err))
+		return err->status;
+	scene_bind(statement, film, character, start_ms, end_ms);
+	int result = sqlite3_step(statement);
+	sqlite3_reset(statement);
+	if (result != SQLITE_DONE)
+		return db_fail(db, "adding the scene", err);
+	if (sqlite3_changes(db->handle) == 1)
+		*id = sqlite3_last_insert_rowid(db->handle);
+	return OLHAR_OK;
+}
+
 int db_scene_in(struct db *db, int64_t film, int64_t character,
-		int64_t start_ms, int64_t end_ms, int64_t *id,
+		int64_t start_ms, int64_t end_ms, int64_t *id, bool *created,
 		struct olhar_error *err)
 {
+	if (created)
+		*created = false;
 	sqlite3_stmt *statement;
-	if (db_prepare(db,
-		       "SELECT id FROM scene WHERE film_id = ?1 AND character_id "
-		       "= ?2 AND start_ms = ?3 AND end_ms = ?4",
-		       &statement, err))
+	if (db_statement(db, STATEMENT_SCENE_FIND, &statement, err))
 		return err->status;
-	const int64_t values[4] = { film, character, start_ms, end_ms };
-	for (int i = 0; i < 4; i++)
-		sqlite3_bind_int64(statement, i + 1, values[i]);
+	scene_bind(statement, film, character, start_ms, end_ms);
 	int result = sqlite3_step(statement);
 	if (result == SQLITE_ROW)
 		*id = sqlite3_column_int64(statement, 0);
-	sqlite3_finalize(statement);
+	sqlite3_reset(statement);
 	if (result == SQLITE_ROW)
 		return OLHAR_OK;
 	if (result != SQLITE_DONE)
 		return db_fail(db, "looking the scene up", err);
-	if (db_prepare(db,
-		       "INSERT INTO scene (film_id, character_id, start_ms, end_ms) "
-		       "VALUES (?1, ?2, ?3, ?4)",
-		       &statement, err))
+	if (db_statement(db, STATEMENT_SCENE_INSERT, &statement, err))
 		return err->status;
-	for (int i = 0; i < 4; i++)
-		sqlite3_bind_int64(statement, i + 1, values[i]);
+	scene_bind(statement, film, character, start_ms, end_ms);
 	result = sqlite3_step(statement);
-	sqlite3_finalize(statement);
+	sqlite3_reset(statement);
 	if (result != SQLITE_DONE)
 		return db_fail(db, "adding the scene", err);
 	*id = sqlite3_last_insert_rowid(db->handle);
+	if (created)
+		*created = true;
 	return OLHAR_OK;
 }
 
