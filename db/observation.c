@@ -298,19 +298,29 @@ static void last_scene_note(struct db *db, int64_t annotator, int64_t emotion,
 	member->notes = xstrdup(observation->notes ? observation->notes : "");
 }
 
+/* Whether role, intensity (none when !has_intensity), the keys' values
+ * and notes are observation's (intensity compared as SQL's IS does; no
+ * notes are empty notes, as bind_values stores them). */
+static bool values_equal(int role, bool has_intensity, double intensity,
+			 const int values[DB_KEY_COUNT], const char *notes,
+			 const struct db_observation *observation)
+{
+	return role == observation->role &&
+	       has_intensity == observation->has_intensity &&
+	       (!has_intensity || intensity == observation->intensity) &&
+	       memcmp(values, observation->values,
+		      DB_KEY_COUNT * sizeof values[0]) == 0 &&
+	       strcmp(notes, observation->notes ? observation->notes : "") == 0;
+}
+
 /* Whether member holds the values of observation (as the database's
- * same-observation query compares them: intensity with IS). */
+ * same-observation query compares them). */
 static bool member_same(const struct db_scene_member *member, int64_t annotator,
 			int64_t emotion, const struct db_observation *observation)
 {
-	if (member->annotator != annotator || member->emotion != emotion ||
-	    member->role != observation->role ||
-	    member->has_intensity != observation->has_intensity ||
-	    (member->has_intensity && member->intensity != observation->intensity))
-		return false;
-	if (memcmp(member->values, observation->values, sizeof member->values) != 0)
-		return false;
-	return strcmp(member->notes, observation->notes ? observation->notes : "") == 0;
+	return member->annotator == annotator && member->emotion == emotion &&
+	       values_equal(member->role, member->has_intensity, member->intensity,
+			    member->values, member->notes, observation);
 }
 
 /* The ids an observation's names resolve to. */
@@ -610,8 +620,7 @@ int db_observation_get(struct db *db, int64_t id,
 }
 
 /* True when storing observation, its names resolved to ids, would leave
- * the stored row current as it is (no notes are empty notes, as
- * bind_values stores them). */
+ * the stored row current as it is. */
 static bool stored_unchanged(const struct db_observation *current,
 			     const struct resolved *ids,
 			     const struct db_observation *observation)
@@ -619,14 +628,9 @@ static bool stored_unchanged(const struct db_observation *current,
 	return current->scene_id == ids->scene &&
 	       current->annotator_id == ids->annotator &&
 	       current->emotion_id == ids->emotion &&
-	       current->role == observation->role &&
-	       current->has_intensity == observation->has_intensity &&
-	       (!current->has_intensity ||
-		current->intensity == observation->intensity) &&
-	       memcmp(current->values, observation->values,
-		      sizeof current->values) == 0 &&
-	       strcmp(current->notes,
-		      observation->notes ? observation->notes : "") == 0;
+	       values_equal(current->role, current->has_intensity,
+			    current->intensity, current->values, current->notes,
+			    observation);
 }
 
 /* The body of db_observation_update, inside a transaction. */
