@@ -132,6 +132,21 @@ static int merged_films(struct db *db, int64_t film_id, const char *folded,
 	return OLHAR_OK;
 }
 
+/* The live character the folded name means in film (db_character_named)
+ * into *into (0: none), its name into target[size]. */
+static int character_named_text(struct db *db, int64_t film, const char *folded,
+				int64_t *into, char *target, size_t size,
+				struct olhar_error *err)
+{
+	target[0] = '\0';
+	if (db_character_named(db, film, folded, into, err))
+		return err->status;
+	if (*into == 0)
+		return OLHAR_OK;
+	return db_query_text_of(db, "SELECT name FROM character WHERE id = ?1",
+				*into, target, size, err);
+}
+
 /* The live character the name of a character of film merged into another
  * means (along later merges): *into its id, 0 when no character of the
  * film merged into another is so named, and its name into target[size]. */
@@ -147,12 +162,7 @@ static int merged_target(struct db *db, int64_t film, const char *folded,
 		return err->status;
 	if (films == 0)
 		return OLHAR_OK;
-	if (db_character_named(db, film, folded, into, err))
-		return err->status;
-	if (*into == 0)
-		return OLHAR_OK;
-	return db_query_text_of(db, "SELECT name FROM character WHERE id = ?1",
-				*into, target, size, err);
+	return character_named_text(db, film, folded, into, target, size, err);
 }
 
 /* The error for a character not found, in film_id (0: in every film):
@@ -167,8 +177,8 @@ static int unknown_character(struct db *db, int64_t film_id, const char *name,
 	int status = merged_films(db, film_id, folded, &films, &film, title,
 				  sizeof title, err);
 	if (status == OLHAR_OK && films == 1)
-		status = merged_target(db, film, folded, &into, target,
-				       sizeof target, err);
+		status = character_named_text(db, film, folded, &into, target,
+					      sizeof target, err);
 	free(folded);
 	if (status != OLHAR_OK)
 		return status;
