@@ -516,8 +516,10 @@ static int film_now_write(struct db *db, const struct db_film *film,
 	int64_t next = film->merged_into;
 	for (int hop = 0; next != 0 && hop < 64; hop++) {
 		struct db_film into;
-		if (db_film_get(db, next, &into, err))
+		if (db_film_get(db, next, &into, err)) {
+			putchar('\n');  /* the line so far ends; the error follows */
 			return err->status;
+		}
 		printf(hop == 0 ? "now: merged into film %lld (%s)"
 				: ", itself merged into film %lld (%s)",
 		       (long long)into.id, text_quoted(into.title, title));
